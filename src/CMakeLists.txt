@@ -1,0 +1,4 @@
+# Modules, lowest first; each links only to modules above it in this list
+# (core <- time <- frames <- ephem <- gnss <- scene).
+add_subdirectory(core)
+add_subdirectory(time)

@@ -1,0 +1,1 @@
+lnss_add_module(core SOURCES error.cpp)
