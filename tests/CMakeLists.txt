@@ -1,1 +1,5 @@
-add_subdirectory(time)
+foreach(dir time frames ephem gnss/sgp4 gnss/orbits)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,20 @@
+# libFuzzer targets, one per parser. Configure with clang:
+#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DLNSS_BUILD_FUZZERS=ON -DLNSS_BUILD_TESTS=OFF
+#   cmake --build build-fuzz --target fuzz_all && build-fuzz/bin/fuzz_tle -max_total_time=120
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "LNSS_BUILD_FUZZERS needs clang (CXX=clang++)")
+endif()
+add_custom_target(fuzz_all)
+# lnss_add_fuzzer(NAME SOURCES ... LINKS ...)
+function(lnss_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINKS" ${ARGN})
+  add_executable(fuzz_${name} ${ARG_SOURCES})
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_${name} PRIVATE ${ARG_LINKS})
+  add_dependencies(fuzz_all fuzz_${name})
+endfunction()
+file(GLOB LNSS_FUZZ_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${LNSS_FUZZ_CMAKE})
+  include(${f})
+endforeach()
