@@ -1,0 +1,2 @@
+// Placeholder; replaced by the ephemeris implementation shortly.
+namespace lnss {}
