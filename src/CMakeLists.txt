@@ -2,6 +2,6 @@
 # (core <- time <- frames <- ephem <- gnss <- scene).
 add_subdirectory(core)
 add_subdirectory(time)
-# add_subdirectory(frames)  # re-enabled when frames lands
+add_subdirectory(frames)
 add_subdirectory(ephem)
 add_subdirectory(gnss)
