@@ -1,0 +1,127 @@
+// SwissEphemeris: JPL DE431 through libswe, with its process-global state behind one mutex.
+#include <swephexp.h>
+
+#include <mutex>
+#include <string>
+#include <utility>
+
+#include "body_states.hpp"
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+#include "lnss/ephem/ephemeris.hpp"
+
+namespace lnss {
+namespace ephem_detail {
+void checkSwissDirectory(const std::string& directory, const std::string& field);
+}  // namespace ephem_detail
+
+namespace {
+
+constexpr double kAu_m = units::kAstronomicalUnit;                      // libswe AUNIT, DE431 au
+constexpr double kAuPerDay_mps = units::kAstronomicalUnit / units::kDay;
+
+// Geometric, ICRS axes, cartesian, with speed, from the Swiss Ephemeris files only.
+constexpr int32 kFlags = SEFLG_SWIEPH | SEFLG_J2000 | SEFLG_ICRS | SEFLG_EQUATORIAL | SEFLG_XYZ |
+                         SEFLG_SPEED | SEFLG_TRUEPOS | SEFLG_NOABERR | SEFLG_NOGDEFL | SEFLG_NONUT;
+
+// libswe's global state: the path last set, guarded (with every libswe call) by one mutex.
+std::mutex& sweMutex() {
+  static std::mutex m;
+  return m;
+}
+std::string& swePathInUse() {  // guarded by sweMutex()
+  static std::string path;
+  return path;
+}
+
+// Makes `directory` libswe's ephemeris path; caller holds sweMutex().
+void usePath(const std::string& directory) {
+  if (swePathInUse() != directory) {
+    swe_close();  // drop the files (and caches) of the previous directory
+    swe_set_ephe_path(directory.c_str());
+    swePathInUse() = directory;
+  }
+}
+
+enum class Outcome { Ok, NotFromFiles, Error };
+
+// One swe_calc call; caller holds sweMutex(). On failure `message` holds libswe's text.
+Outcome calc(double jd_tdb, int body, int32 extra_flags, PosVel& out, std::string& message) {
+  double xx[6] = {0, 0, 0, 0, 0, 0};
+  char serr[AS_MAXCH] = {0};
+  const int32 ret = swe_calc(jd_tdb, body, kFlags | extra_flags, xx, serr);
+  message = serr;
+  if (ret < 0) return Outcome::Error;
+  if ((ret & SEFLG_SWIEPH) == 0) return Outcome::NotFromFiles;  // libswe fell back to Moshier
+  for (int i = 0; i < 3; ++i) {
+    out.position_m[i] = xx[i] * kAu_m;
+    out.velocity_mps[i] = xx[3 + i] * kAuPerDay_mps;
+  }
+  return Outcome::Ok;
+}
+
+}  // namespace
+
+SwissEphemeris::SwissEphemeris(std::string directory) : directory_(std::move(directory)) {
+  ephem_detail::checkSwissDirectory(directory_, "swiss_ephemeris_dir");
+  if (directory_.size() >= AS_MAXCH) {
+    throw InputError(directory_, 0, "swiss_ephemeris_dir",
+                     "a path shorter than " + std::to_string(AS_MAXCH) + " characters (libswe)");
+  }
+  std::lock_guard<std::mutex> lock(sweMutex());
+  usePath(directory_);
+  char version[AS_MAXCH] = {0};
+  swe_version(version);
+  name_ = std::string("Swiss Ephemeris ") + version + " (JPL DE431 files in " + directory_ + ")";
+  // Probe both files at J2000 TDB: the Moon (semo_18) and the barycentric Earth (sepl_18).
+  const struct { int body; int32 flags; const char* file; } probes[] = {
+      {SE_MOON, 0, "semo_18.se1"}, {SE_EARTH, SEFLG_BARYCTR, "sepl_18.se1"}};
+  for (const auto& p : probes) {
+    PosVel pv;
+    std::string msg;
+    if (calc(2451545.0, p.body, p.flags, pv, msg) != Outcome::Ok) {
+      swePathInUse().clear();
+      throw InputError(directory_, 0, "swiss_ephemeris_dir",
+                       "readable Swiss Ephemeris files semo_18.se1 and sepl_18.se1",
+                       std::string("libswe did not use ") + p.file + (msg.empty() ? "" : ": " + msg));
+    }
+  }
+}
+
+PosVel SwissEphemeris::state(Body target, Body center, const Epoch& t) const {
+  if (target == center) return {};
+  const Jd2 tdb = t.toJd2(TimeScale::TDB);
+  const double jd_tdb = tdb.jd1 + tdb.jd2;  // libswe takes one double (see header)
+  const auto needs = ephem_detail::needsFor(target, center);
+  ephem_detail::GeocentricStates s;
+
+  std::lock_guard<std::mutex> lock(sweMutex());
+  usePath(directory_);
+  auto get = [&](int body, int32 flags, PosVel& out) {
+    std::string msg;
+    switch (calc(jd_tdb, body, flags, out, msg)) {
+      case Outcome::Ok: return;
+      case Outcome::NotFromFiles:
+        throw CoverageError("Swiss Ephemeris files in " + directory_,
+                            t.toIso8601(TimeScale::TDB) + " TDB",
+                            "1800-2399 for semo_18.se1/sepl_18.se1" + (msg.empty() ? "" : "; " + msg));
+      case Outcome::Error:
+        throw NumericalError("libswe swe_calc failed at " + t.toIso8601(TimeScale::TDB) +
+                             " TDB: " + msg);
+    }
+  };
+  if (needs.moon) {
+    PosVel moon_E;
+    get(SE_MOON, 0, moon_E);  // geocentric directly from the Moon file
+    s.setMoon(moon_E);
+  }
+  if (needs.sun) get(SE_SUN, 0, s.g[ephem_detail::index(Body::Sun)]);
+  if (needs.ssb) {
+    PosVel earth_B;
+    get(SE_EARTH, SEFLG_BARYCTR, earth_B);
+    s.g[ephem_detail::index(Body::SolarSystemBarycenter)] = -earth_B;
+  }
+  return s.relative(target, center);
+}
+
+}  // namespace lnss
