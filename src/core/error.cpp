@@ -29,6 +29,21 @@ InputError::InputError(std::string file, std::size_t line, std::string field,
       field_(std::move(field)),
       expected_(std::move(expected)) {}
 
+InputError::InputError(const InputError& first, const std::string& message)
+    : Error(message),
+      file_(first.file_),
+      line_(first.line_),
+      field_(first.field_),
+      expected_(first.expected_) {}
+
+InputError InputError::combine(const std::vector<InputError>& all) {
+  if (all.empty()) return InputError("", 0, "", "at least one problem to report");
+  if (all.size() == 1) return all.front();
+  std::string msg = std::to_string(all.size()) + " problems:";
+  for (const InputError& e : all) msg += std::string("\n  ") + e.what();
+  return InputError(all.front(), msg);
+}
+
 CoverageError::CoverageError(std::string dataset, std::string epoch, std::string span)
     : Error("epoch " + epoch + " is outside the span of " + dataset + " (" + span + ")") {}
 

@@ -13,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace lnss {
 
@@ -28,12 +29,17 @@ class InputError : public Error {
   InputError(std::string file, std::size_t line, std::string field, std::string expected,
              std::string detail = {});
 
+  //! Several problems at once (settings validation): the first one's location, every
+  //! message in what(), one per line.
+  static InputError combine(const std::vector<InputError>& all);
+
   const std::string& file() const noexcept { return file_; }
   std::size_t line() const noexcept { return line_; }
   const std::string& field() const noexcept { return field_; }
   const std::string& expected() const noexcept { return expected_; }
 
  private:
+  InputError(const InputError& first, const std::string& message);
   std::string file_;
   std::size_t line_;
   std::string field_;

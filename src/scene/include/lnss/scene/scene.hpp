@@ -1,0 +1,101 @@
+// lnss/scene/scene.hpp — the scenario file (TOML) and the plain settings it yields.
+//
+// A scene declares every input of a run; nothing else is read. The loader checks it against
+// the schema below before anything is computed: unknown keys, wrong types, missing fields and
+// out-of-range values are InputErrors naming the file, the line and the dotted field path.
+// Relative paths resolve against the scene file's folder, then against each --data-dir.
+//
+//   SceneSettings s = loadScene("scenes/paper.toml");
+//   s.validate();                       // loadScene already did; cheap to repeat
+//   Epoch t0 = s.scenario.start;
+//
+// Schema (version 1); units are in the key names:
+//   schema_version = 1
+//   [scenario]       name, start (ISO 8601, optional scale suffix, default UTC),
+//                    duration_days, step_s
+//   [ephemeris]      backend = "erfa" | "swisseph", swiss_ephemeris_dir
+//   [earth_orientation] ut1_minus_utc_s, xp_arcsec, yp_arcsec       (all optional, 0)
+//   [constellation]  source = "tle" | "yuma" | "sem" | "sp3" | "rinex", file,
+//                    satellite_catalog (tle: PRN/SVN/block table), healthy_only,
+//                    exclude_prns = [..], expected_count (optional check)
+//   [[lnss]]         name, orbit = "keplerian" | "cartesian", center = "moon",
+//     keplerian:     frame (reference plane: "MoonME", "MoonPA", "MoonInertial"),
+//                    semi_major_axis_km | altitude_km, eccentricity, inclination_deg,
+//                    raan_deg, arg_periapsis_deg, mean_anomaly_deg, epoch (default start)
+//     cartesian:     frame, epoch, position_km = [x,y,z], velocity_kmps = [vx,vy,vz]
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lnss/frames/frames.hpp"
+#include "lnss/time/epoch.hpp"
+
+namespace lnss::scene {
+
+struct ScenarioSettings {
+  std::string name;
+  Epoch start;
+  Duration duration;
+  Duration step;
+  Epoch stop() const { return start + duration; }
+};
+
+struct EphemerisChoice {
+  enum class Backend { Erfa, SwissEph } backend = Backend::Erfa;
+  std::filesystem::path swiss_ephemeris_dir = "/usr/share/libswe/ephe";
+};
+
+struct ConstellationSettings {
+  enum class Source { Tle, Yuma, Sem, Sp3, Rinex } source = Source::Tle;
+  std::filesystem::path file;               //!< resolved, existing
+  std::filesystem::path satellite_catalog;  //!< PRN/SVN/block table (TLE source), may be empty
+  bool healthy_only = true;
+  std::vector<int> exclude_prns;
+  std::optional<int> expected_count;        //!< if set, the built constellation must match
+};
+
+struct LnssOrbitSettings {
+  enum class Kind { Keplerian, Cartesian } kind = Kind::Keplerian;
+  std::string name;
+  FrameId frame = FrameId::MoonME;  //!< reference plane (keplerian) or state frame (cartesian)
+  Epoch epoch;
+  // Keplerian elements about the Moon.
+  double semi_major_axis_m = 0.0;     //!< [m]
+  double eccentricity = 0.0;          //!< [-]
+  double inclination_rad = 0.0;       //!< [rad]
+  double raan_rad = 0.0;              //!< [rad]
+  double arg_periapsis_rad = 0.0;     //!< [rad]
+  double mean_anomaly_rad = 0.0;      //!< [rad]
+  // Cartesian initial state.
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    //!< [m]
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();  //!< [m/s]
+};
+
+struct SceneSettings {
+  std::filesystem::path file;  //!< the scene file itself
+  int schema_version = 1;
+  ScenarioSettings scenario;
+  EphemerisChoice ephemeris;
+  EopSettings earth_orientation;
+  ConstellationSettings constellation;
+  std::vector<LnssOrbitSettings> lnss;
+
+  //! Collects every problem (not just the first) and throws one InputError listing them.
+  void validate() const;
+  const LnssOrbitSettings* findLnss(std::string_view name) const;
+};
+
+//! Reads, schema-checks and validates a scene. `data_dirs` are extra folders searched for
+//! relative paths after the scene's own folder.
+SceneSettings loadScene(const std::filesystem::path& file,
+                        const std::vector<std::filesystem::path>& data_dirs = {});
+//! Same, from TOML text; `name` is used in messages and `base_dir` resolves relative paths.
+SceneSettings parseScene(std::string_view toml_text, const std::string& name,
+                         const std::filesystem::path& base_dir,
+                         const std::vector<std::filesystem::path>& data_dirs = {});
+
+}  // namespace lnss::scene

@@ -1,0 +1,420 @@
+#include "lnss/scene/scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+
+namespace lnss::scene {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Reads one TOML table against the schema: typed getters mark keys as used, and finish()
+// reports every key nobody asked for. Problems are collected, not thrown one by one, so a
+// user sees all of them at once.
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string path, const std::string& file,
+              std::vector<InputError>& problems)
+      : table_(table), path_(std::move(path)), file_(file), problems_(problems) {}
+
+  std::string field(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+  std::size_t lineOf(const toml::node* node) const {
+    if (node) return node->source().begin.line;
+    return table_.source().begin.line;
+  }
+  void problem(std::string_view key, const toml::node* node, const std::string& expected,
+               const std::string& detail = {}) {
+    problems_.emplace_back(file_, lineOf(node), field(key), expected, detail);
+  }
+
+  const toml::node* get(std::string_view key) {
+    used_.insert(std::string(key));
+    return table_.get(key);
+  }
+  bool has(std::string_view key) const { return table_.contains(key); }
+
+  std::optional<std::string> optString(std::string_view key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    if (auto v = n->value<std::string>()) return *v;
+    problem(key, n, "a string", "got a " + typeName(*n));
+    return std::nullopt;
+  }
+  std::string requireString(std::string_view key, const std::string& expected) {
+    if (!has(key)) {
+      problem(key, nullptr, expected, "the key is missing");
+      used_.insert(std::string(key));
+      return {};
+    }
+    return optString(key).value_or(std::string());
+  }
+
+  std::optional<double> optNumber(std::string_view key, double min, double max,
+                                  const std::string& expected) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_number()) {
+      problem(key, n, expected, "got a " + typeName(*n));
+      return std::nullopt;
+    }
+    const double v = n->value<double>().value_or(NAN);
+    if (!(v >= min && v <= max)) {
+      std::ostringstream os;
+      os << "got " << v;
+      problem(key, n, expected, os.str());
+      return std::nullopt;
+    }
+    return v;
+  }
+  double requireNumber(std::string_view key, double min, double max, const std::string& expected) {
+    if (!has(key)) {
+      problem(key, nullptr, expected, "the key is missing");
+      used_.insert(std::string(key));
+      return 0.0;
+    }
+    return optNumber(key, min, max, expected).value_or(0.0);
+  }
+
+  std::optional<bool> optBool(std::string_view key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    if (auto v = n->value_exact<bool>()) return *v;
+    problem(key, n, "true or false", "got a " + typeName(*n));
+    return std::nullopt;
+  }
+
+  std::optional<Epoch> optEpoch(std::string_view key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    const auto s = n->value<std::string>();
+    if (!s) {
+      problem(key, n, "an ISO 8601 epoch string such as \"2025-11-09T00:00:00 UTC\"",
+              "got a " + typeName(*n));
+      return std::nullopt;
+    }
+    try {
+      return Epoch::parse(*s, TimeScale::UTC);
+    } catch (const InputError& e) {
+      problem(key, n, e.expected() + " (" + e.field() + ")", "got \"" + *s + "\"");
+      return std::nullopt;
+    }
+  }
+  Epoch requireEpoch(std::string_view key) {
+    if (!has(key)) {
+      problem(key, nullptr, "an ISO 8601 epoch string", "the key is missing");
+      used_.insert(std::string(key));
+      return {};
+    }
+    return optEpoch(key).value_or(Epoch());
+  }
+
+  //! A numeric array of exactly n entries.
+  std::optional<Eigen::Vector3d> optVector3(std::string_view key, const std::string& expected) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 3) {
+      problem(key, n, expected, "got " + (a ? std::to_string(a->size()) + " entries" : "a " + typeName(*n)));
+      return std::nullopt;
+    }
+    Eigen::Vector3d v;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto x = (*a)[i].value<double>();
+      if (!x || !std::isfinite(*x) || !(*a)[i].is_number()) {
+        problem(key, &(*a)[i], expected, "entry " + std::to_string(i) + " is not a finite number");
+        return std::nullopt;
+      }
+      v[static_cast<Eigen::Index>(i)] = *x;
+    }
+    return v;
+  }
+
+  std::vector<int> optIntArray(std::string_view key, int min, int max, const std::string& expected) {
+    std::vector<int> out;
+    const toml::node* n = get(key);
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a) {
+      problem(key, n, expected, "got a " + typeName(*n));
+      return out;
+    }
+    for (const toml::node& e : *a) {
+      const auto v = e.value_exact<int64_t>();
+      if (!v || *v < min || *v > max) {
+        problem(key, &e, expected, "an entry is out of range or not an integer");
+        continue;
+      }
+      out.push_back(static_cast<int>(*v));
+    }
+    return out;
+  }
+
+  const toml::table* optTable(std::string_view key) {
+    const toml::node* n = get(key);
+    if (!n) return nullptr;
+    if (const toml::table* t = n->as_table()) return t;
+    problem(key, n, "a table [" + field(key) + "]", "got a " + typeName(*n));
+    return nullptr;
+  }
+
+  std::optional<fs::path> optPath(std::string_view key, const fs::path& base,
+                                  const std::vector<fs::path>& data_dirs) {
+    const toml::node* n = get(key);
+    const auto s = optStringNoMark(n, key);
+    if (!s) return std::nullopt;
+    const fs::path p(*s);
+    std::vector<fs::path> tried;
+    if (p.is_absolute()) {
+      tried.push_back(p);
+    } else {
+      tried.push_back(base / p);
+      for (const fs::path& d : data_dirs) tried.push_back(d / p);
+    }
+    for (const fs::path& t : tried) {
+      std::error_code ec;
+      if (fs::is_regular_file(t, ec) || fs::is_directory(t, ec)) return fs::weakly_canonical(t);
+    }
+    std::string list;
+    for (const fs::path& t : tried) list += (list.empty() ? "" : ", ") + t.string();
+    problem(key, n, "an existing file", "tried " + list);
+    return std::nullopt;
+  }
+
+  void finish() {
+    for (auto&& [k, v] : table_) {
+      if (!used_.count(std::string(k.str()))) {
+        problems_.emplace_back(file_, v.source().begin.line, field(k.str()), "a known key",
+                               "'" + std::string(k.str()) + "' is not in the scene schema");
+      }
+    }
+  }
+
+  static std::string typeName(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string: return "string";
+      case toml::node_type::integer: return "integer";
+      case toml::node_type::floating_point: return "float";
+      case toml::node_type::boolean: return "boolean";
+      case toml::node_type::table: return "table";
+      case toml::node_type::array: return "array";
+      default: return "date/time (write epochs as quoted strings)";
+    }
+  }
+
+ private:
+  std::optional<std::string> optStringNoMark(const toml::node* n, std::string_view key) {
+    if (!n) return std::nullopt;
+    if (auto v = n->value<std::string>()) return *v;
+    problem(key, n, "a path string", "got a " + typeName(*n));
+    return std::nullopt;
+  }
+
+  const toml::table& table_;
+  std::string path_;
+  const std::string& file_;
+  std::vector<InputError>& problems_;
+  std::set<std::string> used_;
+};
+
+FrameId parseFrame(TableReader& r, std::string_view key, FrameId fallback,
+                   std::initializer_list<FrameId> allowed) {
+  const auto s = r.optString(key);
+  if (!s) return fallback;
+  std::string names;
+  for (FrameId f : allowed) {
+    names += (names.empty() ? "" : ", ") + std::string(toString(f));
+    if (*s == toString(f)) return f;
+  }
+  r.problem(key, r.get(key), "one of " + names, "got \"" + *s + "\"");
+  return fallback;
+}
+
+constexpr double kMoonMeanRadius_m = 1737.4e3;  // IAU WGCCRE 2009 mean radius
+
+void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSettings& o) {
+  o.name = r.requireString("name", "a satellite name such as \"ELFO\"");
+  const std::string kind = r.requireString("orbit", "\"keplerian\" or \"cartesian\"");
+  if (const auto c = r.optString("center"); c && *c != "moon") {
+    r.problem("center", r.get("center"), "\"moon\" (LNSS orbits are Moon-centred)", "got \"" + *c + "\"");
+  }
+  o.epoch = r.optEpoch("epoch").value_or(scenario.start);
+  if (kind == "keplerian") {
+    o.kind = LnssOrbitSettings::Kind::Keplerian;
+    o.frame = parseFrame(r, "frame", FrameId::MoonME,
+                         {FrameId::MoonME, FrameId::MoonPA, FrameId::MoonInertial});
+    const bool has_a = r.has("semi_major_axis_km"), has_alt = r.has("altitude_km");
+    if (has_a == has_alt) {
+      r.problem("semi_major_axis_km", nullptr, "exactly one of semi_major_axis_km or altitude_km");
+      r.get("semi_major_axis_km");
+      r.get("altitude_km");
+    } else if (has_a) {
+      o.semi_major_axis_m = r.requireNumber("semi_major_axis_km", 1737.4, 1e6, "a semi-major axis in km above the lunar radius (1737.4 km)") * units::kKilometre;
+    } else {
+      o.semi_major_axis_m = kMoonMeanRadius_m + r.requireNumber("altitude_km", 0.0, 1e6, "an altitude >= 0 km") * units::kKilometre;
+    }
+    o.eccentricity = r.requireNumber("eccentricity", 0.0, 0.999999, "an eccentricity in [0, 1) (an ellipse)");
+    o.inclination_rad = r.requireNumber("inclination_deg", 0.0, 180.0, "an inclination in [0, 180] deg") * units::kDegree;
+    o.raan_rad = r.requireNumber("raan_deg", -360.0, 360.0, "a RAAN in [-360, 360] deg") * units::kDegree;
+    o.arg_periapsis_rad = r.requireNumber("arg_periapsis_deg", -360.0, 360.0, "an argument of periapsis in [-360, 360] deg") * units::kDegree;
+    o.mean_anomaly_rad = r.requireNumber("mean_anomaly_deg", -360.0, 360.0, "a mean anomaly in [-360, 360] deg") * units::kDegree;
+    if (o.semi_major_axis_m > 0 && o.semi_major_axis_m * (1.0 - o.eccentricity) < kMoonMeanRadius_m) {
+      r.problem("eccentricity", r.get("eccentricity"),
+                "a periapsis radius a(1-e) above the lunar mean radius 1737.4 km",
+                "got " + std::to_string(o.semi_major_axis_m * (1.0 - o.eccentricity) / 1e3) + " km");
+    }
+  } else if (kind == "cartesian") {
+    o.kind = LnssOrbitSettings::Kind::Cartesian;
+    if (!r.has("epoch")) r.problem("epoch", nullptr, "the epoch of the cartesian state", "the key is missing");
+    o.frame = parseFrame(r, "frame", FrameId::EarthMoonRotating,
+                         {FrameId::EarthMoonRotating, FrameId::MoonInertial, FrameId::MoonME,
+                          FrameId::MoonPA});
+    if (auto p = r.optVector3("position_km", "3 finite numbers [x, y, z] in km")) o.position_m = *p * units::kKilometre;
+    else if (!r.has("position_km")) r.problem("position_km", nullptr, "[x, y, z] in km", "the key is missing");
+    if (auto v = r.optVector3("velocity_kmps", "3 finite numbers [vx, vy, vz] in km/s")) o.velocity_mps = *v * units::kKilometre;
+    else if (!r.has("velocity_kmps")) r.problem("velocity_kmps", nullptr, "[vx, vy, vz] in km/s", "the key is missing");
+    if (o.position_m.norm() > 0 && o.position_m.norm() < kMoonMeanRadius_m) {
+      r.problem("position_km", r.get("position_km"), "a position outside the Moon (|r| > 1737.4 km)");
+    }
+  } else if (!kind.empty()) {
+    r.problem("orbit", r.get("orbit"), "\"keplerian\" or \"cartesian\"", "got \"" + kind + "\"");
+  }
+  r.finish();
+}
+
+}  // namespace
+
+const LnssOrbitSettings* SceneSettings::findLnss(std::string_view name) const {
+  for (const LnssOrbitSettings& o : lnss)
+    if (o.name == name) return &o;
+  return nullptr;
+}
+
+void SceneSettings::validate() const {
+  std::vector<InputError> problems;
+  const std::string f = file.string();
+  if (schema_version != 1) problems.emplace_back(f, 0, "schema_version", "1");
+  if (scenario.duration <= Duration()) problems.emplace_back(f, 0, "scenario.duration_days", "> 0");
+  if (scenario.step <= Duration()) problems.emplace_back(f, 0, "scenario.step_s", "> 0");
+  if (scenario.step > scenario.duration && scenario.duration > Duration())
+    problems.emplace_back(f, 0, "scenario.step_s", "a step no longer than the duration");
+  std::set<std::string> names;
+  for (const LnssOrbitSettings& o : lnss) {
+    if (!names.insert(o.name).second)
+      problems.emplace_back(f, 0, "lnss.name", "unique satellite names", "'" + o.name + "' repeats");
+    if (o.name.size() == 3 && o.name[0] == 'G' && std::isdigit(static_cast<unsigned char>(o.name[1])))
+      problems.emplace_back(f, 0, "lnss.name", "a name that is not a GPS PRN (Gnn)", "got '" + o.name + "'");
+  }
+  try {
+    earth_orientation.validate();
+  } catch (const InputError& e) {
+    problems.push_back(e);
+  }
+  if (!problems.empty()) throw InputError::combine(problems);
+}
+
+SceneSettings parseScene(std::string_view toml_text, const std::string& name,
+                         const fs::path& base_dir, const std::vector<fs::path>& data_dirs) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(name, e.source().begin.line, "", "valid TOML", std::string(e.description()));
+  }
+  std::vector<InputError> problems;
+  SceneSettings s;
+  s.file = name;
+  TableReader top(root, "", name, problems);
+  s.schema_version = static_cast<int>(top.requireNumber("schema_version", 1, 1, "schema_version = 1"));
+
+  if (const toml::table* t = top.optTable("scenario")) {
+    TableReader r(*t, "scenario", name, problems);
+    s.scenario.name = r.requireString("name", "a scenario name");
+    s.scenario.start = r.requireEpoch("start");
+    s.scenario.duration = Duration::days(r.requireNumber("duration_days", 1e-6, 36600.0, "a duration in days, 0 < d <= 36600"));
+    s.scenario.step = Duration::seconds(r.requireNumber("step_s", 1e-3, 86400.0, "a step in seconds, 0.001 <= step <= 86400"));
+    r.finish();
+  } else {
+    top.problem("scenario", nullptr, "a [scenario] table", "it is missing");
+  }
+
+  if (const toml::table* t = top.optTable("ephemeris")) {
+    TableReader r(*t, "ephemeris", name, problems);
+    const std::string b = r.optString("backend").value_or("erfa");
+    if (b == "erfa") s.ephemeris.backend = EphemerisChoice::Backend::Erfa;
+    else if (b == "swisseph") s.ephemeris.backend = EphemerisChoice::Backend::SwissEph;
+    else r.problem("backend", r.get("backend"), "\"erfa\" or \"swisseph\"", "got \"" + b + "\"");
+    if (r.has("swiss_ephemeris_dir")) {
+      if (auto p = r.optPath("swiss_ephemeris_dir", base_dir, data_dirs)) s.ephemeris.swiss_ephemeris_dir = *p;
+    }
+    r.finish();
+  }
+
+  if (const toml::table* t = top.optTable("earth_orientation")) {
+    TableReader r(*t, "earth_orientation", name, problems);
+    s.earth_orientation.ut1_minus_utc_s = r.optNumber("ut1_minus_utc_s", -0.9, 0.9, "|dUT1| <= 0.9 s").value_or(0.0);
+    s.earth_orientation.xp_rad = r.optNumber("xp_arcsec", -1.0, 1.0, "|xp| <= 1 arcsec").value_or(0.0) * units::kArcsecond;
+    s.earth_orientation.yp_rad = r.optNumber("yp_arcsec", -1.0, 1.0, "|yp| <= 1 arcsec").value_or(0.0) * units::kArcsecond;
+    r.finish();
+  }
+
+  if (const toml::table* t = top.optTable("constellation")) {
+    TableReader r(*t, "constellation", name, problems);
+    using Src = ConstellationSettings::Source;
+    const std::string src = r.requireString("source", "\"tle\", \"yuma\", \"sem\", \"sp3\" or \"rinex\"");
+    if (src == "tle") s.constellation.source = Src::Tle;
+    else if (src == "yuma") s.constellation.source = Src::Yuma;
+    else if (src == "sem") s.constellation.source = Src::Sem;
+    else if (src == "sp3") s.constellation.source = Src::Sp3;
+    else if (src == "rinex") s.constellation.source = Src::Rinex;
+    else if (!src.empty()) r.problem("source", r.get("source"), "\"tle\", \"yuma\", \"sem\", \"sp3\" or \"rinex\"", "got \"" + src + "\"");
+    if (!r.has("file")) r.problem("file", nullptr, "the constellation file", "the key is missing");
+    if (auto p = r.optPath("file", base_dir, data_dirs)) s.constellation.file = *p;
+    if (r.has("satellite_catalog")) {
+      if (auto p = r.optPath("satellite_catalog", base_dir, data_dirs)) s.constellation.satellite_catalog = *p;
+    } else if (s.constellation.source == Src::Tle) {
+      r.problem("satellite_catalog", nullptr, "a PRN/SVN/block table for TLE constellations (e.g. /usr/share/rtklib/TLE_GNSS_SATNO.txt)", "the key is missing");
+    }
+    s.constellation.healthy_only = r.optBool("healthy_only").value_or(true);
+    s.constellation.exclude_prns = r.optIntArray("exclude_prns", 1, 32, "PRN numbers 1..32");
+    if (auto n = r.optNumber("expected_count", 1, 32, "a satellite count 1..32")) s.constellation.expected_count = static_cast<int>(*n);
+    r.finish();
+  } else {
+    top.problem("constellation", nullptr, "a [constellation] table", "it is missing");
+  }
+
+  if (const toml::node* n = top.get("lnss")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) {
+      top.problem("lnss", n, "an array of tables [[lnss]]");
+    } else {
+      std::size_t i = 0;
+      for (const toml::node& e : *arr) {
+        TableReader r(*e.as_table(), "lnss[" + std::to_string(i++) + "]", name, problems);
+        readLnss(r, s.scenario, s.lnss.emplace_back());
+      }
+    }
+  }
+  top.finish();
+  if (!problems.empty()) throw InputError::combine(problems);
+  s.validate();
+  return s;
+}
+
+SceneSettings loadScene(const fs::path& file, const std::vector<fs::path>& data_dirs) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), 0, "", "a readable scene file", "cannot open it");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parseScene(ss.str(), file.string(), file.parent_path().empty() ? fs::path(".") : file.parent_path(), data_dirs);
+}
+
+}  // namespace lnss::scene
