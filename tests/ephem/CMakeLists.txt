@@ -1,0 +1,1 @@
+lnss_add_test(ephem SOURCES test_ephemeris.cpp LINKS lnss::ephem)
