@@ -27,7 +27,9 @@
 //     36/172 mm/s, 2.9/18.3 arcsec). Measured against DE431 in tests/ephem (see
 //     tests/data/ephem/README.md).
 //   * SwissEphemeris (opt-in): libswe reading the Swiss Ephemeris files semo_18.se1 /
-//     sepl_18.se1 (JPL DE431 compressed, 1800-2399, stated to reproduce DE431 to 0.001 arcsec).
+//     sepl_18.se1 (JPL DE431 compressed, 1800-2399, stated to reproduce DE431 to 0.001 arcsec:
+//     ~2 m on the Moon, but ~0.7 km on the Sun; its barycentric Sun has segment-boundary jumps
+//     of ~0.5 km / ~20 mm/s, e.g. at JD 2461409.5 TDB — see tests/data/ephem/README.md).
 //
 //   EphemerisSettings settings;                     // Erfa by default
 //   settings.backend = EphemerisSettings::Backend::SwissEph;
