@@ -1,0 +1,241 @@
+#include "commands.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "lnss/context/context.hpp"
+#include "lnss/core/error.hpp"
+#include "lnss/ephem/ephemeris.hpp"
+#include "lnss/frames/frames.hpp"
+#include "lnss/scene/scene.hpp"
+
+namespace lnss::cli {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+Body parseBody(const std::string& s, const char* option) {
+  if (s == "sun") return Body::Sun;
+  if (s == "moon") return Body::Moon;
+  if (s == "earth") return Body::Earth;
+  throw UsageError(std::string(option) + ": expected sun, moon or earth, got '" + s + "'");
+}
+
+std::vector<fs::path> toPaths(const std::vector<std::string>& v) {
+  return {v.begin(), v.end()};
+}
+
+// The output frame: "ICRF" means ICRF axes about the chosen centre (GCRF or MoonInertial).
+FrameId outputFrame(const std::string& name, Body center) {
+  FrameId f;
+  try {
+    f = frameIdFromString(name);
+  } catch (const InputError&) {
+    throw UsageError("--frame: expected ICRF, ITRF, TEME (Earth-centred) or MoonME, MoonPA, "
+                     "EarthMoonRotating (Moon-centred), got '" + name + "'");
+  }
+  const bool moon = center == Body::Moon;
+  if (f == FrameId::ICRF || f == FrameId::GCRF || f == FrameId::MoonInertial)
+    return moon ? FrameId::MoonInertial : FrameId::GCRF;
+  const bool moon_frame = f == FrameId::MoonME || f == FrameId::MoonPA || f == FrameId::EarthMoonRotating;
+  if (moon != moon_frame) {
+    throw UsageError("--frame " + name + " is " + (moon_frame ? "Moon" : "Earth") +
+                     "-centred; it does not fit --center " + (moon ? "moon" : "earth"));
+  }
+  return f;
+}
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+// Writes `text` to `path` through a temporary file in the same folder and a rename, so a
+// reader never sees a half-written file.
+void writeAtomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(tmp.string(), 0, "", "a writable output path", "cannot create it");
+    out << text;
+    if (!out.flush()) throw Error("write failed: " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+void Commands::registerAll(CLI::App& app) {
+  ephemeris_ = app.add_subcommand(
+      "ephemeris",
+      "Print the state (position_m, velocity_mps; ICRF axes unless --frame) of the Sun, Moon or "
+      "Earth, or of a scene's LNSS or GPS satellite, as JSON.");
+  ephemeris_->add_option("--body", eph_.body, "sun, moon or earth")->check(CLI::IsMember({"sun", "moon", "earth"}));
+  ephemeris_->add_option("--satellite", eph_.satellite, "a scene satellite: an LNSS name or G01..G32 (needs --scene)");
+  ephemeris_->add_option("--center", eph_.center, "earth or moon (default earth)")->check(CLI::IsMember({"earth", "moon"}));
+  ephemeris_->add_option("--utc", eph_.utc, "epoch, ISO 8601 (UTC unless a scale suffix such as ' TDB' is given)")->required();
+  ephemeris_->add_option("--scene", eph_.scene, "scene file (TOML); its ephemeris settings apply");
+  ephemeris_->add_option("--frame", eph_.frame, "output axes: ICRF (default), ITRF, TEME, MoonME, MoonPA, EarthMoonRotating");
+  ephemeris_->add_option("--ephemeris", eph_.backend, "ephemeris backend without a scene: erfa (default) or swisseph")
+      ->check(CLI::IsMember({"erfa", "swisseph"}));
+  ephemeris_->add_option("--data-dir", eph_.data_dirs, "extra folders to resolve the scene's relative paths");
+  ephemeris_->get_option("--ephemeris")->excludes(ephemeris_->get_option("--scene"));
+
+  states_ = app.add_subcommand(
+      "states",
+      "Tabulate the states of the Sun, Moon, every GPS satellite and every LNSS satellite of a "
+      "scene over its span: DIR/bodies.csv, gps.csv, lnss.csv and summary.json.");
+  states_->add_option("--scene", states_opt_.scene, "scene file (default scenes/paper.toml)");
+  states_->add_option("--out", states_opt_.out, "output folder (created)")->required();
+  states_->add_option("--step-s", states_opt_.step_s, "sampling step [s] (default: the scene's step)")->check(CLI::PositiveNumber);
+  states_->add_option("--duration-days", states_opt_.duration_days, "span [days] (default: the scene's)")->check(CLI::PositiveNumber);
+  states_->add_option("--data-dir", states_opt_.data_dirs, "extra folders to resolve the scene's relative paths");
+
+  check_ = app.add_subcommand("check", "Validate a scene file and print what it loads, as JSON.");
+  check_->add_option("scene", check_opt_.scene, "scene file (TOML)")->required();
+  check_->add_option("--data-dir", check_opt_.data_dirs, "extra folders to resolve relative paths");
+}
+
+int Commands::run() {
+  if (ephemeris_->parsed()) return runEphemeris();
+  if (states_->parsed()) return runStates();
+  if (check_->parsed()) return runCheck();
+  throw UsageError("no subcommand given (see lnss --help)");
+}
+
+int Commands::runEphemeris() {
+  const Epoch t = [&] {
+    try {
+      return Epoch::parse(eph_.utc, TimeScale::UTC);
+    } catch (const InputError& e) {
+      throw InputError("--utc", 0, e.field(), e.expected(), "got '" + eph_.utc + "'");
+    }
+  }();
+  const Body center = parseBody(eph_.center, "--center");
+  const FrameId frame = outputFrame(eph_.frame, center);
+  if (eph_.body.empty() == eph_.satellite.empty())
+    throw UsageError("give exactly one of --body or --satellite");
+  if (!eph_.satellite.empty() && eph_.scene.empty())
+    throw UsageError("--satellite needs --scene (the satellite is defined there)");
+
+  json out;
+  out["utc"] = t.toIso8601(TimeScale::UTC, 6);
+  out["tdb"] = t.toIso8601(TimeScale::TDB, 6);
+  out["center"] = eph_.center;
+  out["frame"] = eph_.frame == "ICRF" ? std::string("ICRF") : std::string(toString(frame));
+  PosVel pv;
+  if (!eph_.scene.empty()) {
+    const scene::SceneSettings s = scene::loadScene(eph_.scene, toPaths(eph_.data_dirs));
+    const Context ctx(s);
+    if (!eph_.satellite.empty()) {
+      out["satellite"] = eph_.satellite;
+      const StateVector sv = ctx.satelliteState(eph_.satellite, t, frame);
+      pv = sv.pv;
+    } else {
+      out["body"] = eph_.body;
+      const Body target = parseBody(eph_.body, "--body");
+      const FrameId icrf_axes = center == Body::Moon ? FrameId::MoonInertial : FrameId::GCRF;
+      pv = ctx.frames().convert(ctx.bodyState(target, center, t), icrf_axes, frame, t);
+    }
+    out["provenance"] = ctx.provenance();
+  } else {
+    EphemerisSettings es;
+    if (eph_.backend == "swisseph") es.backend = EphemerisSettings::Backend::SwissEph;
+    const auto eph = makeEphemeris(es);
+    const Body target = parseBody(eph_.body, "--body");
+    const EphemerisBodyStates bodies(*eph);
+    const FrameService frames(bodies);
+    const FrameId icrf_axes = center == Body::Moon ? FrameId::MoonInertial : FrameId::GCRF;
+    pv = frames.convert(eph->state(target, center, t), icrf_axes, frame, t);
+    out["body"] = eph_.body;
+    out["provenance"] = {{"ephemeris", std::string(eph->name())}};
+  }
+  out["position_m"] = vec(pv.position_m);
+  out["velocity_mps"] = vec(pv.velocity_mps);
+  std::cout << out.dump(2) << "\n";
+  return 0;
+}
+
+int Commands::runStates() {
+  scene::SceneSettings s = scene::loadScene(states_opt_.scene, toPaths(states_opt_.data_dirs));
+  if (states_opt_.step_s > 0) s.scenario.step = Duration::seconds(states_opt_.step_s);
+  if (states_opt_.duration_days > 0) s.scenario.duration = Duration::days(states_opt_.duration_days);
+  const Context ctx(s);
+  const fs::path out_dir(states_opt_.out);
+  fs::create_directories(out_dir);
+  const TimeGrid grid = TimeGrid::inclusive(s.scenario.start, s.scenario.stop(), s.scenario.step);
+
+  std::string bodies = "utc,body,center,frame,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n";
+  std::string gps = "utc,prn,block,frame,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n";
+  std::string lnss = "utc,satellite,frame,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n";
+  char buf[320];
+  auto row = [&](std::string& dst, const std::string& head, const PosVel& pv) {
+    std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.7f,%.7f,%.7f\n", pv.position_m.x(),
+                  pv.position_m.y(), pv.position_m.z(), pv.velocity_mps.x(), pv.velocity_mps.y(),
+                  pv.velocity_mps.z());
+    dst += head;
+    dst += buf;
+  };
+  for (std::int64_t i = 0; i < grid.count; ++i) {
+    const Epoch t = grid.at(i);
+    const std::string utc = t.toIso8601(TimeScale::UTC, 3);
+    row(bodies, utc + ",Sun,Earth,GCRF", ctx.bodyState(Body::Sun, Body::Earth, t));
+    row(bodies, utc + ",Moon,Earth,GCRF", ctx.bodyState(Body::Moon, Body::Earth, t));
+    // One ITRF -> GCRF transform per epoch, shared by all satellites.
+    const FrameTransform itrf_to_gcrf = ctx.frames().transform(FrameId::ITRF, FrameId::GCRF, t);
+    for (const GpsSatellite& g : ctx.gps()) {
+      row(gps, utc + "," + g.id() + "," + std::string(gnss::toString(g.block)) + ",GCRF",
+          itrf_to_gcrf.apply(ctx.gpsOrbits().stateEcef(g.prn, t)));
+    }
+    for (const scene::LnssOrbitSettings& o : s.lnss) {
+      row(lnss, utc + "," + o.name + ",MoonInertial", ctx.lnssState(o, t, FrameId::MoonInertial).pv);
+    }
+  }
+  json summary;
+  summary["scene"] = s.file.string();
+  summary["start_utc"] = s.scenario.start.toIso8601(TimeScale::UTC, 3);
+  summary["step_s"] = s.scenario.step.toSeconds();
+  summary["duration_s"] = s.scenario.duration.toSeconds();
+  summary["epochs"] = grid.count;
+  summary["gps_satellites"] = ctx.gps().size();
+  json blocks = json::object();
+  for (const GpsSatellite& g : ctx.gps()) blocks[std::string(gnss::toString(g.block))] = blocks.value(std::string(gnss::toString(g.block)), 0) + 1;
+  summary["gps_blocks"] = blocks;
+  json sats = json::array();
+  for (const GpsSatellite& g : ctx.gps()) sats.push_back({{"prn", g.id()}, {"svn", g.svn}, {"block", gnss::toString(g.block)}, {"name", g.name}});
+  summary["gps"] = sats;
+  json l = json::array();
+  for (const auto& o : s.lnss) l.push_back(o.name);
+  summary["lnss_satellites"] = l;
+  summary["provenance"] = ctx.provenance();
+  writeAtomically(out_dir / "bodies.csv", bodies);
+  writeAtomically(out_dir / "gps.csv", gps);
+  writeAtomically(out_dir / "lnss.csv", lnss);
+  writeAtomically(out_dir / "summary.json", summary.dump(2) + "\n");
+  std::cerr << "lnss states: " << grid.count << " epochs x " << ctx.gps().size() << " GPS + "
+            << s.lnss.size() << " LNSS satellites -> " << out_dir.string() << "\n";
+  return 0;
+}
+
+int Commands::runCheck() {
+  const scene::SceneSettings s = scene::loadScene(check_opt_.scene, toPaths(check_opt_.data_dirs));
+  const Context ctx(s);
+  json out;
+  out["scene"] = s.file.string();
+  out["valid"] = true;
+  out["scenario"] = {{"name", s.scenario.name},
+                     {"start_utc", s.scenario.start.toIso8601(TimeScale::UTC, 3)},
+                     {"duration_s", s.scenario.duration.toSeconds()},
+                     {"step_s", s.scenario.step.toSeconds()}};
+  out["gps_satellites"] = ctx.gps().size();
+  json l = json::array();
+  for (const auto& o : s.lnss) l.push_back(o.name);
+  out["lnss_satellites"] = l;
+  out["provenance"] = ctx.provenance();
+  std::cout << out.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace lnss::cli

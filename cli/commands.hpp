@@ -1,0 +1,45 @@
+// The subcommands of `lnss`. Each registers its options on the CLI11 app and, when chosen,
+// runs against a Context built from the scene (or the defaults without one).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace lnss::cli {
+
+struct EphemerisOptions {
+  std::string body, center = "earth", utc, scene, satellite, frame = "ICRF", backend;
+  std::vector<std::string> data_dirs;
+};
+
+struct StatesOptions {
+  std::string scene = "scenes/paper.toml", out, frame = "GCRF";
+  double step_s = 0.0;
+  double duration_days = 0.0;
+  std::vector<std::string> data_dirs;
+};
+
+struct CheckOptions {
+  std::string scene;
+  std::vector<std::string> data_dirs;
+};
+
+class Commands {
+ public:
+  void registerAll(CLI::App& app);
+  int run();
+
+ private:
+  int runEphemeris();
+  int runStates();
+  int runCheck();
+  CLI::App* ephemeris_ = nullptr;
+  CLI::App* states_ = nullptr;
+  CLI::App* check_ = nullptr;
+  EphemerisOptions eph_;
+  StatesOptions states_opt_;
+  CheckOptions check_opt_;
+};
+
+}  // namespace lnss::cli

@@ -1,0 +1,50 @@
+// lnss — the command-line front end. A thin layer: parse, validate, call the library, print,
+// and map error types to exit codes (0 ok, 1 internal/numerical failure, 2 usage or input).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lnss/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"lnss — lunar navigation satellite time transfer from Earth-GPS.\n"
+               "Every subcommand documents its options with --help."};
+  app.set_version_flag("--version", std::string("lnss ") + LNSS_VERSION);
+  app.require_subcommand(1);
+  lnss::cli::Commands commands;
+  commands.registerAll(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // usage errors are exit code 2, whatever CLI11's own code
+  }
+  try {
+    return commands.run();
+  } catch (const lnss::InputError& e) {
+    std::cerr << "lnss: input error: " << e.what() << "\n";
+    return 2;
+  } catch (const lnss::UsageError& e) {
+    std::cerr << "lnss: usage error: " << e.what() << "\n";
+    return 2;
+  } catch (const lnss::CoverageError& e) {
+    std::cerr << "lnss: coverage error: " << e.what() << "\n";
+    return 2;
+  } catch (const lnss::Error& e) {
+    std::cerr << "lnss: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "lnss: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

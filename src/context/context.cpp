@@ -1,0 +1,230 @@
+#include "lnss/context/context.hpp"
+
+#include <openssl/evp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "lnss/core/error.hpp"
+#include "lnss/gnss/almanac.hpp"
+#include "lnss/gnss/rinex_nav.hpp"
+#include "lnss/gnss/tle.hpp"
+#include "lnss/gnss/tle_constellation.hpp"
+#include "lnss/orbit/kepler.hpp"
+
+#ifndef LNSS_VERSION
+#define LNSS_VERSION "0.0.0"
+#endif
+
+namespace lnss {
+namespace {
+
+// Provider wrapper that hides PRNs the scene excludes or that fail the health filter.
+class FilteredOrbits final : public gnss::GpsOrbitProvider {
+ public:
+  FilteredOrbits(std::unique_ptr<gnss::GpsOrbitProvider> inner, std::vector<int> keep)
+      : inner_(std::move(inner)), keep_(std::move(keep)) {}
+  PosVel stateEcef(int prn, const Epoch& t) const override {
+    if (!std::binary_search(keep_.begin(), keep_.end(), prn)) {
+      throw CoverageError("the scene's GPS constellation", "G" + std::to_string(prn), "PRN excluded");
+    }
+    return inner_->stateEcef(prn, t);
+  }
+  std::vector<int> prns() const override { return keep_; }
+
+ private:
+  std::unique_ptr<gnss::GpsOrbitProvider> inner_;
+  std::vector<int> keep_;
+};
+
+}  // namespace
+
+std::string sha256File(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "a readable file", "cannot open it to checksum");
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
+  std::vector<char> buf(1 << 16);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    if (in.gcount() > 0) EVP_DigestUpdate(ctx, buf.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  EVP_DigestFinal_ex(ctx, md, &n);
+  EVP_MD_CTX_free(ctx);
+  std::string hex;
+  char b[3];
+  for (unsigned int i = 0; i < n; ++i) {
+    std::snprintf(b, sizeof b, "%02x", md[i]);
+    hex += b;
+  }
+  return hex;
+}
+
+std::string GpsSatellite::id() const {
+  char b[8];
+  std::snprintf(b, sizeof b, "G%02d", prn);
+  return b;
+}
+
+Context::~Context() = default;
+
+void Context::record(const std::string& role, const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  files_.push_back({role, path.string(), sha256File(path.string()), ec ? 0 : size});
+}
+
+Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
+  scene_.validate();
+  if (!scene_.file.empty() && std::filesystem::is_regular_file(scene_.file)) record("scene", scene_.file);
+
+  EphemerisSettings es;
+  es.backend = scene_.ephemeris.backend == scene::EphemerisChoice::Backend::SwissEph
+                   ? EphemerisSettings::Backend::SwissEph
+                   : EphemerisSettings::Backend::Erfa;
+  es.swiss_ephemeris_dir = scene_.ephemeris.swiss_ephemeris_dir.string();
+  ephemeris_ = makeEphemeris(es);
+  if (es.backend == EphemerisSettings::Backend::SwissEph) {
+    for (const char* f : {"semo_18.se1", "sepl_18.se1"}) record("ephemeris", scene_.ephemeris.swiss_ephemeris_dir / f);
+  }
+  body_states_ = std::make_unique<EphemerisBodyStates>(*ephemeris_);
+  frames_ = std::make_unique<FrameService>(*body_states_, scene_.earth_orientation);
+
+  // ---- GPS constellation -------------------------------------------------------------------
+  const scene::ConstellationSettings& cs = scene_.constellation;
+  using Src = scene::ConstellationSettings::Source;
+  const std::string file = cs.file.string();
+  record("constellation", cs.file);
+  std::map<int, GpsSatellite> sats;
+  std::vector<gnss::CatalogEntry> catalog;
+  if (!cs.satellite_catalog.empty()) {
+    record("satellite_catalog", cs.satellite_catalog);
+    catalog = gnss::readSatelliteCatalog(cs.satellite_catalog.string());
+  }
+  auto fromCatalog = [&](int prn, GpsSatellite& s) {
+    for (const gnss::CatalogEntry& e : catalog) {
+      if (e.prn == prn) {
+        s.svn = s.svn ? s.svn : e.svn;
+        if (s.block == gnss::GpsBlock::Unknown) s.block = e.block;
+        if (s.name.empty()) s.name = e.name;
+      }
+    }
+  };
+  std::unique_ptr<gnss::GpsOrbitProvider> orbits;
+  switch (cs.source) {
+    case Src::Tle: {
+      auto tle = std::make_unique<gnss::TleConstellation>(readTleFile(cs.file), catalog, scene_.earth_orientation);
+      for (int prn : tle->prns()) {
+        const gnss::CatalogEntry& e = tle->entry(prn);
+        sats[prn] = {prn, e.svn, e.block, e.name};
+      }
+      orbits = std::move(tle);
+      constellation_model_ = "TLE + SGP4/SDP4 (TEME -> ITRF via GMST82), propagated from each TLE epoch";
+      break;
+    }
+    case Src::Yuma:
+    case Src::Sem: {
+      gnss::AlmanacReadOptions opt;
+      opt.week_reference = scene_.scenario.start;
+      opt.healthy_only = cs.healthy_only;
+      auto recs = gnss::readAlmanac(file, cs.source == Src::Yuma ? gnss::AlmanacFormat::Yuma : gnss::AlmanacFormat::Sem, opt);
+      for (const gnss::AlmanacRecord& r : recs) {
+        GpsSatellite s{r.prn, r.svn, gnss::blockFromSemConfig(r.config_code), {}};
+        fromCatalog(r.prn, s);
+        sats[r.prn] = s;
+      }
+      orbits = std::make_unique<gnss::AlmanacConstellation>(std::move(recs));
+      constellation_model_ = "GPS almanac, IS-GPS-200 Table 20-IV almanac orbit";
+      break;
+    }
+    case Src::Rinex: {
+      gnss::RinexNavFile nav = gnss::readRinexNav(file);
+      gnss::BroadcastConstellationOptions opt;
+      opt.healthy_only = cs.healthy_only;
+      auto bc = std::make_unique<gnss::BroadcastConstellation>(std::move(nav.ephemerides), opt);
+      for (int prn : bc->prns()) {
+        GpsSatellite s{prn, 0, gnss::GpsBlock::Unknown, {}};
+        fromCatalog(prn, s);
+        sats[prn] = s;
+      }
+      orbits = std::move(bc);
+      constellation_model_ = "RINEX broadcast ephemeris, IS-GPS-200 Table 20-IV";
+      break;
+    }
+    case Src::Sp3:
+      throw InputError(scene_.file.string(), 0, "constellation.source",
+                       "\"tle\", \"yuma\", \"sem\" or \"rinex\" (SP3 scenes are not wired yet)");
+  }
+  std::vector<int> keep;
+  for (const auto& [prn, s] : sats) {
+    if (std::find(cs.exclude_prns.begin(), cs.exclude_prns.end(), prn) != cs.exclude_prns.end()) continue;
+    keep.push_back(prn);
+    gps_.push_back(s);
+  }
+  if (cs.expected_count && static_cast<int>(gps_.size()) != *cs.expected_count) {
+    throw InputError(scene_.file.string(), 0, "constellation.expected_count",
+                     std::to_string(*cs.expected_count) + " GPS satellites",
+                     "the constellation file gives " + std::to_string(gps_.size()));
+  }
+  gps_orbits_ = std::make_unique<FilteredOrbits>(std::move(orbits), std::move(keep));
+}
+
+StateVector Context::gpsState(int prn, const Epoch& t, FrameId frame) const {
+  const PosVel ecef = gps_orbits_->stateEcef(prn, t);
+  return frames_->convert(StateVector{t, FrameId::ITRF, ecef}, frame);
+}
+
+StateVector Context::lnssState(const scene::LnssOrbitSettings& o, const Epoch& t, FrameId frame) const {
+  // The initial state in the Moon-centred inertial frame (ICRF axes) at the orbit's epoch.
+  PosVel mci0;
+  if (o.kind == scene::LnssOrbitSettings::Kind::Keplerian) {
+    const orbit::KeplerElements k{o.semi_major_axis_m, o.eccentricity, o.inclination_rad,
+                                  o.raan_rad, o.arg_periapsis_rad, o.mean_anomaly_rad};
+    const PosVel in_plane = orbit::keplerToCartesian(k, orbit::kMoonGm_m3ps2);
+    // Elements refer to the reference frame's axes frozen at the epoch (an inertial frame).
+    const Eigen::Matrix3d R = frames_->rotation(o.frame, FrameId::MoonInertial, o.epoch);
+    mci0 = {R * in_plane.position_m, R * in_plane.velocity_mps};
+  } else {
+    mci0 = frames_->convert(PosVel{o.position_m, o.velocity_mps}, o.frame, FrameId::MoonInertial, o.epoch);
+  }
+  // Two-body motion about the Moon (closed form) until the numerical propagator lands.
+  const PosVel mci = orbit::propagateTwoBody(mci0, orbit::kMoonGm_m3ps2, (t - o.epoch).toSeconds());
+  return frames_->convert(StateVector{t, FrameId::MoonInertial, mci}, frame);
+}
+
+StateVector Context::satelliteState(const std::string& name, const Epoch& t, FrameId frame) const {
+  if (name.size() == 3 && name[0] == 'G' && std::isdigit(static_cast<unsigned char>(name[1])) &&
+      std::isdigit(static_cast<unsigned char>(name[2]))) {
+    const int prn = std::stoi(name.substr(1));
+    for (const GpsSatellite& s : gps_)
+      if (s.prn == prn) return gpsState(prn, t, frame);
+  }
+  if (const scene::LnssOrbitSettings* o = scene_.findLnss(name)) return lnssState(*o, t, frame);
+  std::string known;
+  for (const auto& o : scene_.lnss) known += (known.empty() ? "" : ", ") + o.name;
+  for (const GpsSatellite& s : gps_) known += (known.empty() ? "" : ", ") + s.id();
+  throw InputError(scene_.file.string(), 0, "satellite", "a satellite of the scene: " + known,
+                   "got '" + name + "'");
+}
+
+nlohmann::json Context::provenance() const {
+  nlohmann::json files = nlohmann::json::array();
+  for (const LoadedFile& f : files_) {
+    files.push_back({{"role", f.role}, {"path", f.path}, {"sha256", f.sha256}, {"size_bytes", f.size_bytes}});
+  }
+  const EopSettings& eop = scene_.earth_orientation;
+  return {{"lnss_version", LNSS_VERSION},
+          {"scene", scene_.file.string()},
+          {"files", files},
+          {"ephemeris", std::string(ephemeris_->name())},
+          {"constellation", constellation_model_},
+          {"lnss_orbit_model", "two-body (Moon point mass, GM 4902.800066 km^3/s^2)"},
+          {"earth_orientation", {{"ut1_minus_utc_s", eop.ut1_minus_utc_s},
+                                 {"xp_rad", eop.xp_rad}, {"yp_rad", eop.yp_rad}}}};
+}
+
+}  // namespace lnss

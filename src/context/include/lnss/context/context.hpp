@@ -1,0 +1,99 @@
+// lnss/context/context.hpp — everything a run needs, built once from a scene.
+//
+// Concept (ANISE's Almanac, Orekit's DataContext, without a global): a Context owns the
+// ephemeris backend, the frame service, the GPS constellation and the LNSS orbits of one
+// scene. It is built from validated SceneSettings, passed by const&, never a singleton, and
+// it records every file it loaded with its SHA-256, so each output can say where it came from.
+//
+//   scene::SceneSettings s = scene::loadScene("scenes/paper.toml");
+//   Context ctx(s);
+//   StateVector g13 = ctx.satelliteState("G13", t, FrameId::GCRF);
+//   StateVector elfo = ctx.satelliteState("ELFO", t, FrameId::MoonInertial);
+//   nlohmann::json prov = ctx.provenance();     // files, checksums, models
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "lnss/ephem/ephemeris.hpp"
+#include "lnss/frames/frames.hpp"
+#include "lnss/gnss/orbit_provider.hpp"
+#include "lnss/gnss/satellite_catalog.hpp"
+#include "lnss/scene/scene.hpp"
+
+namespace lnss {
+
+//! The frames module's view of an Ephemeris.
+class EphemerisBodyStates final : public CentralBodyStates {
+ public:
+  explicit EphemerisBodyStates(const Ephemeris& eph) : eph_(&eph) {}
+  PosVel moonFromEarth(const Epoch& t) const override {
+    return eph_->state(Body::Moon, Body::Earth, t);
+  }
+  PosVel earthFromSsb(const Epoch& t) const override {
+    return eph_->state(Body::Earth, Body::SolarSystemBarycenter, t);
+  }
+
+ private:
+  const Ephemeris* eph_;
+};
+
+struct LoadedFile {
+  std::string role;    //!< e.g. "scene", "constellation", "satellite_catalog"
+  std::string path;
+  std::string sha256;  //!< hex
+  std::uintmax_t size_bytes = 0;
+};
+
+//! SHA-256 of a file (hex); throws InputError if it cannot be read.
+std::string sha256File(const std::string& path);
+
+struct GpsSatellite {
+  int prn = 0;
+  int svn = 0;
+  gnss::GpsBlock block = gnss::GpsBlock::Unknown;
+  std::string name;
+  std::string id() const;  //!< "G01".."G32"
+};
+
+class Context {
+ public:
+  explicit Context(const scene::SceneSettings& scene);
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  const scene::SceneSettings& scene() const { return scene_; }
+  const Ephemeris& ephemeris() const { return *ephemeris_; }
+  const FrameService& frames() const { return *frames_; }
+  const gnss::GpsOrbitProvider& gpsOrbits() const { return *gps_orbits_; }
+  const std::vector<GpsSatellite>& gps() const { return gps_; }
+  const std::vector<LoadedFile>& loadedFiles() const { return files_; }
+
+  //! A GPS satellite ("G01".."G32") or an LNSS satellite of the scene, in `frame`.
+  //! Throws InputError (field "satellite") for an unknown name.
+  StateVector satelliteState(const std::string& name, const Epoch& t, FrameId frame) const;
+  StateVector gpsState(int prn, const Epoch& t, FrameId frame) const;
+  StateVector lnssState(const scene::LnssOrbitSettings& orbit, const Epoch& t, FrameId frame) const;
+  //! A body (Sun, Earth, Moon) relative to center, ICRF axes.
+  PosVel bodyState(Body target, Body center, const Epoch& t) const {
+    return ephemeris_->state(target, center, t);
+  }
+  //! Files, checksums, models and settings that made this context (for every output).
+  nlohmann::json provenance() const;
+
+ private:
+  void record(const std::string& role, const std::filesystem::path& path);
+  scene::SceneSettings scene_;
+  std::unique_ptr<Ephemeris> ephemeris_;
+  std::unique_ptr<EphemerisBodyStates> body_states_;
+  std::unique_ptr<FrameService> frames_;
+  std::unique_ptr<gnss::GpsOrbitProvider> gps_orbits_;
+  std::vector<GpsSatellite> gps_;
+  std::vector<LoadedFile> files_;
+  std::string constellation_model_;
+};
+
+}  // namespace lnss

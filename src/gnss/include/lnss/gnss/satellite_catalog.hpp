@@ -1,0 +1,44 @@
+// lnss/gnss/satellite_catalog.hpp — which GPS satellite flies as which PRN, and its block.
+//
+// Reads the PRN / NORAD number / SVN / block table in the format of RTKLIB's
+// TLE_GNSS_SATNO.txt (Debian package rtklib, /usr/share/rtklib/TLE_GNSS_SATNO.txt):
+//
+//   #SV  NORAD   ID      # SATELLITE NO/ID                  LAUNCH     STATUS
+//   G13  24876U  97035A  # GPS IIR-02  (SVN 43, NAVSTAR 43) 1997/07/23  OK
+//
+// Rows starting with '#' are retired satellites and are skipped; only GPS ('G') rows are kept.
+// The block comes from the satellite name ("GPS IIR-02" -> IIR, "GPS IIRM-01" -> IIR-M, ...).
+//
+//   auto cat = parseSatelliteCatalog(text, "TLE_GNSS_SATNO.txt");
+//   for (const CatalogEntry& e : cat) std::cout << e.prn << " " << toString(e.block) << "\n";
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lnss::gnss {
+
+enum class GpsBlock { IIA, IIR, IIRM, IIF, III, Unknown };
+
+//! "IIA", "IIR", "IIR-M", "IIF", "III", "unknown".
+std::string_view toString(GpsBlock block);
+//! From a SEM almanac satellite-configuration code (IS-GPS-200 §20.3.3.5.1.4 / NAVCEN SEM:
+//! 9 = IIR, 10 = IIR-M, 11 = IIF, 12 = GPS III), Unknown otherwise.
+GpsBlock blockFromSemConfig(int config_code);
+
+struct CatalogEntry {
+  int prn = 0;
+  int norad_id = 0;              //!< NORAD catalogue number (TLE line 1, cols 3-7)
+  std::string intl_designator;   //!< e.g. "97035A"
+  std::string name;              //!< e.g. "GPS IIR-02"
+  int svn = 0;                   //!< space vehicle number, 0 if not given
+  GpsBlock block = GpsBlock::Unknown;
+  std::string status;            //!< "OK", "--", ...
+};
+
+//! Parses the table; throws InputError (file, line, field) on a malformed active row.
+std::vector<CatalogEntry> parseSatelliteCatalog(std::string_view text, const std::string& file);
+std::vector<CatalogEntry> readSatelliteCatalog(const std::string& path);
+
+}  // namespace lnss::gnss

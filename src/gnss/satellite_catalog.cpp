@@ -1,0 +1,125 @@
+#include "lnss/gnss/satellite_catalog.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <fstream>
+#include <sstream>
+
+#include "lnss/core/error.hpp"
+
+namespace lnss::gnss {
+namespace {
+
+std::vector<std::string_view> splitWords(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    const std::size_t b = i;
+    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    if (i > b) out.push_back(s.substr(b, i - b));
+  }
+  return out;
+}
+
+bool toInt(std::string_view s, int& v) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+GpsBlock blockFromName(std::string_view name) {
+  // "GPS IIR-02", "GPS IIRM-01", "GPS IIF-01", "GPS III-01", "GPS IIA-14".
+  const auto pos = name.find("GPS ");
+  if (pos == std::string_view::npos) return GpsBlock::Unknown;
+  const std::string_view b = name.substr(pos + 4);
+  if (b.rfind("IIRM", 0) == 0 || b.rfind("IIR-M", 0) == 0) return GpsBlock::IIRM;
+  if (b.rfind("IIR", 0) == 0) return GpsBlock::IIR;
+  if (b.rfind("IIF", 0) == 0) return GpsBlock::IIF;
+  if (b.rfind("III", 0) == 0) return GpsBlock::III;
+  if (b.rfind("IIA", 0) == 0) return GpsBlock::IIA;
+  return GpsBlock::Unknown;
+}
+
+}  // namespace
+
+std::string_view toString(GpsBlock block) {
+  switch (block) {
+    case GpsBlock::IIA: return "IIA";
+    case GpsBlock::IIR: return "IIR";
+    case GpsBlock::IIRM: return "IIR-M";
+    case GpsBlock::IIF: return "IIF";
+    case GpsBlock::III: return "III";
+    case GpsBlock::Unknown: return "unknown";
+  }
+  return "unknown";
+}
+
+GpsBlock blockFromSemConfig(int config_code) {
+  switch (config_code) {
+    case 9: return GpsBlock::IIR;
+    case 10: return GpsBlock::IIRM;
+    case 11: return GpsBlock::IIF;
+    case 12: return GpsBlock::III;
+    default: return GpsBlock::Unknown;
+  }
+}
+
+std::vector<CatalogEntry> parseSatelliteCatalog(std::string_view text, const std::string& file) {
+  std::vector<CatalogEntry> out;
+  std::size_t line_no = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.size() < 3 || line[0] != 'G' || !std::isdigit(static_cast<unsigned char>(line[1]))) {
+      if (end == text.size()) break;
+      continue;  // comments, retired satellites ('#G..'), other systems
+    }
+    const auto hash = line.find('#');
+    const std::vector<std::string_view> w = splitWords(line.substr(0, hash));
+    CatalogEntry e;
+    if (w.size() < 3 || !toInt(w[0].substr(1), e.prn) || e.prn < 1 || e.prn > 32) {
+      throw InputError(file, line_no, "SV", "a GPS PRN G01..G32 followed by NORAD id and designator");
+    }
+    std::string_view norad = w[1];
+    if (!norad.empty() && norad.back() == 'U') norad.remove_suffix(1);
+    if (!toInt(norad, e.norad_id) || e.norad_id <= 0) {
+      throw InputError(file, line_no, "NORAD", "a catalogue number such as 24876U",
+                       "got '" + std::string(w[1]) + "'");
+    }
+    e.intl_designator = std::string(w[2]);
+    if (hash != std::string_view::npos) {
+      const std::string_view rest = line.substr(hash + 1);
+      const auto paren = rest.find('(');
+      std::string_view nm = rest.substr(0, paren);
+      while (!nm.empty() && std::isspace(static_cast<unsigned char>(nm.front()))) nm.remove_prefix(1);
+      while (!nm.empty() && std::isspace(static_cast<unsigned char>(nm.back()))) nm.remove_suffix(1);
+      e.name = std::string(nm);
+      e.block = blockFromName(nm);
+      if (const auto svn = rest.find("SVN "); svn != std::string_view::npos) {
+        std::size_t i = svn + 4, j = i;
+        while (j < rest.size() && std::isdigit(static_cast<unsigned char>(rest[j]))) ++j;
+        toInt(rest.substr(i, j - i), e.svn);
+      }
+      const std::vector<std::string_view> tail = splitWords(rest);
+      if (!tail.empty()) e.status = std::string(tail.back());
+    }
+    out.push_back(std::move(e));
+    if (end == text.size()) break;
+  }
+  return out;
+}
+
+std::vector<CatalogEntry> readSatelliteCatalog(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "a readable satellite catalogue file", "cannot open it");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parseSatelliteCatalog(ss.str(), path);
+}
+
+}  // namespace lnss::gnss

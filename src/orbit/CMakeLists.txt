@@ -1,0 +1,1 @@
+lnss_add_module(orbit SOURCES kepler.cpp LINKS lnss::frames)
