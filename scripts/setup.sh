@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# lnss set-up on a fresh Debian 12 machine (as root, or with sudo available).
+#
+#   bash scripts/setup.sh run    # install dependencies, build (Release), run the main job
+#   bash scripts/setup.sh test   # install dependencies, build, run the whole test suite
+#   bash scripts/setup.sh deps   # only install the Debian packages
+#   bash scripts/setup.sh build  # only configure and build
+#
+# Options (environment): BUILD_DIR (default build), JOBS (default: all cores),
+# LNSS_WITH_FIXTURE_TOOLS=1 also installs the Python oracles that regenerate test fixtures,
+# LNSS_WITH_FUZZ=1 also installs clang's libFuzzer runtime.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+BUILD_DIR=${BUILD_DIR:-build}
+JOBS=${JOBS:-$(nproc)}
+
+# Every dependency is a Debian 12 package, found by CMake (find_package / pkg-config).
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev            # linear algebra
+  liberfa-dev              # time scales, leap seconds, IAU 2006/2000A, analytic Sun/Moon
+  libswe-dev swe-basic-data swetest  # Swiss Ephemeris (JPL DE431) backend and its files
+  libtomlplusplus-dev      # scene files
+  libcli11-dev             # command line
+  nlohmann-json3-dev       # JSON outputs
+  zlib1g-dev               # gzipped RINEX
+  libssl-dev               # SHA-256 of every loaded input (provenance)
+  libgtest-dev libbenchmark-dev
+  rtklib                   # data: GPS TLEs of 2020-12-01 and the PRN/SVN/block table
+)
+if [[ ${LNSS_WITH_FIXTURE_TOOLS:-0} == 1 ]]; then
+  PACKAGES+=(python3-erfa python3-astropy python3-sgp4 python3-numpy)
+fi
+if [[ ${LNSS_WITH_FUZZ:-0} == 1 ]]; then
+  PACKAGES+=(clang libclang-rt-14-dev)
+fi
+
+as_root() { if [[ $(id -u) == 0 ]]; then "$@"; else sudo "$@"; fi; }
+
+deps() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "setup: installing ${missing[*]}"
+    as_root apt-get update -qq
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  else
+    echo "setup: all ${#PACKAGES[@]} Debian packages present"
+  fi
+}
+
+build() {
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+run_main() {
+  # Until the case study exists, the most complete job: every body, GPS and LNSS state of the
+  # paper's scene over its 61 days (10-minute sampling), plus one ephemeris query.
+  "$BUILD_DIR"/bin/lnss check scenes/paper.toml > /dev/null
+  "$BUILD_DIR"/bin/lnss states --scene scenes/paper.toml --out out/paper --step-s 600
+  "$BUILD_DIR"/bin/lnss ephemeris --body moon --center earth --utc 2026-03-01T12:00:00
+  echo "setup: outputs in out/paper (bodies.csv, gps.csv, lnss.csv, summary.json)"
+}
+
+run_tests() {
+  ctest --test-dir "$BUILD_DIR" -j "$JOBS" --output-on-failure
+}
+
+case "${1:-}" in
+  deps) deps ;;
+  build) deps; build ;;
+  run) deps; build; run_main ;;
+  test) deps; build; run_tests ;;
+  *) echo "usage: bash scripts/setup.sh {run|test|deps|build}" >&2; exit 2 ;;
+esac
