@@ -94,6 +94,9 @@ Agreement compare(const std::string& tle_file, const std::string& csv_file, doub
 TEST(Sgp4, MatchesPythonSgp4_Gps31Sats7Days) {
   const Agreement a = compare("gps_tle_20201201.txt", "gps_teme.csv", 1.0, 1e-3);
   EXPECT_EQ(a.rows, 31u * (6u + 337u));
+  // Measured on Debian 12 x86-64: 8.1e-7 m and 1.2e-10 m/s. A 1 mm bound flags any change
+  // of the arithmetic long before the 1 m physical tolerance is at risk.
+  EXPECT_LT(a.max_dr_m, 1e-3);
   std::printf("GPS x 31, 7 days: max |dr| = %.3e m, max |dv| = %.3e m/s over %zu states\n", a.max_dr_m,
               a.max_dv_mps, a.rows);
 }
@@ -101,8 +104,44 @@ TEST(Sgp4, MatchesPythonSgp4_Gps31Sats7Days) {
 TEST(Sgp4, MatchesPythonSgp4_ValladoBranches) {
   const Agreement a = compare("vallado_tle_20201201.txt", "vallado_teme.csv", 1.0, 1e-3);
   EXPECT_GT(a.rows, 0u);
+  EXPECT_LT(a.max_dr_m, 1e-3);  // measured 2.4e-6 m
   std::printf("Vallado-set branches: max |dr| = %.3e m, max |dv| = %.3e m/s over %zu states\n", a.max_dr_m,
               a.max_dv_mps, a.rows);
+}
+
+
+TEST(Sgp4, EpochOverloadAndDeepSpaceClassification) {
+  const std::vector<TleElements> sets = readTleFile(kDataDir + "gps_tle_20201201.txt");
+  const Sgp4Propagator gps(sets.front());
+  EXPECT_TRUE(gps.isDeepSpace());  // ~718 min period
+  EXPECT_EQ(gps.resonance(), 0);   // GPS e ~ 0.01: half-day resonance needs e >= 0.5 in SDP4
+  const PosVel a = gps.propagateTeme(sets.front().epoch + Duration::minutes(90.0));
+  const PosVel b = gps.propagateTeme(90.0);
+  EXPECT_LT((a.position_m - b.position_m).norm(), 1e-6);
+  // Results do not depend on the order of calls (no hidden integrator state).
+  const PosVel far = gps.propagateTeme(10000.0);
+  const PosVel again = gps.propagateTeme(90.0);
+  EXPECT_EQ(again.position_m, b.position_m);
+  EXPECT_GT(far.position_m.norm(), 2.6e7);
+}
+
+// Decay: ISS elements with B* raised to 0.99999/er (checksum fixed). python-sgp4 2.15 returns
+// error 0 at 4320 min and error 6 (radius below 1 Earth radius) at 5760 min.
+TEST(Sgp4, DecayThrowsNumericalErrorLikePythonSgp4) {
+  const TleElements iss = parseTle("1 25544U 98067A   20336.23881537  .00004902  00000-0  99999-1 0  9992",
+                                   "2 25544  51.6479 241.8901 0001933  98.6369   4.7960 15.49124337257915");
+  const Sgp4Propagator sgp4(iss);
+  const PosVel pv = sgp4.propagateTeme(4320.0);
+  // python-sgp4: (-1748.9680203232836, 3891.8551210352903, -4979.252963645339) km
+  EXPECT_LT((pv.position_m - Eigen::Vector3d(-1748.9680203232836, 3891.8551210352903, -4979.252963645339) *
+                                 units::kKilometre).norm(), 1.0);
+  try {
+    sgp4.propagateTeme(5760.0);
+    FAIL() << "no NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("SGP4 error 6"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sgp4.propagateTeme(std::nan("")), NumericalError);
 }
 
 }  // namespace

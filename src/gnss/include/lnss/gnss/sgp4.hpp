@@ -5,8 +5,10 @@
 // Spacetrack Report #3", AIAA 2006-6753. Orbits with a period below 225 min use SGP4 proper
 // (J2..J4 zonal secular and periodic terms, a power-law atmosphere through B*); longer
 // periods use SDP4, which adds the lunar-solar secular and long-periodic terms and, for
-// 12-hour (GPS, Molniya) and 24-hour (GEO) orbits, the Earth-tesseral resonance terms
-// integrated with the report's fixed-step (720 min) Euler-Maclaurin scheme. A TLE is only
+// 24-hour orbits (GEO: 0.8..1.2 rev/d) and eccentric 12-hour orbits (Molniya: 1.89..2.12 rev/d
+// with e >= 0.5), the Earth-tesseral resonance terms integrated with the report's fixed-step
+// (720 min) Euler-Maclaurin scheme. Note that GPS (e ~ 0.01) does *not* meet SDP4's half-day
+// resonance condition: it gets the lunar-solar terms but no resonance integration. A TLE is only
 // meaningful with this theory: its elements are SGP4 mean elements, not osculating ones.
 //
 // Conventions:
@@ -59,7 +61,7 @@ class Sgp4Propagator {
   int catalogNumber() const { return catalog_number_; }
   //! True when SDP4 (deep space, period >= 225 min) is in use.
   bool isDeepSpace() const { return deep_space_; }
-  //! 0: none, 1: one-day (geosynchronous) resonance, 2: half-day (12 h, e >= 0.5 or GPS-like).
+  //! 0: none, 1: one-day (geosynchronous) resonance, 2: half-day (12 h with e >= 0.5, Molniya).
   int resonance() const { return deep_.irez; }
 
   //! Beyond ~190 years from epoch the theory is meaningless; refuse rather than loop forever.
