@@ -103,10 +103,12 @@ PosVel FrameTransform::apply(const PosVel& x) const {
 }
 
 FrameTransform FrameTransform::inverse() const {
-  // x = R^T (y - t);  v = R^T (w - t_dot) + d(R^T)/dt (y - t), with d(R^T)/dt = Rdot^T.
+  // x = R^T (y - t);  v = R^T (w - t_dot - Rdot x) = R^T (w - t_dot) - R^T Rdot R^T (y - t).
+  // -R^T Rdot R^T equals Rdot^T for an exact rotation rate; this form also inverts a rate
+  // obtained by finite differences exactly, so round trips are exact.
   FrameTransform inv;
   inv.rotation = rotation.transpose();
-  inv.rotation_rate = rotation_rate.transpose();
+  inv.rotation_rate = -inv.rotation * rotation_rate * inv.rotation;
   inv.translation.position_m = -inv.rotation * translation.position_m;
   inv.translation.velocity_mps =
       -inv.rotation * translation.velocity_mps - inv.rotation_rate * translation.position_m;

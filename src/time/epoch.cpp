@@ -62,7 +62,9 @@ double deltaAt(std::int64_t days, double fd) {
   civilFromDays(days, y, m, d);
   double dat = 0.0;
   const int status = eraDat(y, m, d, std::clamp(fd, 0.0, 1.0), &dat);
-  if (status < 0) {  // before 1960: UTC undefined
+  // eraDat answers "dubious" (1) both before 1960, where UTC is undefined, and after its
+  // table's horizon, where the last leap second still holds: only the first is an error.
+  if (status < 0 || y < 1960) {
     throw InputError("", 0, "epoch", "a UTC date from 1960-01-01 on",
                      "got year " + std::to_string(y));
   }
