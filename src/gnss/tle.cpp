@@ -217,9 +217,16 @@ Epoch tleEpoch(const LineContext& ctx, int year, double day_of_year) {
     doy -= md;
   }
   // Midnight of the calendar day in UTC, plus the day fraction in SI seconds (a leap second
-  // can only fall at the very end of the day, which a fraction < 1 never reaches).
-  const Epoch midnight = Epoch::fromCalendar(CalendarDate{year, month, doy, 0, 0, 0.0}, TimeScale::UTC);
-  return midnight + Duration::seconds((day_of_year - whole) * units::kDay);
+  // can only fall at the very end of the day, which a fraction < 1 never reaches). UTC is
+  // undefined before 1960: epochs of 1957-1959 are read on the TAI scale instead (TAI was set
+  // equal to UT2 on 1958-01-01, so the error is below 2 s).
+  const TimeScale scale = year >= 1960 ? TimeScale::UTC : TimeScale::TAI;
+  try {
+    const Epoch midnight = Epoch::fromCalendar(CalendarDate{year, month, doy, 0, 0, 0.0}, scale);
+    return midnight + Duration::seconds((day_of_year - whole) * units::kDay);
+  } catch (const InputError& e) {
+    fail(ctx, "epoch", "a representable UTC epoch", e.what());
+  }
 }
 
 }  // namespace

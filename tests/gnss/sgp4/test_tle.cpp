@@ -42,7 +42,7 @@ InputError parseError(const std::string& text) {
   return InputError("", 0, "", "");
 }
 
-TEST(Tle, DecodesVanguard1Columns) {
+TEST(Sgp4Tle, DecodesVanguard1Columns) {
   const std::vector<TleElements> sets = parseTleText(text3(kLine1, kLine2), "v.tle");
   ASSERT_EQ(sets.size(), 1u);
   const TleElements& e = sets[0];
@@ -69,7 +69,7 @@ TEST(Tle, DecodesVanguard1Columns) {
   EXPECT_EQ(e.line1, kLine1);
 }
 
-TEST(Tle, TwoLineSetsBareNamesCrLfAndSignedFields) {
+TEST(Sgp4Tle, TwoLineSetsBareNamesCrLfAndSignedFields) {
   // CelesTrak style: bare name, CR-LF, explicit '+' signs (as in the rtklib catalogue).
   const std::string l1 = "1    11U 59001A   20335.85448721 +.00000387 +00000-0 +20960-3 0  9997";
   const std::string l2 = "2    11 032.8630 150.6449 1466480 110.8895 265.4597 11.85699992294738";
@@ -83,17 +83,18 @@ TEST(Tle, TwoLineSetsBareNamesCrLfAndSignedFields) {
   EXPECT_EQ(sets[1].catalog_number, 5);
 }
 
-TEST(Tle, TwoDigitYearPivotAndAlpha5) {
+TEST(Sgp4Tle, TwoDigitYearPivotAndAlpha5) {
   // 57 -> 1957 (day 1.5 = Jan 1 12:00), 56 -> 2056; "A0001" is Alpha-5 for 100001.
   std::string l1 = edit(kLine1, 19, "57001.50000000");
   EXPECT_EQ(parseTle(l1, kLine2).epoch_year, 1957);
-  EXPECT_EQ(parseTle(l1, kLine2).epoch.toIso8601(TimeScale::UTC, 0), "1957-01-01T12:00:00");
+  // UTC starts in 1960: a 1957 epoch is read on the TAI scale.
+  EXPECT_EQ(parseTle(l1, kLine2).epoch.toIso8601(TimeScale::TAI, 0), "1957-01-01T12:00:00");
   EXPECT_EQ(parseTle(edit(kLine1, 19, "56"), kLine2).epoch_year, 2056);
   const TleElements a5 = parseTle(edit(kLine1, 3, "A0001"), edit(kLine2, 3, "A0001"));
   EXPECT_EQ(a5.catalog_number, 100001);
 }
 
-TEST(Tle, BadChecksumNamesFieldAndLine) {
+TEST(Sgp4Tle, BadChecksumNamesFieldAndLine) {
   const InputError e = parseError(text3(edit(kLine1, 69, "5", false), kLine2));
   EXPECT_EQ(e.field(), "checksum");
   EXPECT_EQ(e.line(), 2u);  // line 1 of the set is line 2 of the file (after the name)
@@ -102,14 +103,14 @@ TEST(Tle, BadChecksumNamesFieldAndLine) {
       << e.what();
 }
 
-TEST(Tle, WrongLineNumber) {
+TEST(Sgp4Tle, WrongLineNumber) {
   const InputError e = parseError(text3(kLine1, edit(kLine2, 1, "3")));
   EXPECT_EQ(e.field(), "line number");
   EXPECT_EQ(e.line(), 3u);
   EXPECT_EQ(e.expected(), "2");
 }
 
-TEST(Tle, TruncatedLine) {
+TEST(Sgp4Tle, TruncatedLine) {
   const InputError e = parseError(text3(kLine1, kLine2.substr(0, 60)));
   EXPECT_EQ(e.field(), "line length");
   EXPECT_EQ(e.line(), 3u);
@@ -118,13 +119,13 @@ TEST(Tle, TruncatedLine) {
   EXPECT_EQ(eof.line(), 3u);
 }
 
-TEST(Tle, MismatchedCatalogNumbers) {
+TEST(Sgp4Tle, MismatchedCatalogNumbers) {
   const InputError e = parseError(text3(kLine1, edit(kLine2, 3, "    6")));
   EXPECT_EQ(e.field(), "catalog number");
   EXPECT_EQ(e.line(), 3u);
 }
 
-TEST(Tle, NonNumericFields) {
+TEST(Sgp4Tle, NonNumericFields) {
   const InputError incl = parseError(text3(kLine1, edit(kLine2, 9, " 34.2x71")));
   EXPECT_EQ(incl.field(), "inclination");
   EXPECT_EQ(incl.line(), 3u);
@@ -137,7 +138,7 @@ TEST(Tle, NonNumericFields) {
   EXPECT_EQ(ecc.field(), "eccentricity");
 }
 
-TEST(Tle, OutOfRangeElementsAndLayout) {
+TEST(Sgp4Tle, OutOfRangeElementsAndLayout) {
   EXPECT_EQ(parseError(text3(kLine1, edit(kLine2, 9, "180.0001"))).field(), "inclination");
   EXPECT_EQ(parseError(text3(kLine1, edit(kLine2, 44, "360.2957"))).field(), "mean anomaly");
   EXPECT_EQ(parseError(text3(edit(kLine1, 21, "367.00000000"), kLine2)).field(), "epoch day");
@@ -148,7 +149,7 @@ TEST(Tle, OutOfRangeElementsAndLayout) {
   EXPECT_EQ(parseError(text3(kLine1, kLine2 + " extra")).field(), "line length");
 }
 
-TEST(Tle, MissingFileIsInputError) {
+TEST(Sgp4Tle, MissingFileIsInputError) {
   try {
     readTleFile("/nonexistent/x.tle");
     FAIL();
@@ -158,7 +159,7 @@ TEST(Tle, MissingFileIsInputError) {
   }
 }
 
-TEST(Tle, ReadsGpsFixtureFile) {
+TEST(Sgp4Tle, ReadsGpsFixtureFile) {
   const std::vector<TleElements> sets = readTleFile(kDataDir + "gps_tle_20201201.txt");
   ASSERT_EQ(sets.size(), 31u);
   for (const TleElements& e : sets) {
@@ -168,7 +169,7 @@ TEST(Tle, ReadsGpsFixtureFile) {
 }
 
 // The whole 2020-12-01 Space-Track catalogue (~20k sets) parses, and fast.
-TEST(Tle, ParsesWholeRtklibCatalogueQuickly) {
+TEST(Sgp4Tle, ParsesWholeRtklibCatalogueQuickly) {
   const std::filesystem::path path = "/usr/share/rtklib/TLE_20201201txt.txt";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "rtklib not installed";
   const auto t0 = std::chrono::steady_clock::now();

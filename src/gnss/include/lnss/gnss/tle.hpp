@@ -12,7 +12,8 @@
 // mean motion is the Kozai one, SGP4 "un-Kozais" it), B* in 1/earth-radii. The epoch is UTC
 // as NORAD defines it (2-digit year 57..99 -> 19xx, 00..56 -> 20xx, fractional day of year
 // 1.0 = Jan 1 00:00 UTC) and is kept both as an lnss::Epoch and as the raw year/day pair,
-// which is what SGP4's deep-space terms use.
+// which is what SGP4's deep-space terms use. (UTC starts in 1960: epochs of 1957-1959 are
+// read as TAI, within 2 s of the UT of the time.)
 //
 //   std::vector<TleElements> sets = readTleFile("TLE_20201201txt.txt");
 //   const TleElements& g01 = sets.at(0);
