@@ -1,0 +1,116 @@
+// The CLI contract of DESIGN.md, exercised on the built binary: outputs, exit codes (0 ok,
+// 2 usage or input errors) and messages that name what was wrong.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(LNSS_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml";
+
+}  // namespace
+
+TEST(Cli, HelpDocumentsEverySubcommand) {
+  const Result r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* sub : {"ephemeris", "states", "check"}) EXPECT_NE(r.out.find(sub), std::string::npos);
+  for (const char* sub : {"ephemeris", "states", "check"}) EXPECT_EQ(run(std::string(sub) + " --help").code, 0);
+}
+
+TEST(Cli, EphemerisMoonMatchesDe431AtTheContractEpoch) {
+  const Result r = run("ephemeris --body moon --center earth --utc 2026-03-01T12:00:00");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["position_m"].size(), 3u);
+  ASSERT_EQ(j["velocity_mps"].size(), 3u);
+  // Oracle: swetest (DE431) at 2026-03-01T12:00:00 UTC, the row of that epoch in
+  // tests/data/ephem/swetest_moon_geocentric.csv (x, y, z in au, ICRS axes).
+  const double au = 149597870700.0;
+  const double ref[3] = {-0.00179597845058244 * au, 0.00157443030445015 * au, 0.00078118305148919 * au};
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) d2 += std::pow(j["position_m"][i].get<double>() - ref[i], 2);
+  // ERFA Moon98 vs DE431 over 2024-2027: max 15.5 km (tests/data/ephem/README.md).
+  EXPECT_LT(std::sqrt(d2), 15.5e3);
+  const Result s = run("ephemeris --body moon --center earth --utc 2026-03-01T12:00:00 --ephemeris swisseph");
+  ASSERT_EQ(s.code, 0) << s.out;
+  const auto js = nlohmann::json::parse(s.out);
+  d2 = 0;
+  for (int i = 0; i < 3; ++i) d2 += std::pow(js["position_m"][i].get<double>() - ref[i], 2);
+  EXPECT_LT(std::sqrt(d2), 1.0);  // same DE431 data as swetest: metre level or better
+}
+
+TEST(Cli, EphemerisOfSceneSatellites) {
+  const Result g = run("ephemeris --scene " + kScene + " --satellite G13 --center earth --utc 2025-11-09T00:00:00");
+  ASSERT_EQ(g.code, 0) << g.out;
+  const auto j = nlohmann::json::parse(g.out);
+  double r2 = 0;
+  for (int i = 0; i < 3; ++i) r2 += std::pow(j["position_m"][i].get<double>(), 2);
+  EXPECT_NEAR(std::sqrt(r2), 26560e3, 300e3);  // GPS semi-major axis, e < 0.03
+  EXPECT_FALSE(j["provenance"]["files"].empty());
+  const Result n = run("ephemeris --scene " + kScene +
+                       " --satellite NRHO --center moon --frame EarthMoonRotating --utc '2025-11-08T23:22:07.10353 TDB'");
+  ASSERT_EQ(n.code, 0) << n.out;
+  const auto jn = nlohmann::json::parse(n.out);
+  // At its own epoch the NRHO state is the scene's rotating-frame state, to the round trip.
+  EXPECT_NEAR(jn["position_m"][2].get<double>(), 4357681.0, 1e-3);
+  EXPECT_NEAR(jn["velocity_mps"][1].get<double>(), 1468.0, 1e-6);
+}
+
+TEST(Cli, BadInputIsExitCode2WithAMessageNamingIt) {
+  struct Case { std::string args, needle; };
+  for (const Case& c : {Case{"ephemeris --body moon --utc 2026-02-30T00:00:00", "day"},
+                        Case{"ephemeris --body pluto --utc 2026-03-01", "pluto"},
+                        Case{"ephemeris --body moon --center mars --utc 2026-03-01", "mars"},
+                        Case{"ephemeris --satellite G01 --utc 2026-03-01", "--scene"},
+                        Case{"ephemeris --scene " + kScene + " --satellite G99 --utc 2026-03-01", "satellite"},
+                        Case{"ephemeris --scene /nonexistent.toml --body moon --utc 2026-03-01", "nonexistent"},
+                        Case{"check " + std::string(LNSS_TEST_DATA_DIR) + "/time/scales.csv", "TOML"},
+                        Case{"frobnicate", "subcommand"},
+                        Case{"ephemeris --body moon --center moon --frame ITRF --utc 2026-03-01", "ITRF"}}) {
+    SCOPED_TRACE(c.args);
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find(c.needle), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, StatesWritesEveryOutputAndNoTemporaries) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lnss_test_states";
+  std::filesystem::remove_all(dir);
+  const Result r = run("states --scene " + kScene + " --out " + dir.string() + " --duration-days 0.05 --step-s 600");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"bodies.csv", "gps.csv", "lnss.csv", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  std::ifstream in(dir / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["gps_satellites"], 31);
+  EXPECT_EQ(j["gps_blocks"]["IIR"], 8);
+  EXPECT_EQ(j["gps_blocks"]["IIR-M"], 7);
+  EXPECT_EQ(j["gps_blocks"]["IIF"], 12);
+  EXPECT_EQ(j["gps_blocks"]["III"], 4);
+  EXPECT_EQ(j["epochs"], 8);
+}

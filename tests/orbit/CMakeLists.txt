@@ -1,0 +1,1 @@
+lnss_add_test(orbit SOURCES test_kepler.cpp LINKS lnss::orbit)

@@ -1,0 +1,119 @@
+// Scene loader: the shipped scenes load, and every kind of schema violation is reported with
+// the file, the line and the dotted field. Oracle: the schema in lnss/scene/scene.hpp and the
+// paper's numbers (DESIGN.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+#include "lnss/scene/scene.hpp"
+
+using namespace lnss;
+using namespace lnss::scene;
+
+namespace {
+
+const std::string kScenes = std::string(LNSS_SOURCE_DIR) + "/scenes";
+
+// A minimal valid scene; tests splice faults into it.
+std::string minimal(const std::string& extra = "", const std::string& scenario_extra = "") {
+  return "schema_version = 1\n"
+         "[scenario]\nname = \"t\"\nstart = \"2025-11-09T00:00:00\"\nduration_days = 1.0\nstep_s = 60.0\n" +
+         scenario_extra +
+         "[constellation]\nsource = \"yuma\"\nfile = \"" + std::string(LNSS_TEST_DATA_DIR) +
+         "/time/scales.csv\"\n" + extra;
+}
+
+InputError parseError(const std::string& text) {
+  try {
+    parseScene(text, "bad.toml", ".");
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return InputError("", 0, "", "");
+}
+
+}  // namespace
+
+TEST(SceneFiles, PaperSceneHasTheCaseStudyNumbers) {
+  const SceneSettings s = loadScene(kScenes + "/paper.toml");
+  EXPECT_EQ(s.scenario.start, Epoch::parse("2025-11-09T00:00:00", TimeScale::UTC));
+  EXPECT_EQ(s.scenario.duration, Duration::days(61.0));
+  EXPECT_EQ(s.scenario.step, Duration::seconds(60.0));
+  ASSERT_EQ(s.lnss.size(), 4u);
+  const LnssOrbitSettings* elfo = s.findLnss("ELFO");
+  ASSERT_NE(elfo, nullptr);
+  EXPECT_DOUBLE_EQ(elfo->semi_major_axis_m, 9750.5e3);
+  EXPECT_DOUBLE_EQ(elfo->eccentricity, 0.7);
+  EXPECT_NEAR(elfo->inclination_rad / units::kDegree, 63.5, 1e-12);
+  EXPECT_DOUBLE_EQ(s.findLnss("LLO")->semi_major_axis_m, 1837.4e3);  // 100 km above 1737.4 km
+  const LnssOrbitSettings* nrho = s.findLnss("NRHO");
+  EXPECT_EQ(nrho->frame, FrameId::EarthMoonRotating);
+  EXPECT_EQ(nrho->epoch.toIso8601(TimeScale::TDB, 5), "2025-11-08T23:22:07.10353");
+  // |r| = sqrt(125.952^2 + 120.961^2 + 4357.681^2) km = 4361.1786 km (DESIGN.md: 4361 km).
+  EXPECT_NEAR(nrho->position_m.norm(), 4361.1786e3, 0.1);
+  EXPECT_EQ(s.constellation.expected_count, 31);
+}
+
+TEST(SceneFiles, SingleOrbitScenesLoad) {
+  for (const char* n : {"elfo", "nrho", "llo", "pco"}) {
+    SCOPED_TRACE(n);
+    const SceneSettings s = loadScene(kScenes + "/" + n + ".toml");
+    ASSERT_EQ(s.lnss.size(), 1u);
+    EXPECT_EQ(s.scenario.duration, Duration::days(61.0));
+  }
+}
+
+TEST(SceneSchema, UnknownKeyNamesFileLineAndField) {
+  const InputError e = parseError(minimal("", "colour = \"blue\"\n"));
+  EXPECT_EQ(e.file(), "bad.toml");
+  EXPECT_EQ(e.line(), 7u);
+  EXPECT_EQ(e.field(), "scenario.colour");
+}
+
+TEST(SceneSchema, WrongTypeMissingFieldAndRangeAreAllReported) {
+  std::string text = minimal("[[lnss]]\nname = \"X\"\norbit = \"keplerian\"\naltitude_km = \"high\"\n"
+                             "eccentricity = 1.5\ninclination_deg = 10\nraan_deg = 0\narg_periapsis_deg = 0\n");
+  const InputError e = parseError(text);
+  const std::string what = e.what();
+  EXPECT_NE(what.find("lnss[0].altitude_km"), std::string::npos) << what;
+  EXPECT_NE(what.find("lnss[0].eccentricity"), std::string::npos) << what;
+  EXPECT_NE(what.find("lnss[0].mean_anomaly_deg"), std::string::npos) << what;  // missing
+  EXPECT_NE(what.find("problems"), std::string::npos) << what;
+}
+
+TEST(SceneSchema, PerilunInsideTheMoonIsRefused) {
+  const InputError e = parseError(minimal(
+      "[[lnss]]\nname = \"X\"\norbit = \"keplerian\"\nsemi_major_axis_km = 3000\neccentricity = 0.5\n"
+      "inclination_deg = 10\nraan_deg = 0\narg_periapsis_deg = 0\nmean_anomaly_deg = 0\n"));
+  EXPECT_EQ(e.field(), "lnss[0].eccentricity");
+  EXPECT_NE(std::string(e.what()).find("periapsis"), std::string::npos);
+}
+
+TEST(SceneSchema, BadEpochAndMissingFileAreNamed) {
+  std::string text = minimal();
+  text.replace(text.find("2025-11-09T00:00:00"), 19, "2025-11-31T00:00:00");
+  EXPECT_EQ(parseError(text).field(), "scenario.start");
+  std::string text2 = minimal();
+  text2.replace(text2.find("/time/scales.csv"), 16, "/time/nope.csv");
+  const InputError e2 = parseError(text2);
+  EXPECT_EQ(e2.field(), "constellation.file");
+  EXPECT_NE(std::string(e2.what()).find("tried"), std::string::npos);
+}
+
+TEST(SceneSchema, TomlSyntaxErrorGivesTheLine) {
+  const InputError e = parseError("schema_version = 1\n[scenario\nname = 1\n");
+  EXPECT_EQ(e.line(), 2u);
+}
+
+TEST(SceneSchema, DuplicateLnssNamesAndGpsLikeNamesAreRefused) {
+  const std::string sat = "[[lnss]]\nname = \"A\"\norbit = \"keplerian\"\naltitude_km = 100\neccentricity = 0\n"
+                          "inclination_deg = 10\nraan_deg = 0\narg_periapsis_deg = 0\nmean_anomaly_deg = 0\n";
+  EXPECT_EQ(parseError(minimal(sat + sat)).field(), "lnss.name");
+  std::string g = sat;
+  g.replace(g.find("\"A\""), 3, "\"G05\"");
+  EXPECT_EQ(parseError(minimal(g)).field(), "lnss.name");
+}
