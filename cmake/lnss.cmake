@@ -1,6 +1,8 @@
 # Helpers that keep every module and test alike (STYLE.md convention 14).
 
-set(LNSS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)  # -Wrestrict: GCC 12 false positives in std::string
+# -Wrestrict: GCC 12 false positives inside std::string.
+set(LNSS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 # lnss_add_module(NAME SOURCES ... LINKS ...)
 #   One static library per module, target lnss_<name>, alias lnss::<name>. It exposes only its

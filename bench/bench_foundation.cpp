@@ -1,0 +1,102 @@
+// Speed of the foundation's hot paths: time-scale conversion, frame transforms, ephemerides,
+// SGP4 and the Context's per-satellite state. Figures are quoted in the README.
+#include <benchmark/benchmark.h>
+
+#include "lnss/context/context.hpp"
+#include "lnss/ephem/ephemeris.hpp"
+#include "lnss/frames/frames.hpp"
+#include "lnss/gnss/sgp4.hpp"
+#include "lnss/gnss/tle.hpp"
+#include "lnss/scene/scene.hpp"
+
+using namespace lnss;
+
+namespace {
+const Epoch kT0 = Epoch::parse("2025-11-09T00:00:00", TimeScale::UTC);
+
+const Context& paperContext() {
+  static const Context ctx(scene::loadScene(std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml"));
+  return ctx;
+}
+}  // namespace
+
+static void BM_EpochParseIso8601(benchmark::State& st) {
+  for (auto _ : st) benchmark::DoNotOptimize(Epoch::parse("2025-11-09T12:34:56.789", TimeScale::UTC));
+}
+BENCHMARK(BM_EpochParseIso8601);
+
+static void BM_EpochToJd2Tdb(benchmark::State& st) {
+  Epoch t = kT0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(t.toJd2(TimeScale::TDB));
+    t = t + Duration::seconds(60.0);
+  }
+}
+BENCHMARK(BM_EpochToJd2Tdb);
+
+static void BM_ErfaMoonGeocentric(benchmark::State& st) {
+  const ErfaEphemeris eph;
+  Epoch t = kT0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(eph.state(Body::Moon, Body::Earth, t));
+    t = t + Duration::seconds(60.0);
+  }
+}
+BENCHMARK(BM_ErfaMoonGeocentric);
+
+static void BM_SwissMoonGeocentric(benchmark::State& st) {
+  const SwissEphemeris eph;
+  Epoch t = kT0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(eph.state(Body::Moon, Body::Earth, t));
+    t = t + Duration::seconds(60.0);
+  }
+}
+BENCHMARK(BM_SwissMoonGeocentric);
+
+static void BM_FrameTransform(benchmark::State& st) {
+  const ErfaEphemeris eph;
+  const EphemerisBodyStates bodies(eph);
+  const FrameService frames(bodies);
+  const auto from = static_cast<FrameId>(st.range(0));
+  const auto to = static_cast<FrameId>(st.range(1));
+  Epoch t = kT0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(frames.transform(from, to, t));
+    t = t + Duration::seconds(60.0);
+  }
+  st.SetLabel(std::string(toString(from)) + "->" + std::string(toString(to)));
+}
+BENCHMARK(BM_FrameTransform)
+    ->Args({static_cast<int>(FrameId::ITRF), static_cast<int>(FrameId::GCRF)})
+    ->Args({static_cast<int>(FrameId::MoonPA), static_cast<int>(FrameId::MoonInertial)})
+    ->Args({static_cast<int>(FrameId::EarthMoonRotating), static_cast<int>(FrameId::MoonInertial)});
+
+static void BM_Sgp4GpsTeme(benchmark::State& st) {
+  const auto& ctx = paperContext();
+  (void)ctx;
+  const auto tles = readTleFile("/usr/share/rtklib/TLE_20201201txt.txt");
+  const TleElements* gps = nullptr;
+  for (const auto& t : tles)
+    if (t.catalog_number == 24876) gps = &t;  // G13, GPS IIR-02
+  const Sgp4Propagator sgp4(*gps);
+  double m = 0.0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(sgp4.propagateTeme(m));
+    m += 1.0;
+  }
+}
+BENCHMARK(BM_Sgp4GpsTeme);
+
+static void BM_ContextGpsStateGcrf(benchmark::State& st) {
+  const Context& ctx = paperContext();
+  Epoch t = kT0;
+  for (auto _ : st) {
+    for (const GpsSatellite& g : ctx.gps()) benchmark::DoNotOptimize(ctx.gpsState(g.prn, t, FrameId::GCRF));
+    t = t + Duration::seconds(60.0);
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(ctx.gps().size()));
+}
+BENCHMARK(BM_ContextGpsStateGcrf);
+
+BENCHMARK_MAIN();
