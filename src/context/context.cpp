@@ -10,6 +10,7 @@
 #include "lnss/core/error.hpp"
 #include "lnss/gnss/almanac.hpp"
 #include "lnss/gnss/rinex_nav.hpp"
+#include "lnss/gnss/sp3.hpp"
 #include "lnss/gnss/tle.hpp"
 #include "lnss/gnss/tle_constellation.hpp"
 #include "lnss/orbit/kepler.hpp"
@@ -155,9 +156,17 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
       constellation_model_ = "RINEX broadcast ephemeris, IS-GPS-200 Table 20-IV";
       break;
     }
-    case Src::Sp3:
-      throw InputError(scene_.file.string(), 0, "constellation.source",
-                       "\"tle\", \"yuma\", \"sem\" or \"rinex\" (SP3 scenes are not wired yet)");
+    case Src::Sp3: {
+      auto sp3 = std::make_unique<gnss::Sp3Table>(gnss::readSp3(file));
+      for (int prn : sp3->prns()) {
+        GpsSatellite s{prn, 0, gnss::GpsBlock::Unknown, {}};
+        fromCatalog(prn, s);
+        sats[prn] = s;
+      }
+      orbits = std::move(sp3);
+      constellation_model_ = "SP3 precise orbit, Lagrange interpolation";
+      break;
+    }
   }
   std::vector<int> keep;
   for (const auto& [prn, s] : sats) {
