@@ -114,7 +114,7 @@ struct Parser {
     eph.af2_sps2 = field(l0, 0, 3, true);
     GpsOrbitElements& o = eph.orbit;
     const auto& l1 = lines[1];
-    eph.iode = static_cast<int>(field(l1, 1, 0, true));
+    const double iode = field(l1, 1, 0, true);  // cast to int only after the range check below
     o.crs_m = field(l1, 1, 1, true);
     o.delta_n_radps = field(l1, 1, 2, true);
     o.mean_anomaly_rad = field(l1, 1, 3, true);
@@ -153,10 +153,16 @@ struct Parser {
     if (!(o.toe_s >= 0.0 && o.toe_s <= kSecondsPerGpsWeek_s)) {
       throw InputError(source, l3.number, "Toe", "seconds of week in [0, 604800]");
     }
-    if (!(health >= 0.0 && health < 1e6) || !(iodc >= 0.0 && iodc < 1e6) ||
-        !(std::abs(field(l1, 1, 0, true)) < 1e6)) {
-      throw InputError(source, l6.number, "SV health / IODC / IODE", "small non-negative integers");
+    if (!(iode >= 0.0 && iode < 1e6)) {
+      throw InputError(source, l1.number, "IODE", "a small non-negative integer");
     }
+    if (!(health >= 0.0 && health < 1e6)) {
+      throw InputError(source, l6.number, "SV health", "a small non-negative integer");
+    }
+    if (!(iodc >= 0.0 && iodc < 1e6)) {
+      throw InputError(source, l6.number, "IODC", "a small non-negative integer");
+    }
+    eph.iode = static_cast<int>(iode);
     eph.health = static_cast<int>(health);
     eph.iodc = static_cast<int>(iodc);
     // Full week of toe: the week of toc, moved by one if toe is on the other side of a week
