@@ -156,11 +156,10 @@ void temeToItrs(const Epoch& t, const EopSettings& eop, Matrix3d& R, Matrix3d& R
   Rdot = W * frameRotDerivative(2, gmst) * kGmstRate_radps;
 }
 
-void moonIauAngles(const Epoch& t, double& ra_rad, double& dec_rad, double& w_rad) {
-  // Archinal et al. (2011), Celest. Mech. Dyn. Astr. 109, Table 2 (IAU WGCCRE 2009), Moon.
-  // d: days, T: Julian centuries, both TDB since J2000.0.
-  const Jd2 tdb = t.toJd2(TimeScale::TDB);
-  const double d = (tdb.jd1 - 2451545.0) + tdb.jd2;
+namespace {
+
+// The IAU 2009 lunar angles at d days (TDB) since J2000.0; see moonIauAngles.
+void moonIauAnglesAtDays(double d, double& ra_rad, double& dec_rad, double& w_rad) {
   const double T = d / 36525.0;
   const double deg = units::kDegree;
   const double E1 = (125.045 - 0.0529921 * d) * deg, E2 = (250.089 - 0.1059842 * d) * deg,
@@ -186,19 +185,30 @@ void moonIauAngles(const Epoch& t, double& ra_rad, double& dec_rad, double& w_ra
   w_rad = std::fmod(w, 360.0) * deg;
 }
 
+}  // namespace
+
+void moonIauAngles(const Epoch& t, double& ra_rad, double& dec_rad, double& w_rad) {
+  // Archinal et al. (2011), Celest. Mech. Dyn. Astr. 109, Table 2 (IAU WGCCRE 2009), Moon.
+  // d: days, T: Julian centuries, both TDB since J2000.0.
+  const Jd2 tdb = t.toJd2(TimeScale::TDB);
+  moonIauAnglesAtDays((tdb.jd1 - 2451545.0) + tdb.jd2, ra_rad, dec_rad, w_rad);
+}
+
 void icrfToMoonMe(const Epoch& t, Matrix3d& R, Matrix3d& Rdot) {
-  // Body-fixed <- ICRF: R3(W) R1(90° - δ0) R3(90° + α0)  (Archinal et al. 2011, eq. 1).
-  auto matrix = [](const Epoch& e) {
+  // Body-fixed <- ICRF: R3(W) R1(90 deg - dec0) R3(90 deg + ra0)  (Archinal et al. 2011, eq. 1).
+  auto matrix = [](double d) {
     double ra = 0, dec = 0, w = 0;
-    moonIauAngles(e, ra, dec, w);
+    moonIauAnglesAtDays(d, ra, dec, w);
     return Matrix3d(frameRot(2, w) * frameRot(0, units::kPi / 2 - dec) *
                     frameRot(2, units::kPi / 2 + ra));
   };
-  R = matrix(t);
-  // Central difference over ±60 s: the libration terms vary over days, so the truncation
+  const Jd2 tdb = t.toJd2(TimeScale::TDB);  // one TDB conversion; the offsets below are in days
+  const double d = (tdb.jd1 - 2451545.0) + tdb.jd2;
+  R = matrix(d);
+  // Central difference over +-60 s: the libration terms vary over days, so the truncation
   // error (h^2/6 |R'''| ~ 1e-14 /s) is far below the W rate itself (2.7e-6 rad/s).
-  const double h_s = 60.0;
-  Rdot = (matrix(t + Duration::seconds(h_s)) - matrix(t - Duration::seconds(h_s))) / (2.0 * h_s);
+  const double h_s = 60.0, h_d = h_s / units::kDay;
+  Rdot = (matrix(d + h_d) - matrix(d - h_d)) / (2.0 * h_s);
 }
 
 Matrix3d moonMeToPa() {
