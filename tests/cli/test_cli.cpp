@@ -114,3 +114,55 @@ TEST(Cli, StatesWritesEveryOutputAndNoTemporaries) {
   EXPECT_EQ(j["gps_blocks"]["III"], 4);
   EXPECT_EQ(j["epochs"], 8);
 }
+
+namespace {
+
+std::string writeFile(const std::string& name, const std::string& text) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lnss_test_badinput";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path p = dir / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
+std::string sceneFor(const std::string& name, const std::string& source, const std::string& file,
+                     const std::string& extra = "") {
+  return writeFile(name + ".toml", "schema_version = 1\n[scenario]\nname = \"x\"\n"
+                                   "start = \"2020-12-02T00:00:00\"\nduration_days = 1.0\nstep_s = 60.0\n"
+                                   "[constellation]\nsource = \"" + source + "\"\nfile = \"" + file +
+                                   "\"\n" + extra);
+}
+
+}  // namespace
+
+TEST(Cli, MalformedConstellationFilesAreExitCode2NamingFileAndField) {
+  const std::string catalog = std::string(LNSS_SOURCE_DIR) + "/tests/data/sgp4/gps_tle_20201201.txt";
+  // A TLE whose line-1 checksum digit is wrong.
+  std::ifstream in(catalog);
+  std::string l0, l1, l2;
+  std::getline(in, l0);
+  std::getline(in, l1);
+  std::getline(in, l2);
+  if (l0.rfind("1 ", 0) == 0) {  // 2-line file: shift
+    l2 = l1;
+    l1 = l0;
+    l0.clear();
+  }
+  l1.back() = l1.back() == '0' ? '1' : '0';
+  const std::string tle = writeFile("bad_checksum.tle", (l0.empty() ? "" : l0 + "\n") + l1 + "\n" + l2 + "\n");
+  const std::string cat = writeFile("catalog.txt", "G13  24876U  97035A  # GPS IIR-02  (SVN 43, NAVSTAR 43) 1997/07/23  OK\n");
+  struct Case { std::string scene, needle; };
+  const std::string yuma = writeFile("bad.yuma",
+      "******** Week 278 almanac for PRN-02 ********\nID:                         02\n"
+      "Health:                     000\nEccentricity:               zero\n");
+  const std::string sp3 = writeFile("truncated.sp3", "#dP2023  4 25  0  0  0.00000000     289 ORBIT IGS14 HLM  IAC\n");
+  for (const Case& c : {Case{sceneFor("tle", "tle", tle, "satellite_catalog = \"" + cat + "\"\n"), "checksum"},
+                        Case{sceneFor("yuma", "yuma", yuma), "bad.yuma"},
+                        Case{sceneFor("sp3", "sp3", sp3), "truncated.sp3"},
+                        Case{sceneFor("none", "sem", "/nonexistent.al3"), "nonexistent"}}) {
+    SCOPED_TRACE(c.scene);
+    const Result r = run("check " + c.scene);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find(c.needle), std::string::npos) << r.out;
+  }
+}
