@@ -115,6 +115,14 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
       }
     }
   };
+  // Sources without block information (RINEX, SP3) take it from the catalogue, if any.
+  auto adoptPrns = [&](const gnss::GpsOrbitProvider& p) {
+    for (int prn : p.prns()) {
+      GpsSatellite s{prn, 0, gnss::GpsBlock::Unknown, {}};
+      fromCatalog(prn, s);
+      sats[prn] = s;
+    }
+  };
   std::unique_ptr<gnss::GpsOrbitProvider> orbits;
   switch (cs.source) {
     case Src::Tle: {
@@ -147,22 +155,14 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
       gnss::BroadcastConstellationOptions opt;
       opt.healthy_only = cs.healthy_only;
       auto bc = std::make_unique<gnss::BroadcastConstellation>(std::move(nav.ephemerides), opt);
-      for (int prn : bc->prns()) {
-        GpsSatellite s{prn, 0, gnss::GpsBlock::Unknown, {}};
-        fromCatalog(prn, s);
-        sats[prn] = s;
-      }
+      adoptPrns(*bc);
       orbits = std::move(bc);
       constellation_model_ = "RINEX broadcast ephemeris, IS-GPS-200 Table 20-IV";
       break;
     }
     case Src::Sp3: {
       auto sp3 = std::make_unique<gnss::Sp3Table>(gnss::readSp3(file));
-      for (int prn : sp3->prns()) {
-        GpsSatellite s{prn, 0, gnss::GpsBlock::Unknown, {}};
-        fromCatalog(prn, s);
-        sats[prn] = s;
-      }
+      adoptPrns(*sp3);
       orbits = std::move(sp3);
       constellation_model_ = "SP3 precise orbit, Lagrange interpolation";
       break;
