@@ -89,6 +89,13 @@ TEST(Sp3Reader, ParsesSyntheticSp3dHeaderAndRecords) {
   EXPECT_TRUE(std::isnan(f.satellites.at("G02").front().clock_s));                   // 999999.999999
   EXPECT_DOUBLE_EQ(f.satellites.at("G01").front().clock_s, 123.456789e-6);
   EXPECT_DOUBLE_EQ(f.satellites.at("G01").front().position_m.x(), 26560.0e3);
+  // The same body under an SP3-c header (no real '#c' file is in the reference set: the IAC
+  // product, described as SP3-c, says '#dP').
+  std::string c = syntheticSp3();
+  c[1] = 'c';
+  const Sp3File fc = parseSp3(c, "synthetic_c.sp3");
+  EXPECT_EQ(fc.version, 'c');
+  EXPECT_EQ(fc.satellites.at("E05").size(), static_cast<std::size_t>(kEpochs));
 }
 
 TEST(Sp3Table, InterpolatesAnalyticTrackWithinRoundingOfTheFile) {
