@@ -75,11 +75,11 @@ BENCHMARK(BM_FrameTransform)
 static void BM_Sgp4GpsTeme(benchmark::State& st) {
   const auto& ctx = paperContext();
   (void)ctx;
-  const auto tles = readTleFile("/usr/share/rtklib/TLE_20201201txt.txt");
-  const TleElements* gps = nullptr;
+  const auto tles = gnss::readTleFile("/usr/share/rtklib/TLE_20201201txt.txt");
+  const gnss::TleElements* gps = nullptr;
   for (const auto& t : tles)
     if (t.catalog_number == 24876) gps = &t;  // G13, GPS IIR-02
-  const Sgp4Propagator sgp4(*gps);
+  const gnss::Sgp4Propagator sgp4(*gps);
   double m = 0.0;
   for (auto _ : st) {
     benchmark::DoNotOptimize(sgp4.propagateTeme(m));

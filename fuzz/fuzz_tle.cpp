@@ -19,10 +19,10 @@
 
 namespace {
 
-void propagateAll(const std::vector<lnss::TleElements>& sets, double extra_min) {
-  for (const lnss::TleElements& e : sets) {
+void propagateAll(const std::vector<lnss::gnss::TleElements>& sets, double extra_min) {
+  for (const lnss::gnss::TleElements& e : sets) {
     try {
-      const lnss::Sgp4Propagator p(e);
+      const lnss::gnss::Sgp4Propagator p(e);
       const double times[] = {0.0, -1440.0, 720.0, 10080.0, extra_min};
       for (double t : times) {
         try {
@@ -50,10 +50,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::memcpy(&k, data, 4);
     extra_min = static_cast<double>(k % 1000000);
   }
-  std::vector<lnss::TleElements> sets;
+  std::vector<lnss::gnss::TleElements> sets;
   try {
     if ((mode & 1) == 0) {
-      sets = lnss::parseTleText(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz");
+      sets = lnss::gnss::parseTleText(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz");
     } else {
       std::string l1 = "1     5U 58002B   20335.63240427 -.00000035  00000-0 -25591-4 0  9997";
       std::string l2 = "2     5  34.2471  76.3221 1846276  20.1893 346.2957 10.84867605223408";
@@ -62,8 +62,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const char c = static_cast<char>(data[i + 1]);
         (col < 69 ? l1[col] : l2[col - 69]) = c;
       }
-      l1[68] = static_cast<char>('0' + lnss::tleChecksum(l1));
-      l2[68] = static_cast<char>('0' + lnss::tleChecksum(l2));
+      l1[68] = static_cast<char>('0' + lnss::gnss::tleChecksum(l1));
+      l2[68] = static_cast<char>('0' + lnss::gnss::tleChecksum(l2));
       sets.push_back(lnss::parseTle(l1, l2, "0 FUZZ", "fuzz", 1));
     }
   } catch (const lnss::InputError&) {

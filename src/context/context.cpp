@@ -126,7 +126,7 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
   std::unique_ptr<gnss::GpsOrbitProvider> orbits;
   switch (cs.source) {
     case Src::Tle: {
-      auto tle = std::make_unique<gnss::TleConstellation>(readTleFile(cs.file), catalog, scene_.earth_orientation);
+      auto tle = std::make_unique<gnss::TleConstellation>(gnss::readTleFile(cs.file), catalog, scene_.earth_orientation);
       for (int prn : tle->prns()) {
         const gnss::CatalogEntry& e = tle->entry(prn);
         sats[prn] = {prn, e.svn, e.block, e.name};

@@ -14,7 +14,7 @@
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 
-namespace lnss {
+namespace lnss::gnss {
 namespace {
 
 constexpr double kPi = units::kPi;
@@ -709,4 +709,4 @@ PosVel Sgp4Propagator::propagateTeme(double t) const {
   return pv;
 }
 
-}  // namespace lnss
+}  // namespace lnss::gnss

@@ -27,7 +27,7 @@
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 
-namespace lnss {
+namespace lnss::gnss {
 namespace {
 
 constexpr std::size_t kTleColumns = 69;
@@ -365,4 +365,4 @@ std::vector<TleElements> readTleFile(const std::filesystem::path& path) {
   return parseTleText(text, path.string());
 }
 
-}  // namespace lnss
+}  // namespace lnss::gnss

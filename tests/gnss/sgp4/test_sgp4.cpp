@@ -23,7 +23,7 @@
 #include "lnss/gnss/sgp4.hpp"
 #include "lnss/gnss/tle.hpp"
 
-namespace lnss {
+namespace lnss::gnss {
 namespace {
 
 const std::string kDataDir = std::string(LNSS_TEST_DATA_DIR) + "/sgp4/";
@@ -145,4 +145,4 @@ TEST(Sgp4, DecayThrowsNumericalErrorLikePythonSgp4) {
 }
 
 }  // namespace
-}  // namespace lnss
+}  // namespace lnss::gnss

@@ -12,7 +12,7 @@
 #include "lnss/gnss/sgp4.hpp"
 #include "lnss/gnss/tle.hpp"
 
-namespace lnss {
+namespace lnss::gnss {
 namespace {
 
 const std::string kDataDir = std::string(LNSS_TEST_DATA_DIR) + "/sgp4/";
@@ -181,4 +181,4 @@ TEST(Sgp4Tle, ParsesWholeRtklibCatalogueQuickly) {
 }
 
 }  // namespace
-}  // namespace lnss
+}  // namespace lnss::gnss

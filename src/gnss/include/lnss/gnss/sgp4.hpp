@@ -42,7 +42,7 @@
 #include "lnss/gnss/tle.hpp"
 #include "lnss/time/epoch.hpp"
 
-namespace lnss {
+namespace lnss::gnss {
 
 class Sgp4Propagator {
  public:
@@ -157,4 +157,4 @@ class Sgp4Propagator {
   DeepSpace deep_;
 };
 
-}  // namespace lnss
+}  // namespace lnss::gnss

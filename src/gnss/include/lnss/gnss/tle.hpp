@@ -30,7 +30,7 @@
 
 #include "lnss/time/epoch.hpp"
 
-namespace lnss {
+namespace lnss::gnss {
 
 struct TleElements {
   std::string name;              //!< satellite name (name line without "0 "), may be empty
@@ -72,4 +72,4 @@ std::vector<TleElements> readTleFile(const std::filesystem::path& path);
 //! The modulo-10 checksum of the first 68 columns (digits count their value, '-' counts 1).
 int tleChecksum(std::string_view line);
 
-}  // namespace lnss
+}  // namespace lnss::gnss
