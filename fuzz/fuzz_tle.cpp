@@ -64,7 +64,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       l1[68] = static_cast<char>('0' + lnss::gnss::tleChecksum(l1));
       l2[68] = static_cast<char>('0' + lnss::gnss::tleChecksum(l2));
-      sets.push_back(lnss::parseTle(l1, l2, "0 FUZZ", "fuzz", 1));
+      sets.push_back(lnss::gnss::parseTle(l1, l2, "0 FUZZ", "fuzz", 1));
     }
   } catch (const lnss::InputError&) {
     return 0;
