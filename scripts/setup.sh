@@ -5,10 +5,12 @@
 #   bash scripts/setup.sh test   # install dependencies, build, run the whole test suite
 #   bash scripts/setup.sh deps   # only install the Debian packages
 #   bash scripts/setup.sh build  # only configure and build
+#   bash scripts/setup.sh fuzz   # build the libFuzzer targets with clang and run each briefly
 #
 # Options (environment): BUILD_DIR (default build), JOBS (default: all cores),
 # LNSS_WITH_FIXTURE_TOOLS=1 also installs the Python oracles that regenerate test fixtures,
-# LNSS_WITH_FUZZ=1 also installs clang's libFuzzer runtime.
+# LNSS_WITH_FUZZ=1 also installs clang's libFuzzer runtime (implied by 'fuzz'),
+# FUZZ_SECONDS (default 10) is how long 'fuzz' runs each target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -70,10 +72,37 @@ run_tests() {
   ctest --test-dir "$BUILD_DIR" -j "$JOBS" --output-on-failure
 }
 
+fuzz_smoke() {
+  # Every parser's fuzz target, built with clang + ASan/UBSan, run from the seeds in fuzz/seeds.
+  CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DLNSS_BUILD_FUZZERS=ON -DLNSS_BUILD_TESTS=OFF -DLNSS_BUILD_BENCHMARKS=OFF
+  cmake --build build-fuzz -j "$JOBS" --target fuzz_all
+  local corpus
+  corpus=$(mktemp -d)
+  for seeds in fuzz/seeds/*/; do
+    local name
+    name=$(basename "$seeds")
+    mkdir -p "$corpus/$name"
+    cp "$seeds"* "$corpus/$name/"
+    echo "setup: fuzz_$name for ${FUZZ_SECONDS:-10} s"
+    local rc=0
+    build-fuzz/bin/fuzz_"$name" -max_total_time="${FUZZ_SECONDS:-10}" -max_len=8192 \
+      -print_final_stats=1 "$corpus/$name" > "$corpus/$name.log" 2>&1 || rc=$?
+    grep -E "^stat::number_of_executed_units" "$corpus/$name.log" || true
+    if [[ $rc != 0 ]]; then
+      tail -n 40 "$corpus/$name.log" >&2
+      echo "setup: fuzz_$name found a failure (exit $rc)" >&2
+      exit 1
+    fi
+  done
+  rm -rf "$corpus"
+}
+
 case "${1:-}" in
   deps) deps ;;
   build) deps; build ;;
   run) deps; build; run_main ;;
   test) deps; build; run_tests ;;
-  *) echo "usage: bash scripts/setup.sh {run|test|deps|build}" >&2; exit 2 ;;
+  fuzz) LNSS_WITH_FUZZ=1; PACKAGES+=(clang libclang-rt-14-dev); deps; fuzz_smoke ;;
+  *) echo "usage: bash scripts/setup.sh {run|test|deps|build|fuzz}" >&2; exit 2 ;;
 esac
