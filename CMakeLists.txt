@@ -27,6 +27,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint
 
 include(cmake/lnss.cmake)
 if(LNSS_BUILD_FUZZERS)

@@ -21,6 +21,7 @@ JOBS=${JOBS:-$(nproc)}
 PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev            # linear algebra
+  libboost-dev             # Boost.Odeint adaptive integrators (header-only)
   liberfa-dev              # time scales, leap seconds, IAU 2006/2000A, analytic Sun/Moon
   libswe-dev swe-basic-data swetest  # Swiss Ephemeris (JPL DE431) backend and its files
   libtomlplusplus-dev      # scene files
@@ -32,7 +33,7 @@ PACKAGES=(
   rtklib                   # data: GPS TLEs of 2020-12-01 and the PRN/SVN/block table
 )
 if [[ ${LNSS_WITH_FIXTURE_TOOLS:-0} == 1 ]]; then
-  PACKAGES+=(python3-erfa python3-astropy python3-sgp4 python3-numpy)
+  PACKAGES+=(python3-erfa python3-astropy python3-sgp4 python3-numpy python3-poliastro)
 fi
 if [[ ${LNSS_WITH_FUZZ:-0} == 1 ]]; then
   PACKAGES+=(clang libclang-rt-14-dev)

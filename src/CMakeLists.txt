@@ -1,10 +1,10 @@
 # Modules, lowest first; each links only downward:
-#   core <- time <- frames <- {ephem, gnss, orbit, scene} <- context <- cli
+#   core <- time <- frames <- {ephem, gnss, scene} ; ephem <- orbit ; all <- context <- cli
 add_subdirectory(core)
 add_subdirectory(time)
 add_subdirectory(frames)
 add_subdirectory(ephem)
 add_subdirectory(gnss)
-add_subdirectory(scene)
 add_subdirectory(orbit)
+add_subdirectory(scene)
 add_subdirectory(context)

@@ -1,1 +1,4 @@
-lnss_add_module(orbit SOURCES kepler.cpp LINKS lnss::frames)
+# Lunar orbits: Kepler elements, force models and the numerical propagator (Boost.Odeint),
+# the CR3BP / ephemeris-model NRHO, sampled trajectories and CCSDS OEM.
+file(GLOB LNSS_ORBIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+lnss_add_module(orbit SOURCES ${LNSS_ORBIT_SOURCES} LINKS lnss::frames lnss::ephem Boost::headers)
