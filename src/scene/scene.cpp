@@ -242,7 +242,7 @@ constexpr double kMoonMeanRadius_m = 1737.4e3;  // IAU WGCCRE 2009 mean radius
 
 void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSettings& o) {
   o.name = r.requireString("name", "a satellite name such as \"ELFO\"");
-  const std::string kind = r.requireString("orbit", "\"keplerian\" or \"cartesian\"");
+  const std::string kind = r.requireString("orbit", "\"keplerian\", \"cartesian\" or \"nrho\"");
   if (const auto c = r.optString("center"); c && *c != "moon") {
     r.problem("center", r.get("center"), "\"moon\" (LNSS orbits are Moon-centred)", "got \"" + *c + "\"");
   }
@@ -271,8 +271,13 @@ void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSetting
                 "a periapsis radius a(1-e) above the lunar mean radius 1737.4 km",
                 "got " + std::to_string(o.semi_major_axis_m * (1.0 - o.eccentricity) / 1e3) + " km");
     }
-  } else if (kind == "cartesian") {
-    o.kind = LnssOrbitSettings::Kind::Cartesian;
+  } else if (kind == "cartesian" || kind == "nrho") {
+    o.kind = kind == "nrho" ? LnssOrbitSettings::Kind::Nrho : LnssOrbitSettings::Kind::Cartesian;
+    if (o.kind == LnssOrbitSettings::Kind::Nrho) {
+      o.perilune_radius_m = r.optNumber("perilune_radius_km", 1800.0, 20000.0,
+                                        "a perilune radius in km, 1800 (above the Moon) .. 20000")
+                                .value_or(4500.0) * units::kKilometre;
+    }
     if (!r.has("epoch")) r.problem("epoch", nullptr, "the epoch of the cartesian state", "the key is missing");
     o.frame = parseFrame(r, "frame", FrameId::EarthMoonRotating,
                          {FrameId::EarthMoonRotating, FrameId::MoonInertial, FrameId::MoonME,
@@ -285,7 +290,7 @@ void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSetting
       r.problem("position_km", r.get("position_km"), "a position outside the Moon (|r| > 1737.4 km)");
     }
   } else if (!kind.empty()) {
-    r.problem("orbit", r.get("orbit"), "\"keplerian\" or \"cartesian\"", "got \"" + kind + "\"");
+    r.problem("orbit", r.get("orbit"), "\"keplerian\", \"cartesian\" or \"nrho\"", "got \"" + kind + "\"");
   }
   r.finish();
 }
@@ -389,6 +394,32 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
     r.finish();
   } else {
     top.problem("constellation", nullptr, "a [constellation] table", "it is missing");
+  }
+
+  if (const toml::table* t = top.optTable("propagation")) {
+    TableReader r(*t, "propagation", name, problems);
+    PropagationChoice& p = s.propagation;
+    const std::string model = r.optString("model").value_or("numerical");
+    if (model == "numerical") p.model = PropagationChoice::Model::Numerical;
+    else if (model == "two-body") p.model = PropagationChoice::Model::TwoBody;
+    else r.problem("model", r.get("model"), "\"numerical\" or \"two-body\"", "got \"" + model + "\"");
+    if (r.has("gravity_file")) {
+      if (auto f = r.optPath("gravity_file", base_dir, data_dirs)) p.gravity_file = *f;
+    }
+    if (auto n = r.optNumber("gravity_degree", 0, 200, "a degree 0..200")) p.gravity_degree = static_cast<int>(*n);
+    if (auto n = r.optNumber("gravity_order", 0, 200, "an order 0..200")) p.gravity_order = static_cast<int>(*n);
+    if (p.gravity_degree && p.gravity_order && *p.gravity_order > *p.gravity_degree)
+      r.problem("gravity_order", r.get("gravity_order"), "an order <= the degree");
+    p.earth_third_body = r.optBool("earth_third_body").value_or(true);
+    p.sun_third_body = r.optBool("sun_third_body").value_or(true);
+    p.solar_radiation_pressure = r.optBool("solar_radiation_pressure").value_or(false);
+    p.srp_area_m2 = r.optNumber("srp_area_m2", 0.0, 1e4, "an area 0..1e4 m^2").value_or(p.srp_area_m2);
+    p.mass_kg = r.optNumber("mass_kg", 1e-3, 1e6, "a mass 1e-3..1e6 kg").value_or(p.mass_kg);
+    p.reflectivity_cr = r.optNumber("reflectivity_cr", 0.0, 2.0, "a reflectivity coefficient 0..2").value_or(p.reflectivity_cr);
+    p.abs_tol_m = r.optNumber("abs_tol_m", 1e-9, 1e3, "an absolute tolerance 1e-9..1e3 m").value_or(p.abs_tol_m);
+    p.rel_tol = r.optNumber("rel_tol", 1e-15, 1e-3, "a relative tolerance 1e-15..1e-3").value_or(p.rel_tol);
+    p.output_step = Duration::seconds(r.optNumber("output_step_s", 1.0, 86400.0, "a step 1..86400 s").value_or(60.0));
+    r.finish();
   }
 
   if (const toml::node* n = top.get("lnss")) {

@@ -117,3 +117,26 @@ TEST(SceneSchema, DuplicateLnssNamesAndGpsLikeNamesAreRefused) {
   g.replace(g.find("\"A\""), 3, "\"G05\"");
   EXPECT_EQ(parseError(minimal(g)).field(), "lnss.name");
 }
+
+TEST(SceneSchema, PropagationSectionAndNrhoOrbit) {
+  const SceneSettings s = loadScene(kScenes + "/paper.toml");
+  EXPECT_EQ(s.propagation.model, PropagationChoice::Model::Numerical);
+  EXPECT_TRUE(s.propagation.earth_third_body);
+  EXPECT_TRUE(s.propagation.sun_third_body);
+  EXPECT_FALSE(s.propagation.solar_radiation_pressure);
+  EXPECT_EQ(s.propagation.output_step, Duration::seconds(60.0));
+  const LnssOrbitSettings* nrho = s.findLnss("NRHO");
+  ASSERT_NE(nrho, nullptr);
+  EXPECT_EQ(nrho->kind, LnssOrbitSettings::Kind::Nrho);
+  EXPECT_DOUBLE_EQ(nrho->perilune_radius_m, 4.5e6);
+  // Bad values are named.
+  EXPECT_EQ(parseError(minimal("[propagation]\ngravity_degree = 300\n")).field(), "propagation.gravity_degree");
+  EXPECT_EQ(parseError(minimal("[propagation]\ngravity_degree = 8\ngravity_order = 9\n")).field(),
+            "propagation.gravity_order");
+  EXPECT_EQ(parseError(minimal("[propagation]\nmodel = \"magic\"\n")).field(), "propagation.model");
+  EXPECT_EQ(parseError(minimal("[[lnss]]\nname = \"N\"\norbit = \"nrho\"\nepoch = \"2025-11-09T00:00:00\"\n"
+                               "frame = \"EarthMoonRotating\"\nposition_km = [0, 0, 4500]\n"
+                               "velocity_kmps = [0, 1.4, 0]\nperilune_radius_km = 1000\n"))
+                .field(),
+            "lnss[0].perilune_radius_km");
+}

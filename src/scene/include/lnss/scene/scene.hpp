@@ -18,11 +18,16 @@
 //   [constellation]  source = "tle" | "yuma" | "sem" | "sp3" | "rinex", file,
 //                    satellite_catalog (tle: PRN/SVN/block table), healthy_only,
 //                    exclude_prns = [..], expected_count (optional check)
-//   [[lnss]]         name, orbit = "keplerian" | "cartesian", center = "moon",
+//   [propagation]    model = "numerical" | "two-body", gravity_file, gravity_degree,
+//                    gravity_order, earth_third_body, sun_third_body,
+//                    solar_radiation_pressure, srp_area_m2, mass_kg, reflectivity_cr,
+//                    abs_tol_m, rel_tol, output_step_s                   (all optional)
+//   [[lnss]]         name, orbit = "keplerian" | "cartesian" | "nrho", center = "moon",
 //     keplerian:     frame (reference plane: "MoonME", "MoonPA", "MoonInertial"),
 //                    semi_major_axis_km | altitude_km, eccentricity, inclination_deg,
 //                    raan_deg, arg_periapsis_deg, mean_anomaly_deg, epoch (default start)
 //     cartesian:     frame, epoch, position_km = [x,y,z], velocity_kmps = [vx,vy,vz]
+//     nrho:          as cartesian (the state that phases the design) + perilune_radius_km
 #pragma once
 
 #include <Eigen/Core>
@@ -58,8 +63,27 @@ struct ConstellationSettings {
   std::optional<int> expected_count;        //!< if set, the built constellation must match
 };
 
+//! How LNSS orbits are propagated ([propagation]); maps onto lnss::orbit settings.
+struct PropagationChoice {
+  enum class Model { Numerical, TwoBody } model = Model::Numerical;
+  std::filesystem::path gravity_file;  //!< empty: the built-in lunar field
+  std::optional<int> gravity_degree;   //!< empty: the built-in default
+  std::optional<int> gravity_order;
+  bool earth_third_body = true;
+  bool sun_third_body = true;
+  bool solar_radiation_pressure = false;
+  double srp_area_m2 = 1.0;            //!< [m^2]
+  double mass_kg = 100.0;              //!< [kg]
+  double reflectivity_cr = 1.3;        //!< [-]
+  double abs_tol_m = 1e-3;             //!< [m] integrator position tolerance
+  double rel_tol = 1e-12;              //!< [-]
+  Duration output_step = Duration::seconds(60.0);  //!< trajectory sampling
+};
+
 struct LnssOrbitSettings {
-  enum class Kind { Keplerian, Cartesian } kind = Kind::Keplerian;
+  //! keplerian / cartesian: propagate that initial state; nrho: design the L2 southern NRHO
+  //! (CR3BP continuation, then ephemeris-model multiple shooting) phased on the given state.
+  enum class Kind { Keplerian, Cartesian, Nrho } kind = Kind::Keplerian;
   std::string name;
   FrameId frame = FrameId::MoonME;  //!< reference plane (keplerian) or state frame (cartesian)
   Epoch epoch;
@@ -73,6 +97,8 @@ struct LnssOrbitSettings {
   // Cartesian initial state.
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    //!< [m]
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();  //!< [m/s]
+  // NRHO design.
+  double perilune_radius_m = 4.5e6;   //!< [m]
 };
 
 struct SceneSettings {
@@ -82,6 +108,7 @@ struct SceneSettings {
   EphemerisChoice ephemeris;
   EopSettings earth_orientation;
   ConstellationSettings constellation;
+  PropagationChoice propagation;
   std::vector<LnssOrbitSettings> lnss;
 
   //! Collects every problem (not just the first) and throws one InputError listing them.
