@@ -1,0 +1,165 @@
+// lnss/orbit/oem.hpp — CCSDS Orbit Ephemeris Messages (OEM 2.0, KVN), read and written.
+//
+// Concept: an OEM (CCSDS 502.0-B-2 "Orbit Data Messages", Blue Book issue 2, Nov. 2009,
+// section 5) is a header plus one or more segments; each segment is a metadata block
+// (META_START .. META_STOP), ephemeris data lines "epoch X Y Z X_DOT Y_DOT Z_DOT
+// [X_DDOT Y_DDOT Z_DDOT]" and optional covariance blocks (COVARIANCE_START .. STOP). An
+// OemSegment keeps what the file says (SI inside: the km, km/s, km/s^2, km^2... of the file are
+// converted at this edge only, lnss::units) and turns into an lnss Trajectory with
+// trajectory() when its CENTER_NAME/REF_FRAME pair maps onto an lnss FrameId.
+//
+// Supported values (the rest of CCSDS 502.0-B-2 Annex A is an InputError naming the field):
+//   TIME_SYSTEM  UTC, TAI, TT, TDB, GPS (-> TimeScale::GPST). Epochs are "YYYY-MM-DDThh:mm:ss[.d..]"
+//                or day-of-year "YYYY-DDDThh:mm:ss[.d..]", optional trailing "Z" (502.0-B-2
+//                §7.5.10), always read in the segment's TIME_SYSTEM. CREATION_DATE is UTC.
+//   CENTER_NAME  EARTH, MOON, SOLAR SYSTEM BARYCENTER, EARTH-MOON BARYCENTER (alias EARTH
+//                BARYCENTER). The last is read and written but has no lnss frame: trajectory()
+//                throws InputError for it (lnss cannot convert barycentric-EMB states).
+//   REF_FRAME    ICRF, GCRF, EME2000, ITRF-93, ITRF-97, ITRF2000, ITRFyyyy, TEME, and the lnss
+//                extensions MOON_PA, MOON_ME (not in Annex A of 502.0-B-2 nor in the SANA
+//                registry used by 502.0-B-2; named after the NAIF frames MOON_PA/MOON_ME, i.e.
+//                the DE440 principal-axis and mean-Earth lunar frames of frames.hpp).
+//                "MCI" is *Mars* centred inertial in Annex A, so it is rejected, not mapped to
+//                lnss's Moon-centred inertial frame.
+// Centre/frame -> FrameId: EARTH+{ICRF,GCRF,EME2000} -> GCRF; EARTH+ITRF* -> ITRF;
+//   EARTH+TEME -> TEME; MOON+{ICRF,GCRF,EME2000} -> MoonInertial; MOON+MOON_PA -> MoonPA;
+//   MOON+MOON_ME -> MoonME; SOLAR SYSTEM BARYCENTER+{ICRF,EME2000} -> ICRF; others none.
+// EME2000 decision: read as ICRS axes, the 23 mas IAU 2000 frame bias is NOT applied
+//   (|bias| = 1.1e-7 rad: 0.2 m at the LLO radius, 2 m at the ELFO apolune, 0.8 m for LEO and
+//   43 m at lunar distance for Earth-centred states); the REF_FRAME text is kept, so a file
+//   read as EME2000 is written back as EME2000.
+//
+// Strictness (every problem is an InputError(file, line, field, expected)): CCSDS_OEM_VERS
+//   first (1.0 or 2.0); mandatory keywords present exactly once (header: CCSDS_OEM_VERS,
+//   CREATION_DATE, ORIGINATOR, 502.0-B-2 Table 5-2; metadata: OBJECT_NAME, OBJECT_ID,
+//   CENTER_NAME, REF_FRAME, TIME_SYSTEM, START_TIME, STOP_TIME, Table 5-3); no unknown or
+//   misplaced keyword; META_START / COVARIANCE_START closed; COMMENT lines only at the start of
+//   the header, metadata, data and covariance sections (§7.8); data lines with 7 or 10 columns,
+//   the same count through a segment (§5.2.4), finite numbers; data epochs strictly increasing
+//   and inside [START_TIME, STOP_TIME], USEABLE_* inside them too; at least one data line.
+//
+// Writing: numbers are written in the shortest form that reads back to the *same* SI double
+//   (the km value is chosen so that value_km * 1000 == value_m bit for bit; <= 17 significant
+//   digits), so Trajectory -> OEM -> Trajectory is bit-identical in positions, velocities,
+//   accelerations and covariances. Epochs are written with `epoch_decimals` (default 9) decimals
+//   of seconds in the segment's TIME_SYSTEM: the epoch round trip is exact to < 0.5 ns + the
+//   scale conversion noise (< 1e-12 s; exact for epochs on whole nanoseconds of UTC/TAI/TT/GPS).
+//   writeOem goes through a temporary file renamed over `path` (atomic on POSIX), and refuses to
+//   write a message its own reader would reject.
+//
+//   OemFile f = readOem("elfo.oem");
+//   Trajectory traj = f.segments.front().trajectory();      // FrameId::MoonInertial, say
+//   PosVel rv = traj.state(Epoch::parse("2025-11-09T06:00:00", TimeScale::UTC));
+//   OemFile out = makeOem({oemSegmentFrom(traj, {"LNSS-1", "2025-001A"}, TimeScale::UTC)}, "LNSS",
+//                         Epoch::parse("2025-11-01T00:00:00", TimeScale::UTC));
+//   writeOem("lnss1.oem", out);
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lnss/frames/frames.hpp"
+#include "lnss/orbit/trajectory.hpp"
+#include "lnss/time/epoch.hpp"
+
+namespace lnss::orbit {
+
+//! The header (502.0-B-2 §5.2.2, Table 5-2).
+struct OemHeader {
+  std::string version = "2.0";        //!< CCSDS_OEM_VERS
+  std::vector<std::string> comments;  //!< COMMENT lines (text after "COMMENT ")
+  Epoch creation_date;                //!< CREATION_DATE (written in UTC)
+  std::string originator;             //!< ORIGINATOR
+};
+
+//! The metadata block (502.0-B-2 §5.2.3, Table 5-3). Text values are kept as written (trimmed).
+struct OemMetadata {
+  std::vector<std::string> comments;
+  std::string object_name;                     //!< OBJECT_NAME
+  std::string object_id;                       //!< OBJECT_ID
+  std::string center_name;                     //!< CENTER_NAME, one of the supported values
+  std::string ref_frame;                       //!< REF_FRAME, one of the supported values
+  std::optional<Epoch> ref_frame_epoch;        //!< REF_FRAME_EPOCH (kept, unused by lnss frames)
+  TimeScale time_system = TimeScale::UTC;      //!< TIME_SYSTEM
+  Epoch start_time;                            //!< START_TIME
+  std::optional<Epoch> useable_start_time;     //!< USEABLE_START_TIME
+  std::optional<Epoch> useable_stop_time;      //!< USEABLE_STOP_TIME
+  Epoch stop_time;                             //!< STOP_TIME
+  std::optional<std::string> interpolation;    //!< INTERPOLATION (HERMITE, LAGRANGE, LINEAR)
+  std::optional<int> interpolation_degree;     //!< INTERPOLATION_DEGREE
+};
+
+//! One ephemeris data line (§5.2.4), SI.
+struct OemDataLine {
+  Epoch epoch;
+  PosVel pv;                                         //!< [m], [m/s]
+  std::optional<Eigen::Vector3d> acceleration_mps2;  //!< [m/s^2]
+};
+
+//! One covariance matrix (§5.2.5, Table 5-4): 6x6 position/velocity covariance, SI
+//! ([m^2], [m^2/s], [m^2/s^2]), symmetric (the file holds the lower triangle in km units).
+struct OemCovariance {
+  std::vector<std::string> comments;
+  Epoch epoch;                                 //!< EPOCH
+  std::optional<std::string> cov_ref_frame;    //!< COV_REF_FRAME (absent: the segment's REF_FRAME)
+  Eigen::Matrix<double, 6, 6> covariance_si = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+struct OemSegment {
+  OemMetadata metadata;
+  std::vector<std::string> data_comments;  //!< COMMENT lines at the start of the data section
+  std::vector<OemDataLine> lines;
+  std::vector<OemCovariance> covariances;
+  std::string source;               //!< file the segment came from ("" if built in memory)
+  std::size_t meta_start_line = 0;  //!< line of its META_START (0 if built in memory)
+
+  //! The lnss frame of CENTER_NAME + REF_FRAME (see the table above), or nullopt.
+  std::optional<FrameId> lnssFrame() const;
+  /*! The data as a Trajectory in lnssFrame(), interpolated as INTERPOLATION says (HERMITE ->
+   *  Hermite, LAGRANGE -> Lagrange of INTERPOLATION_DEGREE, LINEAR -> Lagrange degree 1,
+   *  absent -> Hermite) unless `override_settings` is given. Throws InputError (source,
+   *  meta_start_line, "CENTER_NAME"/"REF_FRAME") when no lnss frame matches, and the
+   *  Trajectory's InputError when there are too few lines. */
+  Trajectory trajectory(std::optional<InterpolationSettings> override_settings = std::nullopt) const;
+};
+
+struct OemFile {
+  OemHeader header;
+  std::vector<OemSegment> segments;
+};
+
+struct OemObject {
+  std::string name;  //!< OBJECT_NAME
+  std::string id;    //!< OBJECT_ID (e.g. the international designator "2025-001A")
+};
+
+//! Reads a KVN OEM file; throws InputError (file, line, field, expected) on any violation.
+OemFile readOem(const std::string& path);
+//! Parses KVN OEM text; `source` names it in errors.
+OemFile parseOem(std::string_view text, const std::string& source);
+
+struct OemWriteOptions {
+  int epoch_decimals = 9;  //!< decimals of seconds in every epoch, 0..12
+};
+//! The KVN text of `file` (checked by parsing it back: throws InputError if the reader would
+//! reject it, e.g. epochs closer than the written resolution).
+std::string formatOem(const OemFile& file, const OemWriteOptions& options = {});
+//! Writes formatOem(file) to `path` atomically (temporary "<path>.tmp-<pid>" then rename).
+//! Throws InputError(path, 0, "file", ...) if the file cannot be written.
+void writeOem(const std::string& path, const OemFile& file, const OemWriteOptions& options = {});
+
+/*! A segment holding the nodes of `traj`: CENTER_NAME/REF_FRAME from its frame (GCRF ->
+ *  EARTH/GCRF, MoonInertial -> MOON/ICRF, ICRF -> SOLAR SYSTEM BARYCENTER/ICRF, ITRF ->
+ *  EARTH/ITRF2000, TEME -> EARTH/TEME, MoonPA/MoonME -> MOON/MOON_PA, MOON_ME;
+ *  EarthMoonRotating is an InputError), START/STOP = its span, INTERPOLATION from its settings
+ *  (HERMITE degree 3 or 5, LAGRANGE degree d), epochs to be written in `time_system`. */
+OemSegment oemSegmentFrom(const Trajectory& traj, const OemObject& object, TimeScale time_system);
+//! A file with CREATION_DATE = `creation_date` and the given segments.
+OemFile makeOem(std::vector<OemSegment> segments, std::string originator, const Epoch& creation_date,
+                std::vector<std::string> comments = {});
+
+}  // namespace lnss::orbit

@@ -1,0 +1,809 @@
+// CCSDS 502.0-B-2 Orbit Ephemeris Message (KVN) reader and writer (see oem.hpp).
+#include "lnss/orbit/oem.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <system_error>
+
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+
+namespace lnss::orbit {
+
+namespace {
+
+// ---- text helpers ---------------------------------------------------------------------
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+std::string upper(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::vector<std::string_view> splitWhitespace(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    const std::size_t start = i;
+    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    if (i > start) out.push_back(s.substr(start, i - start));
+  }
+  return out;
+}
+
+std::string gotText(std::string_view s) {
+  constexpr std::size_t kMax = 60;
+  std::string out = "got '";
+  out.append(s.substr(0, kMax));
+  if (s.size() > kMax) out += "...";
+  return out + "'";
+}
+
+// ---- the value sets of 502.0-B-2 Annex A that lnss supports --------------------------
+
+enum class Centre { Earth, Moon, SolarSystemBarycentre, EarthMoonBarycentre };
+enum class Axes { Icrs, Itrf, Teme, MoonPa, MoonMe };
+
+constexpr const char* kCentreExpected =
+    "one of EARTH, MOON, SOLAR SYSTEM BARYCENTER, EARTH-MOON BARYCENTER";
+constexpr const char* kFrameExpected =
+    "one of ICRF, GCRF, EME2000, ITRF-93, ITRF-97, ITRF2000, ITRFyyyy, TEME, MOON_PA, MOON_ME";
+constexpr const char* kTimeExpected = "one of UTC, TAI, TT, TDB, GPS (CCSDS 502.0-B-2 Annex A)";
+
+std::optional<Centre> centreOf(std::string_view name) {
+  const std::string u = upper(name);
+  if (u == "EARTH") return Centre::Earth;
+  if (u == "MOON") return Centre::Moon;
+  if (u == "SOLAR SYSTEM BARYCENTER") return Centre::SolarSystemBarycentre;
+  if (u == "EARTH-MOON BARYCENTER" || u == "EARTH BARYCENTER") return Centre::EarthMoonBarycentre;
+  return std::nullopt;
+}
+
+std::optional<Axes> axesOf(std::string_view name) {
+  const std::string u = upper(name);
+  if (u == "ICRF" || u == "GCRF" || u == "EME2000") return Axes::Icrs;  // EME2000: bias ignored
+  if (u == "ITRF-93" || u == "ITRF-97" || u == "ITRF2000") return Axes::Itrf;
+  if (u.size() == 8 && u.rfind("ITRF", 0) == 0 &&
+      std::all_of(u.begin() + 4, u.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return Axes::Itrf;
+  }
+  if (u == "TEME") return Axes::Teme;
+  if (u == "MOON_PA") return Axes::MoonPa;
+  if (u == "MOON_ME") return Axes::MoonMe;
+  return std::nullopt;
+}
+
+std::optional<TimeScale> timeSystemOf(std::string_view name) {
+  const std::string u = upper(name);
+  if (u == "UTC") return TimeScale::UTC;
+  if (u == "TAI") return TimeScale::TAI;
+  if (u == "TT") return TimeScale::TT;
+  if (u == "TDB") return TimeScale::TDB;
+  if (u == "GPS") return TimeScale::GPST;
+  return std::nullopt;
+}
+
+const char* timeSystemName(TimeScale s) {
+  switch (s) {
+    case TimeScale::UTC: return "UTC";
+    case TimeScale::TAI: return "TAI";
+    case TimeScale::TT: return "TT";
+    case TimeScale::TDB: return "TDB";
+    case TimeScale::GPST: return "GPS";
+  }
+  return "UTC";
+}
+
+// ---- numbers and epochs ---------------------------------------------------------------
+
+//! A KVN real (502.0-B-2 §7.5: optional sign, decimal or exponent notation), finite.
+double parseReal(std::string_view tok, const std::string& file, std::size_t line, const char* field) {
+  std::string_view t = tok;
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v) ||
+      (!t.empty() && !(std::isdigit(static_cast<unsigned char>(t.front())) || t.front() == '-' ||
+                       t.front() == '.'))) {
+    throw InputError(file, line, field, "a finite number", gotText(tok));
+  }
+  return v;
+}
+
+//! A value in file units scaled to SI; the product must stay finite.
+double toSi(double file_value, double factor, const std::string& file, std::size_t line,
+            const char* field) {
+  const double v = file_value * factor;
+  if (!std::isfinite(v)) throw InputError(file, line, field, "a number whose SI value is finite");
+  return v;
+}
+
+//! The shortest text of a file-unit value that reads back (times `factor`) as `value_si`.
+std::string siToText(double value_si, double factor) {
+  double k = value_si / factor;
+  if (k * factor != value_si) {
+    // Multiplying by 1000 or 1e6 steps the result by < 1 ulp per ulp of k, so a neighbour of
+    // the rounded quotient always maps exactly back (checked up to 8 ulps either side).
+    double up = k, down = k;
+    bool found = false;
+    for (int i = 0; i < 8 && !found; ++i) {
+      up = std::nextafter(up, HUGE_VAL);
+      down = std::nextafter(down, -HUGE_VAL);
+      if (up * factor == value_si) {
+        k = up;
+        found = true;
+      } else if (down * factor == value_si) {
+        k = down;
+        found = true;
+      }
+    }
+  }
+  char buf[40];
+  const auto res = std::to_chars(buf, buf + sizeof buf, k);
+  std::string s(buf, res.ptr);
+  for (char& c : s) {
+    if (c == 'e') c = 'E';
+  }
+  return s;
+}
+
+/*! A CCSDS epoch "YYYY-MM-DDThh:mm:ss[.d..][Z]" or "YYYY-DDDThh:mm:ss[.d..][Z]"
+ *  (502.0-B-2 §7.5.10) in `scale`. */
+Epoch parseCcsdsEpoch(std::string_view text, TimeScale scale, const std::string& file,
+                      std::size_t line, const char* field) {
+  constexpr const char* kExpected =
+      "a CCSDS epoch YYYY-MM-DDThh:mm:ss[.d] or YYYY-DDDThh:mm:ss[.d] (502.0-B-2 §7.5.10)";
+  std::string_view t = text;
+  if (!t.empty() && t.back() == 'Z') t.remove_suffix(1);
+  const std::size_t tpos = t.find('T');
+  const bool shape_ok =
+      (tpos == 8 || tpos == 10) && t.size() >= tpos + 9 && t[tpos + 3] == ':' &&
+      t[tpos + 6] == ':' &&
+      std::all_of(t.begin(), t.end(), [](char c) {
+        return (c >= '0' && c <= '9') || c == '-' || c == 'T' || c == ':' || c == '.';
+      });
+  if (!shape_ok) throw InputError(file, line, field, kExpected, gotText(text));
+  try {
+    return Epoch::parse(t, scale);
+  } catch (const InputError& e) {
+    throw InputError(file, line, field, kExpected, e.field() + ": " + e.expected());
+  }
+}
+
+// ---- the line classifier ------------------------------------------------------------
+
+enum class Kind { Comment, MetaStart, MetaStop, CovStart, CovStop, KeyValue, Raw };
+
+struct Line {
+  std::size_t number;
+  Kind kind;
+  std::string_view text;   //!< whole trimmed line
+  std::string_view key;    //!< KeyValue: keyword
+  std::string_view value;  //!< KeyValue: value; Comment: the comment text
+};
+
+Line classify(std::size_t number, std::string_view raw) {
+  Line l{number, Kind::Raw, trim(raw), {}, {}};
+  const std::string_view t = l.text;
+  if (t.rfind("COMMENT", 0) == 0 &&
+      (t.size() == 7 || std::isspace(static_cast<unsigned char>(t[7])))) {
+    l.kind = Kind::Comment;
+    l.value = trim(t.substr(7));
+  } else if (t == "META_START") {
+    l.kind = Kind::MetaStart;
+  } else if (t == "META_STOP") {
+    l.kind = Kind::MetaStop;
+  } else if (t == "COVARIANCE_START") {
+    l.kind = Kind::CovStart;
+  } else if (t == "COVARIANCE_STOP") {
+    l.kind = Kind::CovStop;
+  } else if (const auto eq = t.find('='); eq != std::string_view::npos) {
+    l.kind = Kind::KeyValue;
+    l.key = trim(t.substr(0, eq));
+    l.value = trim(t.substr(eq + 1));
+  }
+  return l;
+}
+
+// ---- the parser ---------------------------------------------------------------------
+
+constexpr std::array<const char*, 14> kMetadataKeys = {
+    "OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME", "REF_FRAME_EPOCH", "TIME_SYSTEM",
+    "START_TIME", "USEABLE_START_TIME", "USEABLE_STOP_TIME", "STOP_TIME", "INTERPOLATION",
+    "INTERPOLATION_DEGREE", "", ""};
+constexpr std::array<const char*, 7> kMandatoryMetadata = {
+    "OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME", "TIME_SYSTEM", "START_TIME", "STOP_TIME"};
+constexpr std::array<const char*, 9> kDataFields = {"X",      "Y",      "Z",      "X_DOT", "Y_DOT",
+                                                    "Z_DOT",  "X_DDOT", "Y_DDOT", "Z_DDOT"};
+
+bool isMetadataKey(std::string_view key) {
+  return std::any_of(kMetadataKeys.begin(), kMetadataKeys.end(),
+                     [&](const char* k) { return *k != '\0' && key == k; });
+}
+
+struct RawValue {
+  std::string value;
+  std::size_t line;
+};
+
+class Parser {
+ public:
+  Parser(std::string_view text, const std::string& source) : source_(source) {
+    std::size_t number = 0, pos = 0;
+    while (pos <= text.size()) {
+      const std::size_t nl = text.find('\n', pos);
+      const std::string_view raw =
+          text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
+      ++number;
+      Line l = classify(number, raw);
+      if (!l.text.empty()) lines_.push_back(l);
+      if (nl == std::string_view::npos) break;
+      pos = nl + 1;
+    }
+    last_line_ = number;
+  }
+
+  OemFile run() {
+    OemFile file;
+    std::size_t i = parseHeader(file.header);
+    while (i < lines_.size()) {
+      // lines_[i] is META_START here.
+      OemSegment seg;
+      seg.source = source_;
+      seg.meta_start_line = lines_[i].number;
+      i = parseMetadata(i + 1, seg);
+      i = parseData(i, seg);
+      if (i < lines_.size() && lines_[i].kind == Kind::CovStart) {
+        i = parseCovariance(i, seg);
+        if (i < lines_.size() && lines_[i].kind != Kind::MetaStart) {
+          fail(lines_[i], "COVARIANCE_STOP", "META_START or the end of the file after COVARIANCE_STOP",
+               gotText(lines_[i].text));
+        }
+      }
+      file.segments.push_back(std::move(seg));
+    }
+    return file;
+  }
+
+ private:
+  [[noreturn]] void fail(const Line& l, std::string_view field, std::string_view expected,
+                         std::string detail = {}) const {
+    throw InputError(source_, l.number, std::string(field), std::string(expected), std::move(detail));
+  }
+
+  // 502.0-B-2 §5.2.2, Table 5-2: CCSDS_OEM_VERS first, COMMENTs, CREATION_DATE, ORIGINATOR.
+  std::size_t parseHeader(OemHeader& h) {
+    if (lines_.empty()) {
+      throw InputError(source_, 1, "CCSDS_OEM_VERS", "an OEM starting 'CCSDS_OEM_VERS = 2.0'",
+                       "the file is empty");
+    }
+    const Line& first = lines_.front();
+    if (first.kind != Kind::KeyValue || first.key != "CCSDS_OEM_VERS") {
+      fail(first, "CCSDS_OEM_VERS", "'CCSDS_OEM_VERS = 2.0' as the first line (502.0-B-2 §5.2.2)",
+           gotText(first.text));
+    }
+    if (first.value != "2.0" && first.value != "1.0") {
+      fail(first, "CCSDS_OEM_VERS", "version 2.0 (or 1.0)", gotText(first.value));
+    }
+    h.version = std::string(first.value);
+    std::optional<std::size_t> creation_line, originator_line;
+    std::size_t i = 1;
+    for (; i < lines_.size(); ++i) {
+      const Line& l = lines_[i];
+      if (l.kind == Kind::MetaStart) break;
+      if (l.kind == Kind::Comment) {
+        if (creation_line || originator_line) {
+          fail(l, "COMMENT", "comments only at the start of the header (502.0-B-2 §7.8)");
+        }
+        h.comments.emplace_back(l.value);
+      } else if (l.kind == Kind::KeyValue && (l.key == "CREATION_DATE" || l.key == "ORIGINATOR")) {
+        auto& seen = l.key == "CREATION_DATE" ? creation_line : originator_line;
+        if (seen) fail(l, l.key, "the keyword once", "already on line " + std::to_string(*seen));
+        if (l.value.empty()) fail(l, l.key, "a value");
+        seen = l.number;
+        if (l.key == "CREATION_DATE") {
+          h.creation_date = parseCcsdsEpoch(l.value, TimeScale::UTC, source_, l.number, "CREATION_DATE");
+        } else {
+          h.originator = std::string(l.value);
+        }
+      } else if (l.kind == Kind::KeyValue) {
+        fail(l, l.key, "a header keyword (CREATION_DATE, ORIGINATOR, COMMENT; 502.0-B-2 Table 5-2)",
+             "unknown keyword here");
+      } else {
+        fail(l, "header", "a header line or META_START", gotText(l.text));
+      }
+    }
+    const Line& at = i < lines_.size() ? lines_[i] : lines_.back();
+    if (!creation_line) fail(at, "CREATION_DATE", "the mandatory header keyword (Table 5-2)", "missing");
+    if (!originator_line) fail(at, "ORIGINATOR", "the mandatory header keyword (Table 5-2)", "missing");
+    if (i >= lines_.size()) {
+      throw InputError(source_, last_line_, "META_START", "at least one segment (META_START)",
+                       "the file ends after the header");
+    }
+    return i;
+  }
+
+  // 502.0-B-2 §5.2.3, Table 5-3. Returns the index after META_STOP.
+  std::size_t parseMetadata(std::size_t i, OemSegment& seg) {
+    const std::size_t start_line = seg.meta_start_line;
+    std::map<std::string, RawValue, std::less<>> kv;
+    bool keywords_seen = false;
+    for (; i < lines_.size(); ++i) {
+      const Line& l = lines_[i];
+      if (l.kind == Kind::MetaStop) break;
+      if (l.kind == Kind::Comment) {
+        if (keywords_seen) fail(l, "COMMENT", "comments only at the start of the metadata (§7.8)");
+        seg.metadata.comments.emplace_back(l.value);
+      } else if (l.kind == Kind::KeyValue) {
+        if (!isMetadataKey(l.key)) {
+          fail(l, l.key, "an OEM metadata keyword (502.0-B-2 Table 5-3)", "unknown keyword");
+        }
+        if (const auto it = kv.find(l.key); it != kv.end()) {
+          fail(l, l.key, "the keyword once", "already on line " + std::to_string(it->second.line));
+        }
+        if (l.value.empty()) fail(l, l.key, "a value");
+        kv.emplace(std::string(l.key), RawValue{std::string(l.value), l.number});
+        keywords_seen = true;
+      } else {
+        fail(l, "META_STOP", "META_STOP closing the META_START of line " + std::to_string(start_line),
+             gotText(l.text));
+      }
+    }
+    if (i >= lines_.size()) {
+      throw InputError(source_, last_line_, "META_STOP",
+                       "META_STOP closing the META_START of line " + std::to_string(start_line),
+                       "end of file reached");
+    }
+    const Line& stop = lines_[i];
+    for (const char* key : kMandatoryMetadata) {
+      if (kv.find(key) == kv.end()) {
+        fail(stop, key, "the mandatory metadata keyword (502.0-B-2 Table 5-3)",
+             "missing in the metadata started on line " + std::to_string(start_line));
+      }
+    }
+    OemMetadata& m = seg.metadata;
+    m.object_name = kv.at("OBJECT_NAME").value;
+    m.object_id = kv.at("OBJECT_ID").value;
+    const RawValue& centre = kv.at("CENTER_NAME");
+    if (!centreOf(centre.value)) {
+      throw InputError(source_, centre.line, "CENTER_NAME", kCentreExpected, gotText(centre.value));
+    }
+    m.center_name = centre.value;
+    const RawValue& frame = kv.at("REF_FRAME");
+    if (!axesOf(frame.value)) {
+      throw InputError(source_, frame.line, "REF_FRAME", kFrameExpected, gotText(frame.value));
+    }
+    m.ref_frame = frame.value;
+    const RawValue& ts = kv.at("TIME_SYSTEM");
+    const auto scale = timeSystemOf(ts.value);
+    if (!scale) throw InputError(source_, ts.line, "TIME_SYSTEM", kTimeExpected, gotText(ts.value));
+    m.time_system = *scale;
+    auto epoch = [&](const char* key) -> std::optional<Epoch> {
+      const auto it = kv.find(key);
+      if (it == kv.end()) return std::nullopt;
+      return parseCcsdsEpoch(it->second.value, m.time_system, source_, it->second.line, key);
+    };
+    m.start_time = *epoch("START_TIME");
+    m.stop_time = *epoch("STOP_TIME");
+    m.ref_frame_epoch = epoch("REF_FRAME_EPOCH");
+    m.useable_start_time = epoch("USEABLE_START_TIME");
+    m.useable_stop_time = epoch("USEABLE_STOP_TIME");
+    if (m.stop_time < m.start_time) {
+      throw InputError(source_, kv.at("STOP_TIME").line, "STOP_TIME", "STOP_TIME not before START_TIME");
+    }
+    for (const char* key : {"USEABLE_START_TIME", "USEABLE_STOP_TIME"}) {
+      const auto& t = std::string_view(key) == "USEABLE_START_TIME" ? m.useable_start_time
+                                                                     : m.useable_stop_time;
+      if (t && (*t < m.start_time || *t > m.stop_time)) {
+        throw InputError(source_, kv.at(key).line, key, "an epoch within [START_TIME, STOP_TIME]");
+      }
+    }
+    if (m.useable_start_time && m.useable_stop_time && *m.useable_stop_time < *m.useable_start_time) {
+      throw InputError(source_, kv.at("USEABLE_STOP_TIME").line, "USEABLE_STOP_TIME",
+                       "USEABLE_STOP_TIME not before USEABLE_START_TIME");
+    }
+    if (const auto it = kv.find("INTERPOLATION"); it != kv.end()) {
+      const std::string u = upper(it->second.value);
+      if (u != "HERMITE" && u != "LAGRANGE" && u != "LINEAR") {
+        throw InputError(source_, it->second.line, "INTERPOLATION", "HERMITE, LAGRANGE or LINEAR",
+                         gotText(it->second.value));
+      }
+      m.interpolation = it->second.value;
+    }
+    if (const auto it = kv.find("INTERPOLATION_DEGREE"); it != kv.end()) {
+      const std::string& v = it->second.value;
+      int d = 0;
+      const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), d);
+      if (ec != std::errc() || ptr != v.data() + v.size() || d < 1 || d > 32) {
+        throw InputError(source_, it->second.line, "INTERPOLATION_DEGREE", "an integer in 1..32",
+                         gotText(v));
+      }
+      m.interpolation_degree = d;
+    }
+    return i + 1;
+  }
+
+  // 502.0-B-2 §5.2.4: ephemeris data lines. Returns the index of the line that ends the data.
+  std::size_t parseData(std::size_t i, OemSegment& seg) {
+    const OemMetadata& m = seg.metadata;
+    std::size_t columns = 0;
+    std::size_t first_line = 0;
+    for (; i < lines_.size(); ++i) {
+      const Line& l = lines_[i];
+      if (l.kind == Kind::MetaStart || l.kind == Kind::CovStart) break;
+      if (l.kind == Kind::Comment) {
+        if (!seg.lines.empty()) {
+          fail(l, "COMMENT", "comments only at the start of the ephemeris data (502.0-B-2 §7.8)");
+        }
+        seg.data_comments.emplace_back(l.value);
+        continue;
+      }
+      if (l.kind == Kind::KeyValue) {
+        fail(l, l.key, "an ephemeris data line, META_START or COVARIANCE_START",
+             "keyword not allowed in the data section");
+      }
+      if (l.kind != Kind::Raw) {
+        fail(l, "ephemeris data", "an ephemeris data line, META_START or COVARIANCE_START",
+             gotText(l.text));
+      }
+      const auto tok = splitWhitespace(l.text);
+      if (tok.size() != 7 && tok.size() != 10) {
+        fail(l, "ephemeris data line",
+             "an epoch and 6 numbers (X Y Z X_DOT Y_DOT Z_DOT), or 9 with accelerations",
+             "got " + std::to_string(tok.size()) + " columns");
+      }
+      if (columns == 0) {
+        columns = tok.size();
+        first_line = l.number;
+      } else if (tok.size() != columns) {
+        fail(l, "ephemeris data line",
+             std::to_string(columns) + " columns like the first data line (line " +
+                 std::to_string(first_line) + ")",
+             "got " + std::to_string(tok.size()));
+      }
+      OemDataLine d;
+      d.epoch = parseCcsdsEpoch(tok[0], m.time_system, source_, l.number, "EPOCH");
+      double v[9];
+      for (std::size_t c = 1; c < tok.size(); ++c) {
+        v[c - 1] = toSi(parseReal(tok[c], source_, l.number, kDataFields[c - 1]), units::kKilometre,
+                        source_, l.number, kDataFields[c - 1]);
+      }
+      d.pv.position_m = {v[0], v[1], v[2]};
+      d.pv.velocity_mps = {v[3], v[4], v[5]};
+      if (tok.size() == 10) d.acceleration_mps2 = Eigen::Vector3d(v[6], v[7], v[8]);
+      if (!seg.lines.empty() && !(seg.lines.back().epoch < d.epoch)) {
+        fail(l, "EPOCH", "epochs strictly increasing within a segment (502.0-B-2 §5.2.4)",
+             gotText(tok[0]));
+      }
+      if (d.epoch < m.start_time || d.epoch > m.stop_time) {
+        fail(l, "EPOCH", "an epoch within [START_TIME, STOP_TIME] of the segment", gotText(tok[0]));
+      }
+      seg.lines.push_back(std::move(d));
+    }
+    if (seg.lines.empty()) {
+      const std::size_t where = i < lines_.size() ? lines_[i].number : last_line_;
+      throw InputError(source_, where, "ephemeris data line",
+                       "at least one data line after the META_STOP of the segment started on line " +
+                           std::to_string(seg.meta_start_line));
+    }
+    return i;
+  }
+
+  // 502.0-B-2 §5.2.5, Table 5-4: COVARIANCE_START, then per matrix [COMMENT] EPOCH
+  // [COV_REF_FRAME] and 6 rows of the lower triangle (1..6 values), COVARIANCE_STOP.
+  std::size_t parseCovariance(std::size_t i, OemSegment& seg) {
+    const std::size_t start_line = lines_[i].number;
+    ++i;
+    std::optional<OemCovariance> cur;
+    int row = 0;
+    std::vector<std::string> pending_comments;
+    auto finish = [&](const Line& l) {
+      if (cur) {
+        if (row != 6) {
+          fail(l, "covariance", "6 rows of the lower-triangular covariance (502.0-B-2 §5.2.5)",
+               "got " + std::to_string(row) + " rows");
+        }
+        seg.covariances.push_back(std::move(*cur));
+        cur.reset();
+      }
+    };
+    for (; i < lines_.size(); ++i) {
+      const Line& l = lines_[i];
+      if (l.kind == Kind::CovStop) {
+        finish(l);
+        if (!pending_comments.empty()) fail(l, "COMMENT", "a covariance EPOCH after the comments");
+        if (seg.covariances.empty()) fail(l, "EPOCH", "at least one covariance matrix");
+        return i + 1;
+      }
+      if (l.kind == Kind::Comment) {
+        if (cur && row != 6) fail(l, "COMMENT", "covariance rows, not a comment, inside a matrix");
+        finish(l);
+        pending_comments.emplace_back(l.value);
+      } else if (l.kind == Kind::KeyValue && l.key == "EPOCH") {
+        finish(l);
+        cur.emplace();
+        cur->comments = std::move(pending_comments);
+        pending_comments.clear();
+        cur->epoch = parseCcsdsEpoch(l.value, seg.metadata.time_system, source_, l.number, "EPOCH");
+        row = 0;
+      } else if (l.kind == Kind::KeyValue && l.key == "COV_REF_FRAME") {
+        if (!cur || row != 0 || cur->cov_ref_frame) {
+          fail(l, "COV_REF_FRAME", "COV_REF_FRAME once, right after the covariance EPOCH");
+        }
+        if (l.value.empty()) fail(l, "COV_REF_FRAME", "a value");
+        cur->cov_ref_frame = std::string(l.value);
+      } else if (l.kind == Kind::Raw) {
+        if (!cur) fail(l, "EPOCH", "'EPOCH = ...' before the covariance rows", gotText(l.text));
+        if (row >= 6) fail(l, "covariance", "6 rows then EPOCH or COVARIANCE_STOP", gotText(l.text));
+        const auto tok = splitWhitespace(l.text);
+        if (tok.size() != static_cast<std::size_t>(row + 1)) {
+          fail(l, "covariance", std::to_string(row + 1) + " values on lower-triangle row " +
+                                    std::to_string(row + 1),
+               "got " + std::to_string(tok.size()));
+        }
+        // km^2, km^2/s, km^2/s^2 -> m^2, m^2/s, m^2/s^2: one factor 1e6 for every element.
+        constexpr double kKm2 = units::kKilometre * units::kKilometre;
+        for (int c = 0; c <= row; ++c) {
+          const double v = toSi(parseReal(tok[static_cast<std::size_t>(c)], source_, l.number, "covariance"),
+                                kKm2, source_, l.number, "covariance");
+          cur->covariance_si(row, c) = v;
+          cur->covariance_si(c, row) = v;
+        }
+        ++row;
+      } else {
+        fail(l, "COVARIANCE_STOP",
+             "COVARIANCE_STOP closing the COVARIANCE_START of line " + std::to_string(start_line),
+             gotText(l.text));
+      }
+    }
+    throw InputError(source_, last_line_, "COVARIANCE_STOP",
+                     "COVARIANCE_STOP closing the COVARIANCE_START of line " + std::to_string(start_line),
+                     "end of file reached");
+  }
+
+  const std::string& source_;
+  std::vector<Line> lines_;
+  std::size_t last_line_ = 0;
+};
+
+// ---- writer helpers -----------------------------------------------------------------
+
+void checkSingleLine(const std::string& text, const char* field) {
+  if (text.find_first_of("\r\n") != std::string::npos) {
+    throw InputError("(OEM in memory)", 0, field, "a single line of text");
+  }
+}
+
+}  // namespace
+
+// ---- OemSegment -----------------------------------------------------------------------
+
+std::optional<FrameId> OemSegment::lnssFrame() const {
+  const auto c = centreOf(metadata.center_name);
+  const auto a = axesOf(metadata.ref_frame);
+  if (!c || !a) return std::nullopt;
+  switch (*c) {
+    case Centre::Earth:
+      if (*a == Axes::Icrs) return FrameId::GCRF;
+      if (*a == Axes::Itrf) return FrameId::ITRF;
+      if (*a == Axes::Teme) return FrameId::TEME;
+      return std::nullopt;
+    case Centre::Moon:
+      if (*a == Axes::Icrs) return FrameId::MoonInertial;
+      if (*a == Axes::MoonPa) return FrameId::MoonPA;
+      if (*a == Axes::MoonMe) return FrameId::MoonME;
+      return std::nullopt;
+    case Centre::SolarSystemBarycentre:
+      if (*a == Axes::Icrs && upper(metadata.ref_frame) != "GCRF") return FrameId::ICRF;
+      return std::nullopt;
+    case Centre::EarthMoonBarycentre:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+Trajectory OemSegment::trajectory(std::optional<InterpolationSettings> override_settings) const {
+  const auto frame = lnssFrame();
+  if (!frame) {
+    const bool emb = centreOf(metadata.center_name) == Centre::EarthMoonBarycentre;
+    throw InputError(source, meta_start_line, emb ? "CENTER_NAME" : "REF_FRAME",
+                     "a CENTER_NAME/REF_FRAME pair with an lnss frame (EARTH with ICRF/GCRF/EME2000/"
+                     "ITRF/TEME, MOON with ICRF/GCRF/EME2000/MOON_PA/MOON_ME, SOLAR SYSTEM "
+                     "BARYCENTER with ICRF)",
+                     gotText(metadata.center_name + " / " + metadata.ref_frame) +
+                         (emb ? "; lnss cannot convert Earth-Moon-barycentre states" : ""));
+  }
+  InterpolationSettings s;
+  if (override_settings) {
+    s = *override_settings;
+  } else if (metadata.interpolation) {
+    const std::string u = upper(*metadata.interpolation);
+    if (u == "LAGRANGE") {
+      s.method = InterpolationMethod::Lagrange;
+      s.lagrange_degree = metadata.interpolation_degree.value_or(7);
+    } else if (u == "LINEAR") {
+      s.method = InterpolationMethod::Lagrange;
+      s.lagrange_degree = 1;
+    }
+  }
+  std::vector<Trajectory::Node> nodes;
+  nodes.reserve(lines.size());
+  for (const OemDataLine& d : lines) nodes.push_back({d.epoch, d.pv, d.acceleration_mps2});
+  return Trajectory(*frame, std::move(nodes), s, source.empty() ? metadata.object_name : source);
+}
+
+// ---- reading --------------------------------------------------------------------------
+
+OemFile parseOem(std::string_view text, const std::string& source) {
+  return Parser(text, source).run();
+}
+
+OemFile readOem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "file", "a readable OEM file", "cannot open");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parseOem(ss.str(), path);
+}
+
+// ---- writing --------------------------------------------------------------------------
+
+std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
+  const int dec = std::clamp(options.epoch_decimals, 0, 12);
+  std::string out;
+  auto kv = [&](const char* key, const std::string& value) {
+    checkSingleLine(value, key);
+    out += key;
+    out += " = ";
+    out += value;
+    out += '\n';
+  };
+  auto comments = [&](const std::vector<std::string>& cs) {
+    for (const std::string& c : cs) {
+      checkSingleLine(c, "COMMENT");
+      out += c.empty() ? "COMMENT\n" : "COMMENT " + c + "\n";
+    }
+  };
+  kv("CCSDS_OEM_VERS", file.header.version.empty() ? "2.0" : file.header.version);
+  comments(file.header.comments);
+  kv("CREATION_DATE", file.header.creation_date.toIso8601(TimeScale::UTC, dec));
+  kv("ORIGINATOR", file.header.originator);
+  for (const OemSegment& seg : file.segments) {
+    const OemMetadata& m = seg.metadata;
+    const TimeScale ts = m.time_system;
+    auto iso = [&](const Epoch& e) { return e.toIso8601(ts, dec); };
+    out += "\nMETA_START\n";
+    comments(m.comments);
+    kv("OBJECT_NAME", m.object_name);
+    kv("OBJECT_ID", m.object_id);
+    kv("CENTER_NAME", m.center_name);
+    kv("REF_FRAME", m.ref_frame);
+    if (m.ref_frame_epoch) kv("REF_FRAME_EPOCH", iso(*m.ref_frame_epoch));
+    kv("TIME_SYSTEM", timeSystemName(ts));
+    kv("START_TIME", iso(m.start_time));
+    if (m.useable_start_time) kv("USEABLE_START_TIME", iso(*m.useable_start_time));
+    if (m.useable_stop_time) kv("USEABLE_STOP_TIME", iso(*m.useable_stop_time));
+    kv("STOP_TIME", iso(m.stop_time));
+    if (m.interpolation) kv("INTERPOLATION", *m.interpolation);
+    if (m.interpolation_degree) kv("INTERPOLATION_DEGREE", std::to_string(*m.interpolation_degree));
+    out += "META_STOP\n\n";
+    comments(seg.data_comments);
+    for (const OemDataLine& d : seg.lines) {
+      out += iso(d.epoch);
+      for (int k = 0; k < 3; ++k) out += ' ' + siToText(d.pv.position_m[k], units::kKilometre);
+      for (int k = 0; k < 3; ++k) out += ' ' + siToText(d.pv.velocity_mps[k], units::kKilometre);
+      if (d.acceleration_mps2) {
+        for (int k = 0; k < 3; ++k) out += ' ' + siToText((*d.acceleration_mps2)[k], units::kKilometre);
+      }
+      out += '\n';
+    }
+    if (!seg.covariances.empty()) {
+      out += "\nCOVARIANCE_START\n";
+      constexpr double kKm2 = units::kKilometre * units::kKilometre;
+      for (const OemCovariance& c : seg.covariances) {
+        comments(c.comments);
+        kv("EPOCH", iso(c.epoch));
+        if (c.cov_ref_frame) kv("COV_REF_FRAME", *c.cov_ref_frame);
+        for (int r = 0; r < 6; ++r) {
+          for (int col = 0; col <= r; ++col) {
+            if (col > 0) out += ' ';
+            out += siToText(c.covariance_si(r, col), kKm2);
+          }
+          out += '\n';
+        }
+      }
+      out += "COVARIANCE_STOP\n";
+    }
+  }
+  // The writer never emits what its reader rejects (epochs merged by rounding, empty values...).
+  (void)parseOem(out, "(OEM being written)");
+  return out;
+}
+
+void writeOem(const std::string& path, const OemFile& file, const OemWriteOptions& options) {
+  const std::string text = formatOem(file, options);
+  const std::string tmp = path + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path, 0, "file", "a writable path", "cannot create " + tmp);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw InputError(path, 0, "file", "a writable path", "write to " + tmp + " failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw InputError(path, 0, "file", "a writable path", "rename failed: " + ec.message());
+  }
+}
+
+// ---- building from a Trajectory ----------------------------------------------------------
+
+OemSegment oemSegmentFrom(const Trajectory& traj, const OemObject& object, TimeScale time_system) {
+  OemSegment seg;
+  OemMetadata& m = seg.metadata;
+  m.object_name = object.name;
+  m.object_id = object.id;
+  switch (traj.frame()) {
+    case FrameId::GCRF: m.center_name = "EARTH"; m.ref_frame = "GCRF"; break;
+    case FrameId::MoonInertial: m.center_name = "MOON"; m.ref_frame = "ICRF"; break;
+    case FrameId::ICRF: m.center_name = "SOLAR SYSTEM BARYCENTER"; m.ref_frame = "ICRF"; break;
+    case FrameId::ITRF: m.center_name = "EARTH"; m.ref_frame = "ITRF2000"; break;
+    case FrameId::TEME: m.center_name = "EARTH"; m.ref_frame = "TEME"; break;
+    case FrameId::MoonPA: m.center_name = "MOON"; m.ref_frame = "MOON_PA"; break;
+    case FrameId::MoonME: m.center_name = "MOON"; m.ref_frame = "MOON_ME"; break;
+    case FrameId::EarthMoonRotating:
+      throw InputError(traj.dataset(), 0, "REF_FRAME",
+                       "a frame with a CCSDS REF_FRAME (EarthMoonRotating has none)");
+  }
+  m.time_system = time_system;
+  const auto [t0, t1] = traj.span();
+  m.start_time = t0;
+  m.stop_time = t1;
+  if (traj.interpolation().method == InterpolationMethod::Lagrange) {
+    m.interpolation = "LAGRANGE";
+    m.interpolation_degree = traj.interpolation().lagrange_degree;
+  } else {
+    m.interpolation = "HERMITE";
+    m.interpolation_degree = traj.hasAccelerations() ? 5 : 3;
+  }
+  seg.lines.reserve(traj.size());
+  for (const Trajectory::Node& n : traj.nodes()) seg.lines.push_back({n.epoch, n.pv, n.acceleration_mps2});
+  return seg;
+}
+
+OemFile makeOem(std::vector<OemSegment> segments, std::string originator, const Epoch& creation_date,
+                std::vector<std::string> comments) {
+  OemFile f;
+  f.header.version = "2.0";
+  f.header.comments = std::move(comments);
+  f.header.creation_date = creation_date;
+  f.header.originator = std::move(originator);
+  f.segments = std::move(segments);
+  return f;
+}
+
+}  // namespace lnss::orbit

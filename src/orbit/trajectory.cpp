@@ -1,0 +1,189 @@
+// Sampled trajectories: node table, Hermite and Lagrange interpolation (see trajectory.hpp).
+#include "lnss/orbit/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "lnss/core/error.hpp"
+
+namespace lnss::orbit {
+
+namespace {
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+std::string spanText(const Epoch& a, const Epoch& b) {
+  return a.toIso8601(TimeScale::TAI, 6) + " TAI .. " + b.toIso8601(TimeScale::TAI, 6) + " TAI";
+}
+
+}  // namespace
+
+void InterpolationSettings::validate() const {
+  if (lagrange_degree < 1 || lagrange_degree > 32) {
+    throw InputError("interpolation settings", 0, "lagrange_degree", "an integer in 1..32",
+                     "got " + std::to_string(lagrange_degree));
+  }
+}
+
+Trajectory::Trajectory(FrameId frame, std::vector<Node> nodes, InterpolationSettings settings,
+                       std::string dataset)
+    : frame_(frame), nodes_(std::move(nodes)), settings_(settings), dataset_(std::move(dataset)) {
+  settings_.validate();
+  if (nodes_.size() < 2) {
+    throw InputError(dataset_, 0, "nodes", "at least 2 states to interpolate between",
+                     "got " + std::to_string(nodes_.size()));
+  }
+  if (settings_.method == InterpolationMethod::Lagrange &&
+      nodes_.size() < static_cast<std::size_t>(settings_.lagrange_degree) + 1) {
+    throw InputError(dataset_, 0, "nodes",
+                     "at least degree+1 = " + std::to_string(settings_.lagrange_degree + 1) +
+                         " states for Lagrange interpolation",
+                     "got " + std::to_string(nodes_.size()));
+  }
+  const bool with_acc = nodes_.front().acceleration_mps2.has_value();
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& n = nodes_[i];
+    if (!finite(n.pv.position_m) || !finite(n.pv.velocity_mps)) {
+      throw InputError(dataset_, i + 1, "state", "finite position and velocity");
+    }
+    if (n.acceleration_mps2.has_value() != with_acc) {
+      throw InputError(dataset_, i + 1, "acceleration", "accelerations on every node or on none");
+    }
+    if (with_acc && !finite(*n.acceleration_mps2)) {
+      throw InputError(dataset_, i + 1, "acceleration", "a finite acceleration");
+    }
+    if (i > 0 && !(nodes_[i - 1].epoch < n.epoch)) {
+      throw InputError(dataset_, i + 1, "epoch", "epochs strictly increasing",
+                       n.epoch.toIso8601(TimeScale::TAI, 9) + " TAI does not follow " +
+                           nodes_[i - 1].epoch.toIso8601(TimeScale::TAI, 9) + " TAI");
+    }
+  }
+}
+
+void Trajectory::checkCoverage(const Epoch& t) const {
+  if (t < nodes_.front().epoch || t > nodes_.back().epoch) {
+    throw CoverageError(dataset_, t.toIso8601(TimeScale::TAI, 6) + " TAI",
+                        spanText(nodes_.front().epoch, nodes_.back().epoch));
+  }
+}
+
+std::size_t Trajectory::intervalIndex(const Epoch& t) const {
+  // First node strictly after t; the interval starts one before it (the last interval for t at
+  // the final node).
+  const auto it = std::upper_bound(nodes_.begin(), nodes_.end(), t,
+                                   [](const Epoch& e, const Node& n) { return e < n.epoch; });
+  const std::size_t after = static_cast<std::size_t>(it - nodes_.begin());
+  return std::min(after, nodes_.size() - 1) - 1;
+}
+
+PosVel Trajectory::state(const Epoch& t) const {
+  checkCoverage(t);
+  const std::size_t i = intervalIndex(t);
+  if (settings_.method == InterpolationMethod::Lagrange) return lagrange(i, t);
+  return hermite(i, t, nullptr);
+}
+
+std::optional<Eigen::Vector3d> Trajectory::acceleration(const Epoch& t) const {
+  checkCoverage(t);
+  if (!hasAccelerations()) return std::nullopt;
+  Eigen::Vector3d a_mps2;
+  (void)hermite(intervalIndex(t), t, &a_mps2);
+  return a_mps2;
+}
+
+PosVel Trajectory::hermite(std::size_t i, const Epoch& t, Eigen::Vector3d* acc_mps2) const {
+  const Node& n0 = nodes_[i];
+  const Node& n1 = nodes_[i + 1];
+  const double h_s = (n1.epoch - n0.epoch).toSeconds();
+  const double s = (t - n0.epoch).toSeconds() / h_s;  // in [0, 1]
+  const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+  const Eigen::Vector3d& p0 = n0.pv.position_m;
+  const Eigen::Vector3d& p1 = n1.pv.position_m;
+  // Derivatives scaled to the unit interval: d/ds = h d/dt.
+  const Eigen::Vector3d V0 = n0.pv.velocity_mps * h_s;
+  const Eigen::Vector3d V1 = n1.pv.velocity_mps * h_s;
+  PosVel out;
+  if (n0.acceleration_mps2 && n1.acceleration_mps2) {
+    // Quintic Hermite: matches p, p', p'' at both ends.
+    const Eigen::Vector3d A0 = *n0.acceleration_mps2 * (h_s * h_s);
+    const Eigen::Vector3d A1 = *n1.acceleration_mps2 * (h_s * h_s);
+    const double H0 = 1 - 10 * s3 + 15 * s4 - 6 * s5, H5 = 10 * s3 - 15 * s4 + 6 * s5;
+    const double H1 = s - 6 * s3 + 8 * s4 - 3 * s5, H4 = -4 * s3 + 7 * s4 - 3 * s5;
+    const double H2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5, H3 = 0.5 * s3 - s4 + 0.5 * s5;
+    const double D0 = -30 * s2 + 60 * s3 - 30 * s4, D5 = -D0;
+    const double D1 = 1 - 18 * s2 + 32 * s3 - 15 * s4, D4 = -12 * s2 + 28 * s3 - 15 * s4;
+    const double D2 = s - 4.5 * s2 + 6 * s3 - 2.5 * s4, D3 = 1.5 * s2 - 4 * s3 + 2.5 * s4;
+    out.position_m = H0 * p0 + H1 * V0 + H2 * A0 + H3 * A1 + H4 * V1 + H5 * p1;
+    out.velocity_mps = (D0 * p0 + D1 * V0 + D2 * A0 + D3 * A1 + D4 * V1 + D5 * p1) / h_s;
+    if (acc_mps2 != nullptr) {
+      const double E0 = -60 * s + 180 * s2 - 120 * s3, E5 = -E0;
+      const double E1 = -36 * s + 96 * s2 - 60 * s3, E4 = -24 * s + 84 * s2 - 60 * s3;
+      const double E2 = 1 - 9 * s + 18 * s2 - 10 * s3, E3 = 3 * s - 12 * s2 + 10 * s3;
+      *acc_mps2 = (E0 * p0 + E1 * V0 + E2 * A0 + E3 * A1 + E4 * V1 + E5 * p1) / (h_s * h_s);
+    }
+    return out;
+  }
+  // Cubic Hermite: matches p and p' at both ends.
+  const double h00 = 2 * s3 - 3 * s2 + 1, h01 = -2 * s3 + 3 * s2;
+  const double h10 = s3 - 2 * s2 + s, h11 = s3 - s2;
+  const double d00 = 6 * s2 - 6 * s, d01 = -d00;
+  const double d10 = 3 * s2 - 4 * s + 1, d11 = 3 * s2 - 2 * s;
+  out.position_m = h00 * p0 + h10 * V0 + h01 * p1 + h11 * V1;
+  out.velocity_mps = (d00 * p0 + d10 * V0 + d01 * p1 + d11 * V1) / h_s;
+  return out;
+}
+
+PosVel Trajectory::lagrange(std::size_t i, const Epoch& t) const {
+  const std::size_t npts = static_cast<std::size_t>(settings_.lagrange_degree) + 1;
+  // Window centred on the interval [i, i+1], moved inwards at the ends of the table.
+  const std::ptrdiff_t centred = static_cast<std::ptrdiff_t>(i + 1) -
+                                 static_cast<std::ptrdiff_t>(npts / 2);
+  const std::ptrdiff_t last_start = static_cast<std::ptrdiff_t>(nodes_.size() - npts);
+  const std::size_t start = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(centred, 0, last_start));
+  const Epoch& ref = nodes_[i].epoch;  // local time origin, keeps offsets small
+  const double tau_s = (t - ref).toSeconds();
+  PosVel out;
+  for (std::size_t j = start; j < start + npts; ++j) {
+    const double tj_s = (nodes_[j].epoch - ref).toSeconds();
+    double w = 1.0;
+    for (std::size_t k = start; k < start + npts; ++k) {
+      if (k == j) continue;
+      const double tk_s = (nodes_[k].epoch - ref).toSeconds();
+      w *= (tau_s - tk_s) / (tj_s - tk_s);
+    }
+    out.position_m += w * nodes_[j].pv.position_m;
+    out.velocity_mps += w * nodes_[j].pv.velocity_mps;
+  }
+  return out;
+}
+
+Trajectory Trajectory::resampled(const Duration& step) const {
+  if (step <= Duration()) {
+    throw InputError(dataset_, 0, "step", "a positive resampling step");
+  }
+  const Epoch first = nodes_.front().epoch, last = nodes_.back().epoch;
+  std::vector<Node> out;
+  auto add = [&](const Epoch& t) {
+    Node n{t, state(t), std::nullopt};
+    if (hasAccelerations()) n.acceleration_mps2 = acceleration(t);
+    out.push_back(std::move(n));
+  };
+  for (std::int64_t k = 0;; ++k) {
+    const Epoch t = first + step * k;
+    if (!(t < last)) break;
+    add(t);
+  }
+  add(last);
+  InterpolationSettings s = settings_;
+  if (s.method == InterpolationMethod::Lagrange) {
+    s.lagrange_degree = std::min<int>(s.lagrange_degree, static_cast<int>(out.size()) - 1);
+  }
+  return Trajectory(frame_, std::move(out), s, dataset_);
+}
+
+Trajectory Trajectory::withInterpolation(const InterpolationSettings& settings) const {
+  return Trajectory(frame_, nodes_, settings, dataset_);
+}
+
+}  // namespace lnss::orbit
