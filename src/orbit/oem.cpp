@@ -113,56 +113,59 @@ const char* timeSystemName(TimeScale s) {
 
 // ---- numbers and epochs ---------------------------------------------------------------
 
-//! A KVN real (502.0-B-2 §7.5: optional sign, decimal or exponent notation), finite.
-double parseReal(std::string_view tok, const std::string& file, std::size_t line, const char* field) {
+/*! A KVN real in file units (502.0-B-2 §7.5: optional sign, decimal or exponent notation)
+ *  converted to SI by shifting its decimal exponent by `si_exponent` (3 for km -> m, 6 for
+ *  km^2 -> m^2): the SI double is the correctly rounded value of the exact decimal number, so no
+ *  second rounding happens (a multiplication by 1000 would round twice, and could not reproduce
+ *  ~2 % of all doubles on the way back). Must be finite. */
+double parseSi(std::string_view tok, int si_exponent, const std::string& file, std::size_t line,
+               const char* field) {
   std::string_view t = tok;
   if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (t.empty() || ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v) ||
-      (!t.empty() && !(std::isdigit(static_cast<unsigned char>(t.front())) || t.front() == '-' ||
-                       t.front() == '.'))) {
-    throw InputError(file, line, field, "a finite number", gotText(tok));
+  const auto bad = [&]() -> double { throw InputError(file, line, field, "a finite number", gotText(tok)); };
+  if (t.empty() || !(std::isdigit(static_cast<unsigned char>(t.front())) || t.front() == '-' ||
+                     t.front() == '.')) {
+    return bad();
   }
-  return v;
-}
-
-//! A value in file units scaled to SI; the product must stay finite.
-double toSi(double file_value, double factor, const std::string& file, std::size_t line,
-            const char* field) {
-  const double v = file_value * factor;
-  if (!std::isfinite(v)) throw InputError(file, line, field, "a number whose SI value is finite");
-  return v;
-}
-
-//! The shortest text of a file-unit value that reads back (times `factor`) as `value_si`.
-std::string siToText(double value_si, double factor) {
-  double k = value_si / factor;
-  if (k * factor != value_si) {
-    // Multiplying by 1000 or 1e6 steps the result by < 1 ulp per ulp of k, so a neighbour of
-    // the rounded quotient always maps exactly back (checked up to 8 ulps either side).
-    double up = k, down = k;
-    bool found = false;
-    for (int i = 0; i < 8 && !found; ++i) {
-      up = std::nextafter(up, HUGE_VAL);
-      down = std::nextafter(down, -HUGE_VAL);
-      if (up * factor == value_si) {
-        k = up;
-        found = true;
-      } else if (down * factor == value_si) {
-        k = down;
-        found = true;
-      }
+  const std::size_t epos = t.find_first_of("eE");
+  const std::string_view mantissa = t.substr(0, epos);
+  long long exponent = 0;
+  if (epos != std::string_view::npos) {
+    std::string_view e = t.substr(epos + 1);
+    if (!e.empty() && e.front() == '+') e.remove_prefix(1);
+    const auto [p, ec] = std::from_chars(e.data(), e.data() + e.size(), exponent);
+    if (e.empty() || ec != std::errc() || p != e.data() + e.size() || exponent > 100000 ||
+        exponent < -100000) {
+      return bad();
     }
   }
-  char buf[40];
-  const auto res = std::to_chars(buf, buf + sizeof buf, k);
-  std::string s(buf, res.ptr);
-  for (char& c : s) {
-    if (c == 'e') c = 'E';
+  const std::string shifted = std::string(mantissa) + "e" + std::to_string(exponent + si_exponent);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(shifted.data(), shifted.data() + shifted.size(), v);
+  if (ec != std::errc() || ptr != shifted.data() + shifted.size() || !std::isfinite(v) ||
+      mantissa.find_first_of("eE") != std::string_view::npos) {
+    return bad();
   }
-  return s;
+  return v;
 }
+
+/*! The text, in file units, of an SI value: its shortest round-trip decimal (std::to_chars,
+ *  <= 17 significant digits) with the decimal exponent lowered by `si_exponent`. parseSi of that
+ *  text gives back `value_si` bit for bit. */
+std::string siToText(double value_si, int si_exponent) {
+  char buf[48];
+  const auto res = std::to_chars(buf, buf + sizeof buf, value_si, std::chars_format::scientific);
+  const std::string s(buf, res.ptr);
+  const std::size_t epos = s.find('e');
+  const int exponent = std::stoi(s.substr(epos + 1)) - si_exponent;
+  char exp_text[16];
+  std::snprintf(exp_text, sizeof exp_text, "E%+03d", exponent);
+  return s.substr(0, epos) + exp_text;
+}
+
+constexpr int kKmToM = 3;    // km -> m, km/s -> m/s, km/s^2 -> m/s^2
+static_assert(units::kKilometre == 1e3, "the decimal shifts below are units::kKilometre");
+constexpr int kKm2ToM2 = 6;  // km^2 -> m^2 (and /s, /s^2)
 
 /*! A CCSDS epoch "YYYY-MM-DDThh:mm:ss[.d..][Z]" or "YYYY-DDDThh:mm:ss[.d..][Z]"
  *  (502.0-B-2 §7.5.10) in `scale`. */
@@ -257,7 +260,7 @@ class Parser {
       if (nl == std::string_view::npos) break;
       pos = nl + 1;
     }
-    last_line_ = number;
+    last_line_ = lines_.empty() ? number : lines_.back().number;  // "end of file" = last non-blank line
   }
 
   OemFile run() {
@@ -482,8 +485,7 @@ class Parser {
       d.epoch = parseCcsdsEpoch(tok[0], m.time_system, source_, l.number, "EPOCH");
       double v[9];
       for (std::size_t c = 1; c < tok.size(); ++c) {
-        v[c - 1] = toSi(parseReal(tok[c], source_, l.number, kDataFields[c - 1]), units::kKilometre,
-                        source_, l.number, kDataFields[c - 1]);
+        v[c - 1] = parseSi(tok[c], kKmToM, source_, l.number, kDataFields[c - 1]);
       }
       d.pv.position_m = {v[0], v[1], v[2]};
       d.pv.velocity_mps = {v[3], v[4], v[5]};
@@ -559,10 +561,8 @@ class Parser {
                "got " + std::to_string(tok.size()));
         }
         // km^2, km^2/s, km^2/s^2 -> m^2, m^2/s, m^2/s^2: one factor 1e6 for every element.
-        constexpr double kKm2 = units::kKilometre * units::kKilometre;
         for (int c = 0; c <= row; ++c) {
-          const double v = toSi(parseReal(tok[static_cast<std::size_t>(c)], source_, l.number, "covariance"),
-                                kKm2, source_, l.number, "covariance");
+          const double v = parseSi(tok[static_cast<std::size_t>(c)], kKm2ToM2, source_, l.number, "covariance");
           cur->covariance_si(row, c) = v;
           cur->covariance_si(c, row) = v;
         }
@@ -707,16 +707,15 @@ std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
     comments(seg.data_comments);
     for (const OemDataLine& d : seg.lines) {
       out += iso(d.epoch);
-      for (int k = 0; k < 3; ++k) out += ' ' + siToText(d.pv.position_m[k], units::kKilometre);
-      for (int k = 0; k < 3; ++k) out += ' ' + siToText(d.pv.velocity_mps[k], units::kKilometre);
+      for (int k = 0; k < 3; ++k) out += ' ' + siToText(d.pv.position_m[k], kKmToM);
+      for (int k = 0; k < 3; ++k) out += ' ' + siToText(d.pv.velocity_mps[k], kKmToM);
       if (d.acceleration_mps2) {
-        for (int k = 0; k < 3; ++k) out += ' ' + siToText((*d.acceleration_mps2)[k], units::kKilometre);
+        for (int k = 0; k < 3; ++k) out += ' ' + siToText((*d.acceleration_mps2)[k], kKmToM);
       }
       out += '\n';
     }
     if (!seg.covariances.empty()) {
       out += "\nCOVARIANCE_START\n";
-      constexpr double kKm2 = units::kKilometre * units::kKilometre;
       for (const OemCovariance& c : seg.covariances) {
         comments(c.comments);
         kv("EPOCH", iso(c.epoch));
@@ -724,7 +723,7 @@ std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
         for (int r = 0; r < 6; ++r) {
           for (int col = 0; col <= r; ++col) {
             if (col > 0) out += ' ';
-            out += siToText(c.covariance_si(r, col), kKm2);
+            out += siToText(c.covariance_si(r, col), kKm2ToM2);
           }
           out += '\n';
         }

@@ -38,12 +38,17 @@
 //   the same count through a segment (§5.2.4), finite numbers; data epochs strictly increasing
 //   and inside [START_TIME, STOP_TIME], USEABLE_* inside them too; at least one data line.
 //
-// Writing: numbers are written in the shortest form that reads back to the *same* SI double
-//   (the km value is chosen so that value_km * 1000 == value_m bit for bit; <= 17 significant
-//   digits), so Trajectory -> OEM -> Trajectory is bit-identical in positions, velocities,
-//   accelerations and covariances. Epochs are written with `epoch_decimals` (default 9) decimals
-//   of seconds in the segment's TIME_SYSTEM: the epoch round trip is exact to < 0.5 ns + the
-//   scale conversion noise (< 1e-12 s; exact for epochs on whole nanoseconds of UTC/TAI/TT/GPS).
+// Units at the edge: the file's km (km/s, km/s^2, km^2...) become SI by shifting the decimal
+//   exponent of the text (x 10^3, x 10^6 = units::kKilometre, its square) before the one
+//   decimal->double rounding, so a value is the correctly rounded SI double of the decimal text.
+// Writing: numbers are the shortest decimal that reads back to the same SI double (std::to_chars,
+//   <= 17 significant digits) with the exponent lowered by 3 (or 6), e.g. "-5.809073402E+03", so
+//   Trajectory -> OEM -> Trajectory is bit-identical in positions, velocities, accelerations and
+//   covariances (a plain "x 1000" could not do it: ~2 % of doubles are not k*1000 for any k).
+//   Epochs are written with `epoch_decimals` (default 9) decimals of seconds in the segment's
+//   TIME_SYSTEM: the epoch round trip is within 0.5 ns (rounding to 9 decimals) plus the scale
+//   conversion noise (< 1e-12 s for TDB); epochs on whole nanoseconds of UTC/TAI/TT/GPS come back
+//   to 1e-14 s (the parse of the fraction), and read -> write -> read reproduces epochs exactly.
 //   writeOem goes through a temporary file renamed over `path` (atomic on POSIX), and refuses to
 //   write a message its own reader would reject.
 //
