@@ -45,6 +45,29 @@ double visibleFraction(const Vector3d& s_m, const Vector3d& d_m, double body_rad
 
 }  // namespace
 
+void LunarForceModel::differentiateNodes(HermiteTable& t, std::size_t nodes) {
+  const double h = t.step_s;
+  const int w = t.width;
+  auto y = [&](std::size_t k, int i) { return t.y[k * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)]; };
+  for (std::size_t k = 0; k < nodes; ++k) {
+    for (int i = 0; i < w; ++i) {
+      double d = 0;
+      if (k >= 2 && k + 2 < nodes) {
+        d = (y(k - 2, i) - 8 * y(k - 1, i) + 8 * y(k + 1, i) - y(k + 2, i)) / (12 * h);
+      } else if (k < 2) {  // one-sided 5-point formulas at the start (inside the 1-day margin)
+        const std::size_t b = 0;
+        d = k == 0 ? (-25 * y(b, i) + 48 * y(b + 1, i) - 36 * y(b + 2, i) + 16 * y(b + 3, i) - 3 * y(b + 4, i)) / (12 * h)
+                   : (-3 * y(b, i) - 10 * y(b + 1, i) + 18 * y(b + 2, i) - 6 * y(b + 3, i) + y(b + 4, i)) / (12 * h);
+      } else {  // and mirrored at the end
+        const std::size_t e = nodes - 1;
+        d = k == e ? (25 * y(e, i) - 48 * y(e - 1, i) + 36 * y(e - 2, i) - 16 * y(e - 3, i) + 3 * y(e - 4, i)) / (12 * h)
+                   : (3 * y(e, i) + 10 * y(e - 1, i) - 18 * y(e - 2, i) + 6 * y(e - 3, i) - y(e - 4, i)) / (12 * h);
+      }
+      t.ydot[k * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)] = d;
+    }
+  }
+}
+
 void ForceModelSettings::validate() const {
   std::vector<InputError> e;
   if (degree < 0) e.emplace_back(kSettingsFile, 0, "degree", "an integer >= 0", "got " + std::to_string(degree));
@@ -114,9 +137,7 @@ LunarForceModel::LunarForceModel(const ForceModelSettings& settings, GravityFiel
     const PosVel s = ephemeris.state(Body::Sun, Body::Moon, t);
     for (int i = 0; i < 3; ++i) {
       earth_.y[3 * k + i] = e.position_m[i];
-      earth_.ydot[3 * k + i] = e.velocity_mps[i];
       sun_.y[3 * k + i] = s.position_m[i];
-      sun_.ydot[3 * k + i] = s.velocity_mps[i];
     }
     Matrix3d R, Rdot;  // ICRF -> MoonME
     icrfToMoonMe(t, R, Rdot);
@@ -126,6 +147,11 @@ LunarForceModel::LunarForceModel(const ForceModelSettings& settings, GravityFiel
       rotation_.ydot[9 * k + i] = Rpadot.data()[i];
     }
   }
+  // Node derivatives from the node positions (5-point differences, error h^4/30 |x^(5)|:
+  // 3e-7 m/s for the Earth at h = 1 h), not from the ephemeris velocities: ERFA's Moon98
+  // velocity differs from the derivative of its own position by ~3 mm/s, which through the
+  // Hermite basis (max 0.148 h) would put ~1 m errors between the nodes.
+  for (HermiteTable* t : {&earth_, &sun_}) differentiateNodes(*t, nodes);
   if (settings_.srp) {
     const double p_Npm2 = kSolarIrradiance1Au_Wpm2 / units::kSpeedOfLight_mps;
     srp_k_ = p_Npm2 * units::kAstronomicalUnit * units::kAstronomicalUnit * settings_.cr *

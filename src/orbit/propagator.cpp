@@ -17,7 +17,9 @@ namespace odeint = boost::numeric::odeint;
 
 namespace {
 
-using State = std::array<double, 6>;  // [x, y, z, vx, vy, vz]: m, m/s, MoonInertial
+// [x, y, z, T vx, T vy, T vz]: m, MoonInertial; velocities scaled by T = time_scale_s so that
+// abs_tol_m means metres for all six components (see propagator.hpp).
+using State = std::array<double, 6>;
 using BaseStepper = odeint::runge_kutta_fehlberg78<State>;
 using ControlledStepper = odeint::result_of::make_controlled<BaseStepper>::type;
 
@@ -82,6 +84,8 @@ void PropagatorSettings::validate() const {
   if (!(rel_tol >= 0 && rel_tol < 1e-2)) e.emplace_back(f, 0, "rel_tol", "0 <= rel_tol < 1e-2", "got " + std::to_string(rel_tol));
   if (!(rel_tol > 0 || abs_tol_m > 0)) e.emplace_back(f, 0, "rel_tol", "a positive tolerance");
   if (!(max_step_s > 0 && std::isfinite(max_step_s))) e.emplace_back(f, 0, "max_step_s", "> 0 s", "got " + std::to_string(max_step_s));
+  if (!(time_scale_s > 0 && std::isfinite(time_scale_s)))
+    e.emplace_back(f, 0, "time_scale_s", "> 0 s", "got " + std::to_string(time_scale_s));
   if (!(initial_step_s > 0 && initial_step_s <= max_step_s))
     e.emplace_back(f, 0, "initial_step_s", "0 < initial_step_s <= max_step_s", "got " + std::to_string(initial_step_s));
   if (!e.empty()) throw InputError::combine(e);
@@ -97,30 +101,33 @@ PropagationStatistics NumericalPropagator::run(std::vector<double>& times_s, con
                                                PosVel* final_state) const {
   Monitor monitor;
   monitor.t0 = &force_->referenceEpoch();
+  const double T = settings_.time_scale_s;
   State x{x0.position_m.x(), x0.position_m.y(), x0.position_m.z(),
-          x0.velocity_mps.x(), x0.velocity_mps.y(), x0.velocity_mps.z()};
+          T * x0.velocity_mps.x(), T * x0.velocity_mps.y(), T * x0.velocity_mps.z()};
   if (!std::isfinite(x[0] + x[1] + x[2] + x[3] + x[4] + x[5]))
     throw NumericalError("numerical propagation: non-finite initial state");
   const ForceModel& f = *force_;
   std::int64_t evaluations = 0;
-  auto system = [&f, &evaluations](const State& s, State& dsdt, double t) {
+  const double inv_T = 1.0 / T;
+  auto system = [&f, &evaluations, T, inv_T](const State& s, State& dsdt, double t) {
     ++evaluations;
-    const Eigen::Vector3d r(s[0], s[1], s[2]), v(s[3], s[4], s[5]);
+    const Eigen::Vector3d r(s[0], s[1], s[2]), v(s[3] * inv_T, s[4] * inv_T, s[5] * inv_T);
     const Eigen::Vector3d a = f.acceleration(t, r, v);
-    dsdt = {s[3], s[4], s[5], a.x(), a.y(), a.z()};
+    dsdt = {v.x(), v.y(), v.z(), T * a.x(), T * a.y(), T * a.z()};
   };
   const Epoch& t0 = force_->referenceEpoch();
-  auto observer = [out, &t0](const State& s, double t) {
+  auto observer = [out, &t0, inv_T](const State& s, double t) {
     if (out) {
       out->push_back(StateVector{t0 + Duration::seconds(t), FrameId::MoonInertial,
-                                 PosVel{{s[0], s[1], s[2]}, {s[3], s[4], s[5]}}});
+                                 PosVel{{s[0], s[1], s[2]}, {s[3] * inv_T, s[4] * inv_T, s[5] * inv_T}}});
     }
   };
   const double span = times_s.back() - times_s.front();
   const double dir = span < 0 ? -1.0 : 1.0;
   const double dt0 = dir * std::min(settings_.initial_step_s, std::max(std::abs(span), 1e-9));
   MonitoredStepper stepper(
-      odeint::make_controlled(settings_.abs_tol_m, settings_.rel_tol, settings_.max_step_s, BaseStepper()),
+      // odeint (1.74) resets a too-large step to max_dt itself, sign included: pass it signed.
+      odeint::make_controlled(settings_.abs_tol_m, settings_.rel_tol, dir * settings_.max_step_s, BaseStepper()),
       &monitor);
   try {
     odeint::integrate_times(std::ref(stepper), system, x, times_s.begin(), times_s.end(), dt0, observer);
@@ -132,7 +139,7 @@ PropagationStatistics NumericalPropagator::run(std::vector<double>& times_s, con
   s.min_step_s = s.accepted_steps > 0 ? monitor.min_step_s : 0.0;
   s.max_step_s = monitor.max_step_s;
   s.mean_step_s = s.accepted_steps > 0 ? std::abs(span) / static_cast<double>(s.accepted_steps) : 0.0;
-  if (final_state) *final_state = PosVel{{x[0], x[1], x[2]}, {x[3], x[4], x[5]}};
+  if (final_state) *final_state = PosVel{{x[0], x[1], x[2]}, {x[3] * inv_T, x[4] * inv_T, x[5] * inv_T}};
   return s;
 }
 

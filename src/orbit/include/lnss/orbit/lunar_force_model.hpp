@@ -4,8 +4,9 @@
 // Concept: settings -> object. ForceModelSettings is a plain struct (from a scene or a test)
 // that validates itself; LunarForceModel is built from it, an Ephemeris and a span [t0, t1]
 // and is immutable afterwards. At construction it tabulates, at table_step_s nodes over the
-// span (plus one day either side), the Earth-from-Moon and Sun-from-Moon positions and
-// velocities and the ICRF -> MoonPA rotation and its rate, and acceleration() only evaluates
+// span (plus one day either side), the Earth-from-Moon and Sun-from-Moon positions (node
+// derivatives by 5-point differences of the node positions) and the ICRF -> MoonPA rotation
+// and its rate, and acceleration() only evaluates
 // cubic Hermite interpolants: no ephemeris call, no Epoch or time-scale conversion per call.
 //
 // Conventions: as ForceModel — MoonInertial (Moon-centred, ICRF axes), SI, dt_s seconds since
@@ -99,6 +100,7 @@ class LunarForceModel final : public ForceModel {
     int width = 0;
     void eval(double t_s, double* out) const;
   };
+  static void differentiateNodes(HermiteTable& t, std::size_t nodes);
   ForceModelSettings settings_;
   Epoch t0_;
   SphericalHarmonics gravity_;

@@ -9,12 +9,15 @@
 //
 // Conventions: states are PosVel in MoonInertial (Moon-centred, ICRF axes), m and m/s; times
 // are seconds from the force model's referenceEpoch() (dt_s) or Epochs at the boundary. The
-// error tolerance is odeint's: per step, |err_i| <= abs_tol + rel_tol |x_i| over the six
-// components (positions in m, velocities in m/s share the same abs_tol value).
+// error tolerance is odeint's per-step test, |err_i| <= abs_tol + rel_tol (|x_i| + h |x_i'|),
+// on the state [r, T v] with T = time_scale_s: velocities are integrated scaled by T so that
+// one tolerance in metres covers both halves (a velocity error δv counts as the δv T position
+// error it causes over T; T = 1000 s ~ r/v of a low lunar orbit). Without the scaling a
+// 1 mm tolerance would allow 1 mm/s per step, i.e. km after 61 days.
 // Impact: a step ending below kImpactRadius_m (1728 km, the lowest lunar terrain, ~1729 km
 // at Antoniadi crater, minus margin) throws NumericalError naming the UTC epoch.
 //
-//   PropagatorSettings ps;                                 // 1e-3 m, 1e-12, 600 s
+//   PropagatorSettings ps;                                 // 1e-5 m, 1e-12, 600 s
 //   NumericalPropagator prop(force_model, ps);
 //   PropagationResult res = prop.propagate(x0, Duration::days(61), Duration::seconds(60));
 //   res.samples.back().pv;  res.stats.accepted_steps;
@@ -32,10 +35,11 @@ namespace lnss::orbit {
 inline constexpr double kImpactRadius_m = 1728.0e3;
 
 struct PropagatorSettings {
-  double abs_tol_m = 1e-3;   //!< [m] (and m/s for velocities) absolute error per step
+  double abs_tol_m = 1e-5;   //!< [m] absolute error per step, on r and on T v (see above)
   double rel_tol = 1e-12;    //!< [-] relative error per step
   double max_step_s = 600.0; //!< [s] largest step the controller may take
   double initial_step_s = 10.0;  //!< [s] first trial step
+  double time_scale_s = 1000.0;  //!< [s] T in the scaled state [r, T v]
 
   void validate() const;
 };
