@@ -41,7 +41,7 @@ TEST(GravityReference, Gl0660bGrvCheckValuesAndBuiltInField) {
   const GravityField f = readGrvFile(file, kGl0660bGm_m3ps2, kLunarGravityRadius_m);
   EXPECT_EQ(f.degree, 80);
   EXPECT_EQ(f.cnm(2, 0), -9.092250523496001e-05);  // the file's digits; README -9.092250523496e-5
-  EXPECT_NEAR(f.cnm(2, 0), -9.092250523496e-5, 1e-16 * 9.1e-5);  // README digits: 1e-16 relative
+  EXPECT_NEAR(f.cnm(2, 0), -9.092250523496e-5, 1e-13 * 9.1e-5);  // README: 13 digits
   EXPECT_EQ(f.cnm(2, 2), 3.47459737791e-5);
   EXPECT_NEAR(-std::sqrt(5.0) * f.cnm(2, 0), 2.03309e-4, 0.5e-9);
   EXPECT_EQ(f.cnm(0, 0), 1.0);
