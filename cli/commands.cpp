@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "lnss/core/error.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
+#include "lnss/orbit/oem.hpp"
 #include "lnss/scene/scene.hpp"
 
 namespace lnss::cli {
@@ -48,6 +50,16 @@ FrameId outputFrame(const std::string& name, Body center) {
                      "-centred; it does not fit --center " + (moon ? "moon" : "earth"));
   }
   return f;
+}
+
+// The wall-clock time as an Epoch (for CREATION_DATE), to the second.
+Epoch nowUtc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  return Epoch::fromCalendar({tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min,
+                              static_cast<double>(std::min(tm.tm_sec, 59))},
+                             TimeScale::UTC);
 }
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -93,6 +105,22 @@ void Commands::registerAll(CLI::App& app) {
   states_->add_option("--duration-days", states_opt_.duration_days, "span [days] (default: the scene's)")->check(CLI::PositiveNumber);
   states_->add_option("--data-dir", states_opt_.data_dirs, "extra folders to resolve the scene's relative paths");
 
+  orbit_ = app.add_subcommand(
+      "orbit",
+      "Propagate the scene's LNSS satellite(s) over the scenario span and write a CCSDS OEM 2.0 "
+      "(KVN) file, one segment per satellite (Moon-centred, ICRF axes, km and km/s); print a JSON "
+      "summary (model, radius and altitude range) to stdout.");
+  orbit_->add_option("--scene", orbit_opt_.scene, "scene file (TOML)")->required();
+  orbit_->add_option("--out", orbit_opt_.out, "output OEM file (written atomically)")->required();
+  orbit_->add_option("--satellite", orbit_opt_.satellite, "one LNSS satellite of the scene (default: all)");
+  orbit_->add_option("--step-s", orbit_opt_.step_s, "sampling step [s] (default: the scene's propagation.output_step_s)")
+      ->check(CLI::PositiveNumber);
+  orbit_->add_option("--duration-days", orbit_opt_.duration_days, "span [days] (default: the scene's)")
+      ->check(CLI::PositiveNumber);
+  orbit_->add_option("--time-system", orbit_opt_.time_system, "OEM TIME_SYSTEM: UTC (default), TDB, TT, TAI or GPS")
+      ->check(CLI::IsMember({"UTC", "TDB", "TT", "TAI", "GPS"}));
+  orbit_->add_option("--data-dir", orbit_opt_.data_dirs, "extra folders to resolve the scene's relative paths");
+
   check_ = app.add_subcommand("check", "Validate a scene file and print what it loads, as JSON.");
   check_->add_option("scene", check_opt_.scene, "scene file (TOML)")->required();
   check_->add_option("--data-dir", check_opt_.data_dirs, "extra folders to resolve relative paths");
@@ -102,6 +130,7 @@ int Commands::run() {
   if (ephemeris_->parsed()) return runEphemeris();
   if (states_->parsed()) return runStates();
   if (check_->parsed()) return runCheck();
+  if (orbit_->parsed()) return runOrbit();
   throw UsageError("no subcommand given (see lnss --help)");
 }
 
@@ -216,6 +245,58 @@ int Commands::runStates() {
   writeAtomically(out_dir / "summary.json", summary.dump(2) + "\n");
   std::cerr << "lnss states: " << grid.count << " epochs x " << ctx.gps().size() << " GPS + "
             << s.lnss.size() << " LNSS satellites -> " << out_dir.string() << "\n";
+  return 0;
+}
+
+int Commands::runOrbit() {
+  scene::SceneSettings s = scene::loadScene(orbit_opt_.scene, toPaths(orbit_opt_.data_dirs));
+  if (orbit_opt_.duration_days > 0) s.scenario.duration = Duration::days(orbit_opt_.duration_days);
+  const Duration step = orbit_opt_.step_s > 0 ? Duration::seconds(orbit_opt_.step_s) : s.propagation.output_step;
+  std::vector<const scene::LnssOrbitSettings*> chosen;
+  if (!orbit_opt_.satellite.empty()) {
+    const scene::LnssOrbitSettings* o = s.findLnss(orbit_opt_.satellite);
+    if (!o) {
+      std::string known;
+      for (const auto& x : s.lnss) known += (known.empty() ? "" : ", ") + x.name;
+      throw InputError(s.file.string(), 0, "satellite", "an LNSS satellite of the scene: " + known,
+                       "got '" + orbit_opt_.satellite + "'");
+    }
+    chosen.push_back(o);
+  } else {
+    for (const auto& o : s.lnss) chosen.push_back(&o);
+  }
+  if (chosen.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite");
+  const Context ctx(s);
+  const TimeScale ts = timeScaleFromString(orbit_opt_.time_system);
+  std::vector<orbit::OemSegment> segments;
+  json summary;
+  summary["scene"] = s.file.string();
+  summary["oem"] = orbit_opt_.out;
+  summary["start_utc"] = s.scenario.start.toIso8601(TimeScale::UTC, 3);
+  summary["duration_s"] = s.scenario.duration.toSeconds();
+  summary["step_s"] = step.toSeconds();
+  json sats = json::array();
+  constexpr double kMoonMeanRadius_m = 1737.4e3;
+  for (const scene::LnssOrbitSettings* o : chosen) {
+    const orbit::Trajectory traj = ctx.lnssTrajectory(*o, s.scenario.start, s.scenario.stop(), step);
+    double rmin = 1e300, rmax = 0.0;
+    for (const auto& n : traj.nodes()) {
+      rmin = std::min(rmin, n.pv.position_m.norm());
+      rmax = std::max(rmax, n.pv.position_m.norm());
+    }
+    sats.push_back({{"name", o->name}, {"model", ctx.lnssModel(*o)}, {"samples", traj.size()},
+                    {"min_radius_km", rmin / 1e3}, {"max_radius_km", rmax / 1e3},
+                    {"min_altitude_km", (rmin - kMoonMeanRadius_m) / 1e3},
+                    {"max_altitude_km", (rmax - kMoonMeanRadius_m) / 1e3}});
+    segments.push_back(orbit::oemSegmentFrom(traj, {o->name, "LNSS-" + o->name}, ts));
+    segments.back().metadata.comments.push_back("Propagated by lnss: " + ctx.lnssModel(*o));
+  }
+  summary["satellites"] = sats;
+  summary["provenance"] = ctx.provenance();
+  std::vector<std::string> comments{"Scene: " + s.file.string(), "Ephemeris: " + std::string(ctx.ephemeris().name())};
+  const orbit::OemFile oem = orbit::makeOem(std::move(segments), "lnss " LNSS_VERSION, nowUtc(), comments);
+  orbit::writeOem(orbit_opt_.out, oem);
+  std::cout << summary.dump(2) << "\n";
   return 0;
 }
 

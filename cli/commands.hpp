@@ -20,6 +20,13 @@ struct StatesOptions {
   std::vector<std::string> data_dirs;
 };
 
+struct OrbitOptions {
+  std::string scene, out, satellite, time_system = "UTC";
+  double step_s = 0.0;
+  double duration_days = 0.0;
+  std::vector<std::string> data_dirs;
+};
+
 struct CheckOptions {
   std::string scene;
   std::vector<std::string> data_dirs;
@@ -34,12 +41,15 @@ class Commands {
   int runEphemeris();
   int runStates();
   int runCheck();
+  int runOrbit();
   CLI::App* ephemeris_ = nullptr;
   CLI::App* states_ = nullptr;
   CLI::App* check_ = nullptr;
+  CLI::App* orbit_ = nullptr;
   EphemerisOptions eph_;
   StatesOptions states_opt_;
   CheckOptions check_opt_;
+  OrbitOptions orbit_opt_;
 };
 
 }  // namespace lnss::cli

@@ -14,6 +14,7 @@
 #include "lnss/gnss/tle.hpp"
 #include "lnss/gnss/tle_constellation.hpp"
 #include "lnss/orbit/kepler.hpp"
+#include "lnss/orbit/nrho.hpp"
 
 #ifndef LNSS_VERSION
 #define LNSS_VERSION "0.0.0"
@@ -187,21 +188,120 @@ StateVector Context::gpsState(int prn, const Epoch& t, FrameId frame) const {
   return frames_->convert(StateVector{t, FrameId::ITRF, ecef}, frame);
 }
 
-StateVector Context::lnssState(const scene::LnssOrbitSettings& o, const Epoch& t, FrameId frame) const {
-  // The initial state in the Moon-centred inertial frame (ICRF axes) at the orbit's epoch.
-  PosVel mci0;
+orbit::ForceModelSettings Context::forceModelSettings() const {
+  const scene::PropagationChoice& p = scene_.propagation;
+  orbit::ForceModelSettings f;
+  f.gravity_file = p.gravity_file;
+  if (p.gravity_degree) f.degree = *p.gravity_degree;
+  f.order = p.gravity_order.value_or(f.degree);
+  f.earth = p.earth_third_body;
+  f.sun = p.sun_third_body;
+  f.srp = p.solar_radiation_pressure;
+  f.srp_area_m2 = p.srp_area_m2;
+  f.mass_kg = p.mass_kg;
+  f.cr = p.reflectivity_cr;
+  return f;
+}
+
+orbit::PropagatorSettings Context::propagatorSettings() const {
+  orbit::PropagatorSettings ps;
+  ps.abs_tol_m = scene_.propagation.abs_tol_m;
+  ps.rel_tol = scene_.propagation.rel_tol;
+  return ps;
+}
+
+PosVel Context::initialMci(const scene::LnssOrbitSettings& o) const {
   if (o.kind == scene::LnssOrbitSettings::Kind::Keplerian) {
     const orbit::KeplerElements k{o.semi_major_axis_m, o.eccentricity, o.inclination_rad,
                                   o.raan_rad, o.arg_periapsis_rad, o.mean_anomaly_rad};
     const PosVel in_plane = orbit::keplerToCartesian(k, orbit::kMoonGm_m3ps2);
     // Elements refer to the reference frame's axes frozen at the epoch (an inertial frame).
     const Eigen::Matrix3d R = frames_->rotation(o.frame, FrameId::MoonInertial, o.epoch);
-    mci0 = {R * in_plane.position_m, R * in_plane.velocity_mps};
-  } else {
-    mci0 = frames_->convert(PosVel{o.position_m, o.velocity_mps}, o.frame, FrameId::MoonInertial, o.epoch);
+    return {R * in_plane.position_m, R * in_plane.velocity_mps};
   }
-  // Two-body motion about the Moon (closed form) until the numerical propagator lands.
-  const PosVel mci = orbit::propagateTwoBody(mci0, orbit::kMoonGm_m3ps2, (t - o.epoch).toSeconds());
+  return frames_->convert(PosVel{o.position_m, o.velocity_mps}, o.frame, FrameId::MoonInertial, o.epoch);
+}
+
+PosVel Context::moveTo(const PosVel& x, const Epoch& from, const Epoch& to) const {
+  if (from == to) return x;
+  if (scene_.propagation.model == scene::PropagationChoice::Model::TwoBody) {
+    return orbit::propagateTwoBody(x, orbit::kMoonGm_m3ps2, (to - from).toSeconds());
+  }
+  const Epoch lo = std::min(from, to), hi = std::max(from, to);
+  const orbit::LunarForceModel force(forceModelSettings(), *ephemeris_, lo, hi);
+  const orbit::NumericalPropagator prop(force, propagatorSettings());
+  return prop.propagateTo(x, (from - lo).toSeconds(), (to - lo).toSeconds());
+}
+
+namespace {
+
+orbit::NrhoSettings nrhoSettings(const scene::LnssOrbitSettings& o, const Epoch& start,
+                                 const Epoch& stop, const FrameService& frames) {
+  orbit::NrhoSettings ns;
+  ns.start = start;
+  ns.span = stop - start;
+  ns.perilune_radius_m = o.perilune_radius_m;
+  ns.phase_reference = frames.convert(StateVector{o.epoch, o.frame, {o.position_m, o.velocity_mps}},
+                                      FrameId::MoonInertial);
+  return ns;
+}
+
+}  // namespace
+
+orbit::Trajectory Context::lnssTrajectory(const scene::LnssOrbitSettings& o, const Epoch& start,
+                                          const Epoch& stop, const Duration& step) const {
+  if (!(stop > start)) throw Error("Context::lnssTrajectory: stop must follow start");
+  std::vector<orbit::Trajectory::Node> nodes;
+  const TimeGrid grid = TimeGrid::inclusive(start, stop, step);
+  std::vector<Epoch> epochs;
+  for (std::int64_t i = 0; i < grid.count; ++i) epochs.push_back(grid.at(i));
+  if (epochs.back() != stop) epochs.push_back(stop);
+  if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
+    const orbit::NrhoSettings ns = nrhoSettings(o, start, stop, *frames_);
+    const orbit::NrhoSolution sol = orbit::designNrho(ns, *ephemeris_);
+    const auto model = orbit::makeNrhoForceModel(ns, *ephemeris_);
+    for (const StateVector& sv : orbit::sampleNrho(sol, *model, epochs)) nodes.push_back({sv.epoch, sv.pv, {}});
+  } else if (scene_.propagation.model == scene::PropagationChoice::Model::TwoBody) {
+    const PosVel x0 = initialMci(o);
+    for (const Epoch& t : epochs)
+      nodes.push_back({t, orbit::propagateTwoBody(x0, orbit::kMoonGm_m3ps2, (t - o.epoch).toSeconds()), {}});
+  } else {
+    const PosVel x_start = moveTo(initialMci(o), o.epoch, start);
+    const orbit::LunarForceModel force(forceModelSettings(), *ephemeris_, start, stop);
+    const orbit::NumericalPropagator prop(force, propagatorSettings());
+    const orbit::PropagationResult r = prop.propagate(x_start, stop - start, step);
+    for (const StateVector& sv : r.samples) nodes.push_back({sv.epoch, sv.pv, {}});
+  }
+  return orbit::Trajectory(FrameId::MoonInertial, std::move(nodes), {}, o.name);
+}
+
+std::string Context::lnssModel(const scene::LnssOrbitSettings& o) const {
+  if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
+    return "L2 southern NRHO, perilune " + std::to_string(o.perilune_radius_m / 1e3) +
+           " km: CR3BP continuation + ephemeris-model multiple shooting (Moon, Earth, Sun point masses)";
+  }
+  if (scene_.propagation.model == scene::PropagationChoice::Model::TwoBody) {
+    return "two-body (Moon point mass, GM 4902.800066 km^3/s^2)";
+  }
+  const orbit::ForceModelSettings f = forceModelSettings();
+  std::string m = "RKF7(8) (Boost.Odeint) with lunar gravity " +
+                  (f.gravity_file.empty() ? std::string("GL0660B (built-in)") : f.gravity_file.string()) +
+                  " " + std::to_string(f.degree) + "x" + std::to_string(f.order);
+  if (f.earth) m += " + Earth";
+  if (f.sun) m += " + Sun";
+  if (f.srp) m += " + SRP";
+  return m;
+}
+
+StateVector Context::lnssState(const scene::LnssOrbitSettings& o, const Epoch& t, FrameId frame) const {
+  PosVel mci;
+  if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
+    // Design over a short arc around t (the corrector needs a few revolutions).
+    const Epoch start = t - Duration::days(1.0), stop = t + Duration::days(14.0);
+    mci = lnssTrajectory(o, start, stop, Duration::hours(1.0)).state(t);
+  } else {
+    mci = moveTo(initialMci(o), o.epoch, t);
+  }
   return frames_->convert(StateVector{t, FrameId::MoonInertial, mci}, frame);
 }
 
@@ -231,7 +331,11 @@ nlohmann::json Context::provenance() const {
           {"files", files},
           {"ephemeris", std::string(ephemeris_->name())},
           {"constellation", constellation_model_},
-          {"lnss_orbit_model", "two-body (Moon point mass, GM 4902.800066 km^3/s^2)"},
+          {"lnss_orbit_models", [&] {
+             nlohmann::json m = nlohmann::json::object();
+             for (const auto& o : scene_.lnss) m[o.name] = lnssModel(o);
+             return m;
+           }()},
           {"earth_orientation", {{"ut1_minus_utc_s", eop.ut1_minus_utc_s},
                                  {"xp_rad", eop.xp_rad}, {"yp_rad", eop.yp_rad}}}};
 }

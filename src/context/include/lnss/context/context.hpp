@@ -21,6 +21,9 @@
 #include "lnss/frames/frames.hpp"
 #include "lnss/gnss/orbit_provider.hpp"
 #include "lnss/gnss/satellite_catalog.hpp"
+#include "lnss/orbit/lunar_force_model.hpp"
+#include "lnss/orbit/propagator.hpp"
+#include "lnss/orbit/trajectory.hpp"
 #include "lnss/scene/scene.hpp"
 
 namespace lnss {
@@ -76,7 +79,19 @@ class Context {
   //! Throws InputError (field "satellite") for an unknown name.
   StateVector satelliteState(const std::string& name, const Epoch& t, FrameId frame) const;
   StateVector gpsState(int prn, const Epoch& t, FrameId frame) const;
+  //! One LNSS state (propagates from the orbit's epoch to t; designs the NRHO first).
   StateVector lnssState(const scene::LnssOrbitSettings& orbit, const Epoch& t, FrameId frame) const;
+  /*! The LNSS satellite's trajectory (MoonInertial) sampled every `step` over [start, stop],
+   *  from the scene's [propagation] settings: numerical (lunar gravity field + Earth/Sun
+   *  third bodies), or two-body; an "nrho" orbit is designed (CR3BP continuation, then
+   *  ephemeris-model multiple shooting) and flown in the model it was corrected in.
+   *  Seconds of work for 61 days: build it once and keep it (nothing is cached here). */
+  orbit::Trajectory lnssTrajectory(const scene::LnssOrbitSettings& orbit, const Epoch& start,
+                                   const Epoch& stop, const Duration& step) const;
+  //! A one-line description of how `orbit` is propagated, for provenance.
+  std::string lnssModel(const scene::LnssOrbitSettings& orbit) const;
+  orbit::ForceModelSettings forceModelSettings() const;
+  orbit::PropagatorSettings propagatorSettings() const;
   //! A body (Sun, Earth, Moon) relative to center, ICRF axes.
   PosVel bodyState(Body target, Body center, const Epoch& t) const {
     return ephemeris_->state(target, center, t);
@@ -86,6 +101,10 @@ class Context {
 
  private:
   void record(const std::string& role, const std::filesystem::path& path);
+  //! The orbit's initial state in MoonInertial at its own epoch.
+  PosVel initialMci(const scene::LnssOrbitSettings& orbit) const;
+  //! Numerical propagation of x from `from` to `to` with the scene's force model.
+  PosVel moveTo(const PosVel& x, const Epoch& from, const Epoch& to) const;
   scene::SceneSettings scene_;
   std::unique_ptr<Ephemeris> ephemeris_;
   std::unique_ptr<EphemerisBodyStates> body_states_;
