@@ -207,6 +207,10 @@ int Commands::runStates() {
     dst += head;
     dst += buf;
   };
+  // Each LNSS trajectory is built once over the span, then sampled.
+  std::vector<orbit::Trajectory> lnss_traj;
+  for (const scene::LnssOrbitSettings& o : s.lnss)
+    lnss_traj.push_back(ctx.lnssTrajectory(o, s.scenario.start, s.scenario.stop(), s.scenario.step));
   for (std::int64_t i = 0; i < grid.count; ++i) {
     const Epoch t = grid.at(i);
     const std::string utc = t.toIso8601(TimeScale::UTC, 3);
@@ -218,8 +222,8 @@ int Commands::runStates() {
       row(gps, utc + "," + g.id() + "," + std::string(gnss::toString(g.block)) + ",GCRF",
           itrf_to_gcrf.apply(ctx.gpsOrbits().stateEcef(g.prn, t)));
     }
-    for (const scene::LnssOrbitSettings& o : s.lnss) {
-      row(lnss, utc + "," + o.name + ",MoonInertial", ctx.lnssState(o, t, FrameId::MoonInertial).pv);
+    for (std::size_t k = 0; k < s.lnss.size(); ++k) {
+      row(lnss, utc + "," + s.lnss[k].name + ",MoonInertial", lnss_traj[k].state(t));
     }
   }
   json summary;

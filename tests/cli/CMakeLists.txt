@@ -1,4 +1,4 @@
-lnss_add_test(cli SOURCES test_cli.cpp LINKS nlohmann_json::nlohmann_json)
+lnss_add_test(cli SOURCES test_cli.cpp LINKS nlohmann_json::nlohmann_json lnss::orbit)
 target_compile_definitions(test_cli PRIVATE LNSS_CLI="$<TARGET_FILE:lnss>")
 add_dependencies(test_cli lnss)
 

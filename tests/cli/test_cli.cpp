@@ -11,6 +11,8 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "lnss/orbit/oem.hpp"
+
 namespace {
 
 struct Result {
@@ -73,9 +75,13 @@ TEST(Cli, EphemerisOfSceneSatellites) {
                        " --satellite NRHO --center moon --frame EarthMoonRotating --utc '2025-11-08T23:22:07.10353 TDB'");
   ASSERT_EQ(n.code, 0) << n.out;
   const auto jn = nlohmann::json::parse(n.out);
-  // At its own epoch the NRHO state is the scene's rotating-frame state, to the round trip.
-  EXPECT_NEAR(jn["position_m"][2].get<double>(), 4357681.0, 1e-3);
-  EXPECT_NEAR(jn["velocity_mps"][1].get<double>(), 1468.0, 1e-6);
+  // The designed NRHO passes perilune near the paper's epoch (|r| = 4361 km there); the
+  // corrected orbit is within the 4200-4800 km perilune band of the issue.
+  double rn2 = 0;
+  for (int i = 0; i < 3; ++i) rn2 += std::pow(jn["position_m"][i].get<double>(), 2);
+  EXPECT_GT(std::sqrt(rn2), 4.2e6);
+  EXPECT_LT(std::sqrt(rn2), 4.8e6);
+  EXPECT_GT(jn["position_m"][2].get<double>(), 0.0);  // southern family: perilune over the north
 }
 
 TEST(Cli, BadInputIsExitCode2WithAMessageNamingIt) {
@@ -165,4 +171,29 @@ TEST(Cli, MalformedConstellationFilesAreExitCode2NamingFileAndField) {
     EXPECT_EQ(r.code, 2) << r.out;
     EXPECT_NE(r.out.find(c.needle), std::string::npos) << r.out;
   }
+}
+
+TEST(Cli, OrbitWritesAnOemThatReadsBack) {
+  const std::filesystem::path oem = std::filesystem::temp_directory_path() / "lnss_test_orbit.oem";
+  std::filesystem::remove(oem);
+  const Result r = run("orbit --scene " + std::string(LNSS_SOURCE_DIR) + "/scenes/llo.toml --out " +
+                       oem.string() + " --duration-days 0.25 --step-s 120");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["satellites"].size(), 1u);
+  // The LLO starts at 100 km altitude; over 6 h the lunar field moves it by a few km only.
+  EXPECT_NEAR(j["satellites"][0]["min_altitude_km"].get<double>(), 100.0, 40.0);
+  EXPECT_NEAR(j["satellites"][0]["max_altitude_km"].get<double>(), 100.0, 40.0);
+  const lnss::orbit::OemFile f = lnss::orbit::readOem(oem.string());
+  ASSERT_EQ(f.segments.size(), 1u);
+  EXPECT_EQ(f.segments[0].metadata.object_name, "LLO");
+  EXPECT_EQ(f.segments[0].metadata.center_name, "MOON");
+  EXPECT_EQ(f.segments[0].lines.size(), 181u);  // 6 h / 120 s + 1
+}
+
+TEST(Cli, OrbitRefusesAnUnknownSatellite) {
+  const Result r = run("orbit --scene " + kScene + " --satellite XYZ --out /tmp/never.oem");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("ELFO"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never.oem"));
 }
