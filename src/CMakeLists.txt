@@ -1,5 +1,5 @@
 # Modules, lowest first; each links only downward:
-#   core <- time <- frames <- {ephem, gnss, scene} ; ephem <- orbit ; all <- context <- cli
+#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss; all <- context <- cli
 add_subdirectory(core)
 add_subdirectory(time)
 add_subdirectory(frames)

@@ -1,3 +1,3 @@
 file(GLOB LNSS_EPHEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-lnss_add_module(ephem SOURCES ${LNSS_EPHEM_SOURCES} LINKS lnss::time
+lnss_add_module(ephem SOURCES ${LNSS_EPHEM_SOURCES} LINKS lnss::frames
                 PRIVATE_LINKS PkgConfig::ERFA PkgConfig::SWE)

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "lnss/ephem/central_bodies.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
 #include "lnss/gnss/orbit_provider.hpp"
@@ -27,21 +28,6 @@
 #include "lnss/scene/scene.hpp"
 
 namespace lnss {
-
-//! The frames module's view of an Ephemeris.
-class EphemerisBodyStates final : public CentralBodyStates {
- public:
-  explicit EphemerisBodyStates(const Ephemeris& eph) : eph_(&eph) {}
-  PosVel moonFromEarth(const Epoch& t) const override {
-    return eph_->state(Body::Moon, Body::Earth, t);
-  }
-  PosVel earthFromSsb(const Epoch& t) const override {
-    return eph_->state(Body::Earth, Body::SolarSystemBarycenter, t);
-  }
-
- private:
-  const Ephemeris* eph_;
-};
 
 struct LoadedFile {
   std::string role;    //!< e.g. "scene", "constellation", "satellite_catalog"
