@@ -1,0 +1,645 @@
+#include "lnss/orbit/nrho.hpp"
+
+#include <algorithm>
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+
+namespace lnss::orbit {
+
+namespace odeint = boost::numeric::odeint;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+namespace {
+
+//! IAU/IAG mean radius of the Moon [m] (Archinal et al. 2011), for the settings check only.
+constexpr double kMoonMeanRadius_m = 1737.4e3;
+//! Absolute tolerance of the SI integrations [m] and [m/s] (positions are 1e6..1e8 m).
+constexpr double kAbsoluteTolerance = 1e-6;
+
+using State6 = std::array<double, 6>;
+using State42 = std::array<double, 42>;  // r, v, then Phi column-major
+
+struct PointMassOde {
+  const EphemerisPointMassModel* model;
+  void operator()(const State6& s, State6& ds, double t) const {
+    const Vector3d r(s[0], s[1], s[2]), v(s[3], s[4], s[5]);
+    const Vector3d a = model->acceleration(t, r, v);
+    for (int i = 0; i < 3; ++i) {
+      ds[i] = s[3 + i];
+      ds[3 + i] = a[i];
+    }
+  }
+};
+
+struct PointMassStmOde {
+  const EphemerisPointMassModel* model;
+  void operator()(const State42& s, State42& ds, double t) const {
+    const Vector3d r(s[0], s[1], s[2]), v(s[3], s[4], s[5]);
+    const Vector3d a = model->acceleration(t, r, v);
+    for (int i = 0; i < 3; ++i) {
+      ds[i] = s[3 + i];
+      ds[3 + i] = a[i];
+    }
+    const Matrix3d G = model->accelerationGradient(t, r);
+    Eigen::Map<const Matrix6d> Phi(s.data() + 6);
+    Eigen::Map<Matrix6d> dPhi(ds.data() + 6);
+    // A = [0 I; G 0]: dPhi = [Phi_v; G Phi_r] (rows 0-2 and 3-5 of Phi).
+    dPhi.topRows<3>() = Phi.bottomRows<3>();
+    dPhi.bottomRows<3>().noalias() = G * Phi.topRows<3>();
+  }
+};
+
+template <class S, class Ode>
+void integrateSi(const Ode& ode, S& s, double t0_s, double t1_s, double rel_tol) {
+  if (t1_s == t0_s) return;
+  auto stepper =
+      odeint::make_controlled<odeint::runge_kutta_fehlberg78<S>>(kAbsoluteTolerance, rel_tol);
+  const double dt0 = (t1_s > t0_s ? 1.0 : -1.0) * std::min(60.0, std::abs(t1_s - t0_s));
+  odeint::integrate_adaptive(stepper, ode, s, t0_s, t1_s, dt0);
+}
+
+State6 pack6(const Vector6d& x) {
+  State6 s;
+  for (int i = 0; i < 6; ++i) s[i] = x[i];
+  return s;
+}
+Vector6d unpack6(const double* s) {
+  Vector6d x;
+  for (int i = 0; i < 6; ++i) x[i] = s[i];
+  return x;
+}
+Vector6d toVec(const PosVel& pv) {
+  Vector6d x;
+  x << pv.position_m, pv.velocity_mps;
+  return x;
+}
+PosVel toPv(const Vector6d& x) { return {x.head<3>(), x.tail<3>()}; }
+
+Vector6d propagate6(const EphemerisPointMassModel& m, const Vector6d& x0, double t0_s,
+                    double t1_s, double rel) {
+  State6 s = pack6(x0);
+  integrateSi(PointMassOde{&m}, s, t0_s, t1_s, rel);
+  return unpack6(s.data());
+}
+
+void propagate42(const EphemerisPointMassModel& m, const Vector6d& x0, double t0_s, double t1_s,
+                 double rel, Vector6d& xf, Matrix6d& Phi) {
+  State42 s{};
+  for (int i = 0; i < 6; ++i) s[i] = x0[i];
+  for (int i = 0; i < 6; ++i) s[6 + 7 * i] = 1.0;
+  integrateSi(PointMassStmOde{&m}, s, t0_s, t1_s, rel);
+  xf = unpack6(s.data());
+  Phi = Eigen::Map<const Matrix6d>(s.data() + 6);
+}
+
+Vector6d derivative(const EphemerisPointMassModel& m, const Vector6d& x, double t_s) {
+  Vector6d d;
+  d << x.tail<3>(), m.acceleration(t_s, x.head<3>(), x.tail<3>());
+  return d;
+}
+
+// Patch points as doubles relative to the model's reference epoch (inside the solver only).
+struct Patch {
+  double t_s;
+  Vector6d x;
+};
+
+struct Gaps {
+  double position_m = 0.0;
+  double velocity_mps = 0.0;
+};
+
+// Continuity residuals F_k = phi(X_k, t_k -> t_k+1) - X_k+1 and, if wanted, their Jacobian in
+// scaled variables. Unknown order: [X_0 .. X_N-1 | t_0 .. t_N-1] (epochs only if free).
+Eigen::VectorXd residuals(const EphemerisPointMassModel& m, const std::vector<Patch>& p,
+                          double rel, const Vector6d& D, double T_s, bool free_epochs,
+                          Eigen::MatrixXd* J, Gaps* gaps) {
+  const int N = static_cast<int>(p.size());
+  Eigen::VectorXd F(6 * (N - 1));
+  if (J) J->setZero(6 * (N - 1), free_epochs ? 7 * N : 6 * N);
+  if (gaps) *gaps = {};
+  const Eigen::DiagonalMatrix<double, 6> Dm(D), Dinv(D.cwiseInverse());
+  for (int k = 0; k + 1 < N; ++k) {
+    Vector6d xf;
+    Matrix6d Phi;
+    if (J) {
+      propagate42(m, p[k].x, p[k].t_s, p[k + 1].t_s, rel, xf, Phi);
+    } else {
+      xf = propagate6(m, p[k].x, p[k].t_s, p[k + 1].t_s, rel);
+    }
+    const Vector6d Fk = xf - p[k + 1].x;
+    F.segment<6>(6 * k) = Dinv * Fk;
+    if (gaps) {
+      gaps->position_m = std::max(gaps->position_m, Fk.head<3>().norm());
+      gaps->velocity_mps = std::max(gaps->velocity_mps, Fk.tail<3>().norm());
+    }
+    if (!J) continue;
+    J->block<6, 6>(6 * k, 6 * k) = Dinv * Phi * Dm;
+    J->block<6, 6>(6 * k, 6 * (k + 1)) = -Matrix6d::Identity();
+    if (free_epochs) {
+      // d phi / d t_end = f(x_f, t_end); d phi / d t_start = -Phi f(x_0, t_start).
+      J->col(6 * N + k + 1).segment<6>(6 * k) = Dinv * derivative(m, xf, p[k + 1].t_s) * T_s;
+      J->col(6 * N + k).segment<6>(6 * k) =
+          -(Dinv * Phi * derivative(m, p[k].x, p[k].t_s)) * T_s;
+    }
+  }
+  return F;
+}
+
+std::vector<Patch> applyStep(const std::vector<Patch>& p, const Eigen::VectorXd& dz,
+                             double lambda, const Vector6d& D, double T_s, bool free_epochs) {
+  std::vector<Patch> q = p;
+  const int N = static_cast<int>(p.size());
+  for (int k = 0; k < N; ++k) {
+    q[k].x += lambda * D.cwiseProduct(dz.segment<6>(6 * k));
+    if (free_epochs) q[k].t_s += lambda * dz[6 * N + k] * T_s;
+  }
+  return q;
+}
+
+// Propagates from one patch to increasing times (all on one side of it, any direction).
+void sampleFrom(const EphemerisPointMassModel& m, const Patch& p, const std::vector<double>& t_s,
+                double rel, std::vector<Vector6d>& out) {
+  State6 s = pack6(p.x);
+  double t = p.t_s;
+  for (double ti : t_s) {
+    integrateSi(PointMassOde{&m}, s, t, ti, rel);
+    t = ti;
+    out.push_back(unpack6(s.data()));
+  }
+}
+
+// Dense states over the design arc, each from the latest patch at or before it.
+std::vector<Vector6d> sampleArc(const EphemerisPointMassModel& m, const std::vector<Patch>& p,
+                                const std::vector<double>& t_s, double rel) {
+  std::vector<Vector6d> out;
+  out.reserve(t_s.size());
+  std::size_t i = 0;
+  // Times before the first patch: backwards from it (nearest first).
+  std::vector<double> before;
+  while (i < t_s.size() && t_s[i] < p.front().t_s) before.push_back(t_s[i++]);
+  if (!before.empty()) {
+    std::vector<double> rev(before.rbegin(), before.rend());
+    std::vector<Vector6d> tmp;
+    sampleFrom(m, p.front(), rev, rel, tmp);
+    out.insert(out.end(), tmp.rbegin(), tmp.rend());
+  }
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double t_end = k + 1 < p.size() ? p[k + 1].t_s : INFINITY;
+    std::vector<double> seg;
+    while (i < t_s.size() && t_s[i] < t_end) seg.push_back(t_s[i++]);
+    sampleFrom(m, p[k], seg, rel, out);
+  }
+  return out;
+}
+
+double apsisFunction(const Vector6d& x) { return x.head<3>().dot(x.tail<3>()); }
+
+// Newton on g = r.v from a sample (t_s, x): returns the apsis time and state.
+Patch refineApsis(const EphemerisPointMassModel& m, double t_s, const Vector6d& x, double rel) {
+  double h = 0.0;
+  Vector6d y = x;
+  for (int it = 0; it < 30; ++it) {
+    const Vector6d d = derivative(m, y, t_s + h);
+    const double g = apsisFunction(y);
+    const double dg = y.tail<3>().squaredNorm() + y.head<3>().dot(d.tail<3>());
+    const double dh = g / dg;
+    h -= dh;
+    y = propagate6(m, x, t_s, t_s + h, rel);
+    if (std::abs(dh) < 1e-4) break;
+  }
+  return {t_s + h, y};
+}
+
+struct NewtonResult {
+  bool converged = false;
+  int iterations = 0;
+  Gaps gaps;
+};
+
+// Weighted minimum-norm Newton on the continuity of `p`, with backtracking (the best of up to
+// 8 halvings is taken).
+NewtonResult solveMultipleShooting(const EphemerisPointMassModel& m, std::vector<Patch>& p,
+                                   const Eigen::VectorXd& weight, const Vector6d& D, double T_s,
+                                   const NrhoSettings& settings) {
+  const double rel = settings.integration_relative_tolerance;
+  const bool free = settings.free_epochs;
+  NewtonResult r;
+  Eigen::MatrixXd J;
+  Eigen::VectorXd F = residuals(m, p, rel, D, T_s, free, &J, &r.gaps);
+  for (int it = 0;; ++it) {
+    r.iterations = it;
+    if (r.gaps.position_m <= settings.position_tolerance_m &&
+        r.gaps.velocity_mps <= settings.velocity_tolerance_mps) {
+      r.converged = true;
+      return r;
+    }
+    if (it == settings.max_iterations) return r;
+    // dz = W^-1 y with y the minimum-norm solution of (J W^-1) y = -F.
+    const Eigen::MatrixXd Jw = J * weight.cwiseInverse().asDiagonal();
+    const Eigen::VectorXd dz =
+        weight.cwiseInverse().cwiseProduct(Jw.completeOrthogonalDecomposition().solve(-F));
+    double lambda = 1.0, best_norm = INFINITY;
+    std::vector<Patch> best;
+    Eigen::MatrixXd best_J;
+    Eigen::VectorXd best_F;
+    Gaps best_gaps;
+    for (int ls = 0; ls < 8; ++ls, lambda *= 0.5) {
+      std::vector<Patch> trial = applyStep(p, dz, lambda, D, T_s, free);
+      Eigen::MatrixXd J_trial;
+      Gaps g;
+      Eigen::VectorXd F_trial = residuals(m, trial, rel, D, T_s, free, &J_trial, &g);
+      if (!F_trial.allFinite()) continue;
+      if (F_trial.norm() < best_norm) {
+        best_norm = F_trial.norm();
+        best = std::move(trial);
+        best_J = std::move(J_trial);
+        best_F = std::move(F_trial);
+        best_gaps = g;
+      }
+      if (best_norm < F.norm()) break;
+    }
+    if (best.empty()) return r;
+    p = std::move(best);
+    J = std::move(best_J);
+    F = std::move(best_F);
+    r.gaps = best_gaps;
+  }
+}
+
+}  // namespace
+
+// ---- EphemerisPointMassModel ---------------------------------------------------------------
+
+EphemerisPointMassModel::EphemerisPointMassModel(const Ephemeris& eph, const Epoch& reference,
+                                                 const Epoch& first, const Epoch& last,
+                                                 const Duration& table_step, const Gm& gm)
+    : reference_(reference),
+      first_dt_s_((first - reference).toSeconds()),
+      step_s_(table_step.toSeconds()),
+      gm_(gm) {
+  if (!(step_s_ > 0.0) || !(last > first)) {
+    throw InputError("", 0, "EphemerisPointMassModel", "a positive table step and last > first");
+  }
+  const auto n = static_cast<std::int64_t>(std::ceil((last - first).toSeconds() / step_s_)) + 1;
+  earth_.reserve(static_cast<std::size_t>(n));
+  sun_.reserve(static_cast<std::size_t>(n));
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Epoch t = first + table_step * i;
+    earth_.push_back(eph.state(Body::Earth, Body::Moon, t));
+    sun_.push_back(eph.state(Body::Sun, Body::Moon, t));
+  }
+}
+
+Vector3d EphemerisPointMassModel::interpolate(const std::vector<PosVel>& table,
+                                              double dt_s) const {
+  const double u = (dt_s - first_dt_s_) / step_s_;
+  const double n_last = static_cast<double>(table.size() - 1);
+  if (!(u >= -1e-9 && u <= n_last + 1e-9)) {
+    throw CoverageError("the NRHO point-mass ephemeris table",
+                        (reference_ + Duration::seconds(dt_s)).toIso8601(TimeScale::TDB, 3) +
+                            " TDB",
+                        (reference_ + Duration::seconds(first_dt_s_)).toIso8601(TimeScale::TDB, 0) +
+                            " .. " +
+                            (reference_ + Duration::seconds(lastDt_s())).toIso8601(TimeScale::TDB, 0) +
+                            " TDB");
+  }
+  const auto i = static_cast<std::size_t>(std::clamp(std::floor(u), 0.0, n_last - 1.0));
+  const double s = u - static_cast<double>(i), s2 = s * s, s3 = s2 * s;
+  // Cubic Hermite basis on [t_i, t_i+1].
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
+               h11 = s3 - s2;
+  const PosVel& a = table[i];
+  const PosVel& b = table[i + 1];
+  return h00 * a.position_m + h10 * step_s_ * a.velocity_mps + h01 * b.position_m +
+         h11 * step_s_ * b.velocity_mps;
+}
+
+Vector3d EphemerisPointMassModel::earthFromMoon_m(double dt_s) const {
+  return interpolate(earth_, dt_s);
+}
+Vector3d EphemerisPointMassModel::sunFromMoon_m(double dt_s) const {
+  return interpolate(sun_, dt_s);
+}
+
+Vector3d EphemerisPointMassModel::acceleration(double dt_s, const Vector3d& r_m,
+                                               const Vector3d& /*v_mps*/) const {
+  const double rn = r_m.norm();
+  return -gm_.moon_m3ps2 * r_m / (rn * rn * rn) +
+         thirdBodyAcceleration(r_m, earthFromMoon_m(dt_s), gm_.earth_m3ps2) +
+         thirdBodyAcceleration(r_m, sunFromMoon_m(dt_s), gm_.sun_m3ps2);
+}
+
+Matrix3d EphemerisPointMassModel::accelerationGradient(double dt_s, const Vector3d& r_m) const {
+  // d/dr of -GM d/|d|^3 with d = r - r_body: -GM (I/|d|^3 - 3 d d^T/|d|^5).
+  auto grad = [](const Vector3d& d, double gm) -> Matrix3d {
+    const double dn = d.norm(), d3 = dn * dn * dn;
+    return -gm * (Matrix3d::Identity() / d3 - 3.0 * d * d.transpose() / (d3 * dn * dn));
+  };
+  return grad(r_m, gm_.moon_m3ps2) + grad(r_m - earthFromMoon_m(dt_s), gm_.earth_m3ps2) +
+         grad(r_m - sunFromMoon_m(dt_s), gm_.sun_m3ps2);
+}
+
+// ---- settings -------------------------------------------------------------------------------
+
+StateVector paperNrhoState() {
+  const double km = units::kKilometre;
+  StateVector s;
+  s.epoch = Epoch::parse("2025-11-08T23:22:07.10353", TimeScale::TDB);
+  s.frame = FrameId::EarthMoonRotating;
+  s.pv.position_m = Vector3d(-125.952, 120.961, 4357.681) * km;
+  s.pv.velocity_mps = Vector3d(-0.042, 1.468, -0.003) * km;
+  return s;
+}
+
+void NrhoSettings::validate() const {
+  std::vector<InputError> problems;
+  const std::string file = "NrhoSettings";
+  if (!(perilune_radius_m > kMoonMeanRadius_m)) {
+    problems.emplace_back(file, 0, "perilune_radius_m",
+                          "a radius above the Moon's surface (> 1737.4 km)",
+                          "got " + std::to_string(perilune_radius_m) + " m");
+  } else if (!(perilune_radius_m >= 1800e3 && perilune_radius_m <= 20000e3)) {
+    problems.emplace_back(file, 0, "perilune_radius_m",
+                          "1800-20000 km (the NRHO part of the L2 halo family)",
+                          "got " + std::to_string(perilune_radius_m) + " m");
+  }
+  if (!(span.toSeconds() > 0.0)) {
+    problems.emplace_back(file, 0, "span", "a positive duration",
+                          "got " + std::to_string(span.toSeconds()) + " s");
+  }
+  if (!(margin.toSeconds() >= 0.0)) {
+    problems.emplace_back(file, 0, "margin", "a duration >= 0");
+  }
+  if (patch_points_per_revolution < 2 || patch_points_per_revolution > 64) {
+    problems.emplace_back(file, 0, "patch_points_per_revolution", "an integer in 2..64",
+                          "got " + std::to_string(patch_points_per_revolution));
+  }
+  if (phase_reference.frame != FrameId::EarthMoonRotating &&
+      phase_reference.frame != FrameId::MoonInertial) {
+    problems.emplace_back(file, 0, "phase_reference.frame", "EarthMoonRotating or MoonInertial",
+                          "got " + std::string(toString(phase_reference.frame)));
+  }
+  if (!(moon_gm_m3ps2 > 0.0) || !(earth_gm_m3ps2 > 0.0) || !(sun_gm_m3ps2 >= 0.0)) {
+    problems.emplace_back(file, 0, "gm", "positive GMs (Sun >= 0)");
+  }
+  if (!(position_tolerance_m > 0.0) || !(velocity_tolerance_mps > 0.0) ||
+      !(integration_relative_tolerance > 0.0 && integration_relative_tolerance < 1e-6)) {
+    problems.emplace_back(file, 0, "tolerances",
+                          "positive continuity tolerances and 0 < integration tolerance < 1e-6");
+  }
+  if (max_iterations < 1) {
+    problems.emplace_back(file, 0, "max_iterations", ">= 1");
+  }
+  if (!(table_step.toSeconds() > 0.0 && table_step.toSeconds() <= 6.0 * units::kHour)) {
+    problems.emplace_back(file, 0, "table_step", "0 < step <= 6 h");
+  }
+  if (!problems.empty()) throw InputError::combine(problems);
+}
+
+std::unique_ptr<EphemerisPointMassModel> makeNrhoForceModel(const NrhoSettings& s,
+                                                            const Ephemeris& eph) {
+  const Duration spare = Duration::days(7.0) + Duration::days(7.0 / s.patch_points_per_revolution);
+  return std::make_unique<EphemerisPointMassModel>(
+      eph, s.start, s.start - s.margin - spare, s.start + s.span + s.margin + spare, s.table_step,
+      EphemerisPointMassModel::Gm{s.moon_gm_m3ps2, s.earth_gm_m3ps2, s.sun_gm_m3ps2});
+}
+
+std::vector<StateVector> propagatePointMass(const EphemerisPointMassModel& model,
+                                            const StateVector& s0,
+                                            const std::vector<Epoch>& epochs,
+                                            double relative_tolerance) {
+  if (s0.frame != FrameId::MoonInertial) {
+    throw InputError("", 0, "state frame", "MoonInertial",
+                     "got " + std::string(toString(s0.frame)));
+  }
+  std::vector<StateVector> out;
+  State6 s = pack6(toVec(s0.pv));
+  double t = (s0.epoch - model.referenceEpoch()).toSeconds();
+  for (const Epoch& e : epochs) {
+    const double ti = (e - model.referenceEpoch()).toSeconds();
+    integrateSi(PointMassOde{&model}, s, t, ti, relative_tolerance);
+    t = ti;
+    out.push_back({e, FrameId::MoonInertial, toPv(unpack6(s.data()))});
+  }
+  return out;
+}
+
+std::vector<StateVector> sampleNrho(const NrhoSolution& solution,
+                                    const EphemerisPointMassModel& model,
+                                    const std::vector<Epoch>& epochs, double relative_tolerance) {
+  if (solution.patch_points.empty()) {
+    throw InputError("", 0, "solution", "a designed NRHO with patch points");
+  }
+  const Epoch& ref = model.referenceEpoch();
+  std::vector<Patch> p;
+  for (const StateVector& s : solution.patch_points) {
+    p.push_back({(s.epoch - ref).toSeconds(), toVec(s.pv)});
+  }
+  std::vector<double> t;
+  for (const Epoch& e : epochs) t.push_back((e - ref).toSeconds());
+  if (!std::is_sorted(t.begin(), t.end())) {
+    throw InputError("", 0, "epochs", "increasing epochs");
+  }
+  const std::vector<Vector6d> x = sampleArc(model, p, t, relative_tolerance);
+  std::vector<StateVector> out;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    out.push_back({epochs[i], FrameId::MoonInertial, toPv(x[i])});
+  }
+  return out;
+}
+
+// ---- the design -------------------------------------------------------------------------------
+
+NrhoSolution designNrho(const NrhoSettings& settings, const Ephemeris& eph) {
+  settings.validate();
+  NrhoSolution sol;
+  const Cr3bpSystem sys = Cr3bpSystem::earthMoon();
+  sol.cr3bp_system = sys;
+  sol.cr3bp_orbit = continueL2HaloToPerilune(sys, settings.family, settings.perilune_radius_m);
+  const HaloOrbit& halo = sol.cr3bp_orbit;
+  const double T_nd = halo.period_nd;
+  sol.cr3bp_period_s = T_nd * sys.time_s;
+
+  const EphemerisCentralBodies bodies(eph);
+  const FrameService frames(bodies);
+  const auto model = makeNrhoForceModel(settings, eph);
+  const Epoch& ref = model->referenceEpoch();
+  const double rel = settings.integration_relative_tolerance;
+
+  // Phase: the CR3BP time whose (instantaneously dimensionalised) Moon-centred position is
+  // nearest to the reference state's.
+  const StateVector phase = settings.phase_reference.frame == FrameId::EarthMoonRotating
+                                ? settings.phase_reference
+                                : frames.convert(settings.phase_reference,
+                                                 FrameId::EarthMoonRotating);
+  const double l_phase_m = eph.state(Body::Moon, Body::Earth, phase.epoch).position_m.norm();
+  auto phaseDistance = [&](double tau) {
+    const Cr3bpState x = propagateCr3bp(sys.mu, halo.apolune_nd, tau);
+    const Vector3d r_m = Vector3d(x[0] - 1.0 + sys.mu, x[1], x[2]) * l_phase_m;
+    return (r_m - phase.pv.position_m).norm();
+  };
+  {
+    const int n = 2000;
+    std::vector<double> taus;
+    for (int i = 0; i < n; ++i) taus.push_back(T_nd * i / n);
+    const std::vector<Cr3bpState> xs = sampleCr3bp(sys.mu, halo.apolune_nd, taus);
+    int best = 0;
+    double best_d = INFINITY;
+    for (int i = 0; i < n; ++i) {
+      const Vector3d r_m = Vector3d(xs[i][0] - 1.0 + sys.mu, xs[i][1], xs[i][2]) * l_phase_m;
+      const double d = (r_m - phase.pv.position_m).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = i;
+      }
+    }
+    // Golden-section search on the bracketing interval.
+    double a = T_nd * (best - 1) / n, b = T_nd * (best + 1) / n;
+    const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+    for (int it = 0; it < 60 && b - a > 1e-12; ++it) {
+      const double c = b - g * (b - a), d = a + g * (b - a);
+      if (phaseDistance(c) < phaseDistance(d)) {
+        b = d;
+      } else {
+        a = c;
+      }
+    }
+    sol.phase_tau_nd = 0.5 * (a + b);
+  }
+
+  // Patch points every T/n of CR3BP time, covering [start - margin, end + margin].
+  const int n = settings.patch_points_per_revolution;
+  const double dtau = T_nd / n;
+  auto tauOf = [&](const Epoch& e) {
+    return sol.phase_tau_nd + (e - phase.epoch).toSeconds() / sys.time_s;
+  };
+  const auto k_first =
+      static_cast<long>(std::floor(tauOf(settings.start - settings.margin) / dtau));
+  const auto k_last = static_cast<long>(
+      std::ceil(tauOf(settings.start + settings.span + settings.margin) / dtau));
+  std::vector<Cr3bpState> per_phase;  // CR3BP states at j * dtau, j = 0..n-1
+  {
+    std::vector<double> taus;
+    for (int j = 0; j < n; ++j) taus.push_back(dtau * j);
+    per_phase = sampleCr3bp(sys.mu, halo.apolune_nd, taus);
+  }
+  std::vector<Patch> p;
+  for (long k = k_first; k <= k_last; ++k) {
+    const double tau = dtau * static_cast<double>(k);
+    const Epoch e = phase.epoch + Duration::seconds((tau - sol.phase_tau_nd) * sys.time_s);
+    const Cr3bpState& x = per_phase[static_cast<std::size_t>(((k % n) + n) % n)];
+    const PosVel em = eph.state(Body::Moon, Body::Earth, e);
+    // Length unit: the instantaneous Earth-Moon distance l(t) (with its rate), or l*; time
+    // unit sqrt(l^3 / GM), which keeps the Moon-centred two-body energy of the guess
+    // consistent at every l (the angular rate |r x v| / l^2 would not, by +-e).
+    const bool inst = settings.guess_scaling == NrhoSettings::GuessScaling::Instantaneous;
+    const double l_m = inst ? em.position_m.norm() : sys.length_m;
+    const double ldot_mps = inst ? em.position_m.dot(em.velocity_mps) / l_m : 0.0;
+    const double w_radps =
+        std::sqrt((settings.earth_gm_m3ps2 + settings.moon_gm_m3ps2) / (l_m * l_m * l_m));
+    const Vector3d rho(x[0] - 1.0 + sys.mu, x[1], x[2]), rho_dot(x[3], x[4], x[5]);
+    const PosVel rot{l_m * rho, ldot_mps * rho + l_m * w_radps * rho_dot};
+    const PosVel mci = frames.convert(rot, FrameId::EarthMoonRotating, FrameId::MoonInertial, e);
+    p.push_back({(e - ref).toSeconds(), toVec(mci)});
+  }
+  if (p.size() < 3) throw NumericalError("designNrho: fewer than 3 patch points");
+  // Anchor: the patch nearest the phase epoch becomes the phase reference itself, and the
+  // minimum-norm updates weight its variables by anchor_weight (so it moves little).
+  const StateVector phase_mci = frames.convert(phase, FrameId::MoonInertial);
+  const double t_phase_s = (phase.epoch - ref).toSeconds();
+  std::size_t anchor = 0;
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    if (std::abs(p[k].t_s - t_phase_s) < std::abs(p[anchor].t_s - t_phase_s)) anchor = k;
+  }
+  const int N = static_cast<int>(p.size());
+  Eigen::VectorXd column_weight = Eigen::VectorXd::Ones(settings.free_epochs ? 7 * N : 6 * N);
+  if (settings.anchor_weight > 0.0) {
+    p[anchor] = {t_phase_s, toVec(phase_mci.pv)};
+    column_weight.segment<6>(6 * static_cast<int>(anchor)).setConstant(settings.anchor_weight);
+    if (settings.free_epochs) column_weight[6 * N + static_cast<int>(anchor)] = settings.anchor_weight;
+  }
+
+  // Multiple shooting over a window that grows by one revolution on each side per stage,
+  // starting around the anchor; each stage is a weighted minimum-norm Newton iteration.
+  Vector6d D;
+  const double L = sys.length_m, V = sys.velocity_mps(), T_s = sys.time_s;
+  D << L, L, L, V, V, V;
+  Gaps gaps;
+  residuals(*model, p, rel, D, T_s, settings.free_epochs, nullptr, &gaps);
+  sol.initial_max_position_gap_m = gaps.position_m;
+  sol.initial_max_velocity_gap_mps = gaps.velocity_mps;
+  const std::vector<Patch> guess = p;
+  int lo = std::max(0, static_cast<int>(anchor) - n), hi = std::min(N - 1, static_cast<int>(anchor) + n);
+  while (true) {
+    std::vector<Patch> w(p.begin() + lo, p.begin() + hi + 1);
+    const int M = hi - lo + 1;
+    Eigen::VectorXd weight(settings.free_epochs ? 7 * M : 6 * M);
+    weight.head(6 * M) = column_weight.segment(6 * lo, 6 * M);
+    if (settings.free_epochs) weight.tail(M) = column_weight.segment(6 * N + lo, M);
+    const NewtonResult r = solveMultipleShooting(*model, w, weight, D, T_s, settings);
+    sol.iterations += r.iterations;
+    gaps = r.gaps;
+    if (!r.converged) {
+      throw NumericalError("designNrho: multiple shooting did not converge in " +
+                           std::to_string(settings.max_iterations) + " iterations on patches " +
+                           std::to_string(lo) + ".." + std::to_string(hi) + " of " +
+                           std::to_string(N) + " (max gaps " + std::to_string(gaps.position_m) +
+                           " m, " + std::to_string(gaps.velocity_mps) + " m/s)");
+    }
+    std::copy(w.begin(), w.end(), p.begin() + lo);
+    if (lo == 0 && hi == N - 1) break;
+    // Next stage: one more revolution each side, its guess epochs shifted like the boundary.
+    const int new_lo = std::max(0, lo - n), new_hi = std::min(N - 1, hi + n);
+    for (int k = new_lo; k < lo; ++k) p[k].t_s += p[lo].t_s - guess[lo].t_s;
+    for (int k = hi + 1; k <= new_hi; ++k) p[k].t_s += p[hi].t_s - guess[hi].t_s;
+    lo = new_lo;
+    hi = new_hi;
+  }
+  sol.max_position_gap_m = gaps.position_m;
+  sol.max_velocity_gap_mps = gaps.velocity_mps;
+  for (const Patch& q : p) {
+    sol.patch_points.push_back(
+        {ref + Duration::seconds(q.t_s), FrameId::MoonInertial, toPv(q.x)});
+  }
+
+  // Diagnostics: apses from a 10-minute scan of r.v over the design arc, refined by Newton.
+  const double scan_step_s = 600.0;
+  std::vector<double> t_scan;
+  for (double t = p.front().t_s; t <= p.back().t_s; t += scan_step_s) t_scan.push_back(t);
+  const std::vector<Vector6d> xs = sampleArc(*model, p, t_scan, rel);
+  for (std::size_t i = 1; i < xs.size(); ++i) {
+    const double g0 = apsisFunction(xs[i - 1]), g1 = apsisFunction(xs[i]);
+    if ((g0 < 0.0) == (g1 < 0.0)) continue;
+    const Patch a = refineApsis(*model, t_scan[i - 1], xs[i - 1], rel);
+    sol.apses.push_back({ref + Duration::seconds(a.t_s), a.x.head<3>().norm(), g0 < 0.0});
+  }
+  const NrhoApsis* last_peri = nullptr;
+  double max_apo = 0.0;
+  for (const NrhoApsis& a : sol.apses) {
+    if (!a.perilune) {
+      max_apo = std::max(max_apo, a.radius_m);
+      continue;
+    }
+    if (last_peri && max_apo > 0.0) {
+      sol.revolutions.push_back({last_peri->epoch, last_peri->radius_m, max_apo,
+                                 (a.epoch - last_peri->epoch).toSeconds()});
+    }
+    last_peri = &a;
+    max_apo = 0.0;
+  }
+  sol.initial = sampleNrho(sol, *model, {settings.start}, rel).front();
+  return sol;
+}
+
+}  // namespace lnss::orbit
