@@ -14,6 +14,19 @@ namespace {
 
 // Largest degree any reader accepts: GRGM1200A is 1200; 2190 is EGM2008's. Bounds memory.
 constexpr int kMaxReadableDegree = 2190;
+// Physical ranges (found by fuzzing: R = 1e107 m overflows the recursion to inf): GM up to
+// 1e21 m^3/s^2 (the Sun's is 1.3e20), radius 1 m .. 1e9 m (the Sun's is 7e8 m), and
+// |C̄nm|, |S̄nm| <= 1 for fully normalised coefficients (real fields: < 1e-3 above n = 0).
+constexpr double kMaxGm_m3ps2 = 1e21, kMinRadius_m = 1.0, kMaxRadius_m = 1e9;
+bool plausibleGm(double gm) { return gm > 0 && gm <= kMaxGm_m3ps2; }
+bool plausibleRadius(double r) { return r >= kMinRadius_m && r <= kMaxRadius_m; }
+
+void checkCoefficient(const std::string& source, std::size_t line, const char* field, double v) {
+  if (!(std::abs(v) <= 1.0)) {
+    throw InputError(source, line, field, "|value| <= 1 (a fully normalised coefficient)",
+                     "got " + std::to_string(v));
+  }
+}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -164,11 +177,11 @@ GravityField parseCof(std::string_view text, const std::string& source) {
       if (!parseInt(columns(l, 12, 14), order))
         throw InputError(source, ln, "order", "an integer in columns 12-14", "got " + quoted(columns(l, 12, 14)));
       checkDegreeOrder(source, ln, degree, order, "degree");
-      if (!parseDouble(columns(l, 18, 38), gm) || !(gm > 0))
-        throw InputError(source, ln, "GM", "a positive number [m^3/s^2] in columns 18-38",
+      if (!parseDouble(columns(l, 18, 38), gm) || !plausibleGm(gm))
+        throw InputError(source, ln, "GM", "a GM in (0, 1e21] m^3/s^2 in columns 18-38",
                          "got " + quoted(columns(l, 18, 38)));
-      if (!parseDouble(columns(l, 39, 59), radius) || !(radius > 0))
-        throw InputError(source, ln, "radius", "a positive number [m] in columns 39-59",
+      if (!parseDouble(columns(l, 39, 59), radius) || !plausibleRadius(radius))
+        throw InputError(source, ln, "radius", "a radius in [1, 1e9] m in columns 39-59",
                          "got " + quoted(columns(l, 39, 59)));
       if (!parseDouble(columns(l, 60, 80), flag) || !(flag == 0.0 || flag == 1.0))
         throw InputError(source, ln, "normalization", "1 (fully normalised) or 0 in columns 60-80",
@@ -199,6 +212,8 @@ GravityField parseCof(std::string_view text, const std::string& source) {
       }
       if (m == 0) s = 0.0;
       const double k = normalised ? 1.0 : inverseNormalisation(n, m);
+      checkCoefficient(source, ln, "C", c * k);
+      checkCoefficient(source, ln, "S", s * k);
       f.c[GravityField::index(n, m)] = c * k;
       f.s[GravityField::index(n, m)] = s * k;
     } else if (trim(l) == "END") {
@@ -251,12 +266,12 @@ GravityField parseGfc(std::string_view text, const std::string& source) {
       return w[1];
     };
     if (key == "earth_gravity_constant" || key == "gravity_constant") {
-      if (!parseDouble(value("a positive number [m^3/s^2]"), gm) || !(gm > 0))
-        throw InputError(source, ln, std::string(key), "a positive number [m^3/s^2]", "got " + quoted(w[1]));
+      if (!parseDouble(value("a GM in (0, 1e21] m^3/s^2"), gm) || !plausibleGm(gm))
+        throw InputError(source, ln, std::string(key), "a GM in (0, 1e21] m^3/s^2", "got " + quoted(w[1]));
       have_gm = true;
     } else if (key == "radius") {
-      if (!parseDouble(value("a positive number [m]"), radius) || !(radius > 0))
-        throw InputError(source, ln, "radius", "a positive number [m]", "got " + quoted(w[1]));
+      if (!parseDouble(value("a radius in [1, 1e9] m"), radius) || !plausibleRadius(radius))
+        throw InputError(source, ln, "radius", "a radius in [1, 1e9] m", "got " + quoted(w[1]));
       have_radius = true;
     } else if (key == "max_degree") {
       if (!parseInt(value("an integer"), max_degree) || max_degree < 0 || max_degree > kMaxReadableDegree)
@@ -313,6 +328,8 @@ GravityField parseGfc(std::string_view text, const std::string& source) {
       throw InputError(source, ln, "n m", "each (n, m) once", "(" + std::to_string(n) + ", " + std::to_string(m) + ") repeats");
     seen[idx] = true;
     const double k = normalised ? 1.0 : inverseNormalisation(n, m);
+    checkCoefficient(source, ln, "C", c * k);
+    checkCoefficient(source, ln, "S", s * k);
     f.c[idx] = c * k;
     f.s[idx] = m == 0 ? 0.0 : s * k;
   }
@@ -327,10 +344,10 @@ GravityField parseGfc(std::string_view text, const std::string& source) {
 
 GravityField parseGrv(std::string_view text, const std::string& source, double gm_m3ps2,
                       double radius_m) {
-  if (!(gm_m3ps2 > 0) || !std::isfinite(gm_m3ps2))
-    throw InputError(source, 0, "GM", "a positive GM [m^3/s^2] from the caller (the file has none)");
-  if (!(radius_m > 0) || !std::isfinite(radius_m))
-    throw InputError(source, 0, "radius", "a positive radius [m] from the caller (the file has none)");
+  if (!plausibleGm(gm_m3ps2))
+    throw InputError(source, 0, "GM", "a GM in (0, 1e21] m^3/s^2 from the caller (the file has none)");
+  if (!plausibleRadius(radius_m))
+    throw InputError(source, 0, "radius", "a radius in [1, 1e9] m from the caller (the file has none)");
   struct Row { int n, m; double c, s; };
   std::vector<Row> rows;
   int nmax = 0;
@@ -349,6 +366,8 @@ GravityField parseGrv(std::string_view text, const std::string& source, double g
       throw InputError(source, ln, "m", "an integer in 0..n", "got " + quoted(w[1]));
     if (!parseDouble(w[2], r.c)) throw InputError(source, ln, "C", "a number", "got " + quoted(w[2]));
     if (!parseDouble(w[3], r.s)) throw InputError(source, ln, "S", "a number", "got " + quoted(w[3]));
+    checkCoefficient(source, ln, "C", r.c);
+    checkCoefficient(source, ln, "S", r.s);
     nmax = std::max(nmax, r.n);
     rows.push_back(r);
   }

@@ -1,0 +1,165 @@
+// Speed (and, with --altitude-study, fidelity) of the lunar force model and the RKF7(8)
+// propagator on the paper's orbits, read from scenes/paper.toml (nothing hard-coded).
+//
+//   build/bin/bench_orbit                         Google Benchmark timings
+//   build/bin/bench_orbit --altitude-study        min/max altitude over 61 days per degree
+//
+// Degree 80 needs ../shared/reference/gravity/GL0660B_deg80.grv (not shipped); without it
+// those rows are skipped. Figures are quoted in tests/orbit/propagation/README.md.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "lnss/context/context.hpp"
+#include "lnss/core/error.hpp"
+#include "lnss/orbit/kepler.hpp"
+#include "lnss/orbit/lunar_force_model.hpp"
+#include "lnss/orbit/propagator.hpp"
+#include "lnss/scene/scene.hpp"
+
+using namespace lnss;
+using namespace lnss::orbit;
+
+namespace {
+
+constexpr double kMoonMeanRadius_m = 1737.4e3;
+const Duration kSpan = Duration::days(61);
+// Output spacing: integrate_times lands a step on every output epoch, so the grid caps the
+// step. 600 s (= max_step_s) leaves RKF7(8) its natural steps; a 60 s grid costs 87842 steps
+// whatever the orbit (measured: 1.14e6 evaluations). Finer grids: interpolate (trajectory.hpp).
+const Duration kOutputStep = Duration::seconds(600);
+
+const Context& paperContext() {
+  static const Context ctx(scene::loadScene(std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml"));
+  return ctx;
+}
+
+std::filesystem::path grv80() {
+  return std::filesystem::path(LNSS_SOURCE_DIR) / ".." / "shared" / "reference" / "gravity" / "GL0660B_deg80.grv";
+}
+
+// The field for a degree: the built-in one up to its degree, the reference .grv above.
+std::optional<GravityField> fieldFor(int degree) {
+  if (degree <= kDefaultGravityDegree) return defaultLunarGravity();
+  if (!std::filesystem::exists(grv80())) return std::nullopt;
+  return readGrvFile(grv80(), kGl0660bGm_m3ps2, kLunarGravityRadius_m);
+}
+
+// Initial MoonInertial state of a Keplerian scene orbit, as Context::lnssState does it.
+PosVel initialState(const scene::LnssOrbitSettings& o) {
+  const KeplerElements k{o.semi_major_axis_m, o.eccentricity, o.inclination_rad,
+                         o.raan_rad, o.arg_periapsis_rad, o.mean_anomaly_rad};
+  const PosVel p = keplerToCartesian(k, kMoonGm_m3ps2);
+  const Eigen::Matrix3d R = paperContext().frames().rotation(o.frame, FrameId::MoonInertial, o.epoch);
+  return {R * p.position_m, R * p.velocity_mps};
+}
+
+const scene::LnssOrbitSettings& orbit(const char* name) {
+  const scene::LnssOrbitSettings* o = paperContext().scene().findLnss(name);
+  if (!o) throw InputError("scenes/paper.toml", 0, "lnss", std::string("an orbit named ") + name);
+  return *o;
+}
+
+std::unique_ptr<LunarForceModel> model(const scene::LnssOrbitSettings& o, int degree, GravityField field) {
+  ForceModelSettings fs;
+  fs.degree = fs.order = degree;
+  return std::make_unique<LunarForceModel>(fs, std::move(field), paperContext().ephemeris(), o.epoch, o.epoch + kSpan);
+}
+
+const char* kOrbits[] = {"ELFO", "LLO", "PCO"};
+
+void BM_Propagate61Days(benchmark::State& st) {
+  const scene::LnssOrbitSettings& o = orbit(kOrbits[st.range(0)]);
+  const auto f = model(o, kDefaultGravityDegree, defaultLunarGravity());
+  const NumericalPropagator prop(*f, PropagatorSettings{});
+  const PosVel x0 = initialState(o);
+  PropagationStatistics stats;
+  for (auto _ : st) {
+    const PropagationResult r = prop.propagate(x0, kSpan, kOutputStep);
+    stats = r.stats;
+    benchmark::DoNotOptimize(r.samples.back().pv.position_m.x());
+  }
+  st.SetLabel(std::string(kOrbits[st.range(0)]) + " deg " + std::to_string(kDefaultGravityDegree));
+  st.counters["steps"] = static_cast<double>(stats.accepted_steps);
+  st.counters["f_evals"] = static_cast<double>(stats.function_evaluations);
+}
+BENCHMARK(BM_Propagate61Days)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+void BM_ForceModelConstruction61Days(benchmark::State& st) {
+  const scene::LnssOrbitSettings& o = orbit("LLO");
+  for (auto _ : st) benchmark::DoNotOptimize(model(o, kDefaultGravityDegree, defaultLunarGravity()));
+}
+BENCHMARK(BM_ForceModelConstruction61Days)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_Acceleration(benchmark::State& st) {
+  const int degree = static_cast<int>(st.range(0));
+  std::optional<GravityField> field = fieldFor(degree);
+  if (!field) {
+    st.SkipWithError("GL0660B_deg80.grv not present");
+    return;
+  }
+  const scene::LnssOrbitSettings& o = orbit("LLO");
+  const auto f = model(o, degree, *field);
+  const PosVel x0 = initialState(o);
+  double dt = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f->acceleration(dt, x0.position_m, x0.velocity_mps));
+    dt += 1.0;
+  }
+}
+BENCHMARK(BM_Acceleration)->Arg(8)->Arg(20)->Arg(50)->Arg(80);
+
+int altitudeStudy() {
+  std::printf("orbit degree   min_alt_km  max_alt_km  steps  f_evals   wall_s  note\n");
+  for (const char* name : kOrbits) {
+    const scene::LnssOrbitSettings& o = orbit(name);
+    const PosVel x0 = initialState(o);
+    for (int degree : {8, 20, 50, 80}) {
+      std::optional<GravityField> field = fieldFor(degree);
+      if (!field) {
+        std::printf("%-5s %6d   (GL0660B_deg80.grv absent)\n", name, degree);
+        continue;
+      }
+      const auto f = model(o, degree, *field);
+      const NumericalPropagator prop(*f, PropagatorSettings{});
+      const auto t_start = std::chrono::steady_clock::now();
+      double lo = 1e30, hi = 0;
+      std::string note;
+      PropagationStatistics stats;
+      try {
+        const PropagationResult r = prop.propagate(x0, kSpan, kOutputStep);
+        stats = r.stats;
+        for (const StateVector& s : r.samples) {
+          const double h = s.pv.position_m.norm() - kMoonMeanRadius_m;
+          lo = std::min(lo, h);
+          hi = std::max(hi, h);
+        }
+      } catch (const NumericalError& e) {
+        note = e.what();
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      std::printf("%-5s %6d %12.1f %11.1f %6lld %8lld %8.2f  %s\n", name, degree, lo / 1e3, hi / 1e3,
+                  static_cast<long long>(stats.accepted_steps),
+                  static_cast<long long>(stats.function_evaluations), wall, note.c_str());
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--altitude-study") == 0) return altitudeStudy();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
