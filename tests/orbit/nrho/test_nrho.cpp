@@ -12,6 +12,7 @@
 
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
+#include "lnss/orbit/lunar_force_model.hpp"
 #include "lnss/orbit/nrho.hpp"
 
 using namespace lnss;
@@ -196,4 +197,28 @@ TEST(Nrho, RawPaperStateLeavesTheOrbitWithinWeeks) {
   // for 61 days: it must leave the orbit's radius band before the end.
   EXPECT_GT(d_off, 0.0);
   EXPECT_LT(d_off, 61.0);
+}
+
+TEST(Nrho, PointMassModelAgreesWithLunarForceModelDegreeZero) {
+  // Cross-implementation oracle: the other engineer's LunarForceModel (GL0660B truncated to
+  // degree/order 0 = the Moon's point mass, Earth and Sun from its own tables) must give the
+  // same acceleration along the designed orbit. Differences: GM of the field file vs DE430
+  // (~1e-9 relative) and both tables' interpolation (~1e-8 relative): bound 1e-7 relative.
+  ForceModelSettings fs;
+  fs.degree = 0;
+  fs.order = 0;
+  const Epoch t0 = settings().start - Duration::days(2.0);
+  const LunarForceModel lunar(fs, eph(), t0, settings().start + settings().span + Duration::days(2.0));
+  std::vector<Epoch> at;
+  for (double d = 0.0; d <= 61.0; d += 0.37) at.push_back(settings().start + Duration::days(d));
+  double worst = 0.0;
+  for (const StateVector& x : sampleNrho(solution(), model(), at)) {
+    const Eigen::Vector3d a = model().acceleration((x.epoch - model().referenceEpoch()).toSeconds(),
+                                                   x.pv.position_m, x.pv.velocity_mps);
+    const Eigen::Vector3d b = lunar.acceleration((x.epoch - t0).toSeconds(), x.pv.position_m,
+                                                 x.pv.velocity_mps);
+    worst = std::max(worst, (a - b).norm() / a.norm());
+  }
+  std::printf("point-mass vs LunarForceModel(degree 0): worst relative difference %.2e\n", worst);
+  EXPECT_LT(worst, 1e-7);
 }
