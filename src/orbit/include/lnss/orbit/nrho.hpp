@@ -115,7 +115,7 @@ struct NrhoSettings {
   //! How the CR3BP guess is dimensionalised at each patch epoch: Mean uses l* = 384400 km and
   //! t*; Instantaneous uses the Earth-Moon distance l(t), its rate and sqrt(l^3/GM) at the
   //! patch epoch. Both converge; Mean gives the smaller perilune-radius spread over the 61
-  //! days of the paper (4362-4796 km against 4367-5270 km, see tests/orbit/nrho), because
+  //! days of the paper (4362-4796 km against 4362-5133 km, measured with the defaults otherwise), because
   //! the orbit does not follow the month's +-5.5 % distance pulsation revolution by revolution.
   enum class GuessScaling { Mean, Instantaneous };
   GuessScaling guess_scaling = GuessScaling::Mean;
