@@ -2,7 +2,7 @@
 // propagator on the paper's orbits, read from scenes/paper.toml (nothing hard-coded).
 //
 //   build/bin/bench_orbit                         Google Benchmark timings
-//   build/bin/bench_orbit --altitude-study        min/max altitude over 61 days per degree
+//   build/bin/bench_orbit --altitude-study [8,20,50,80]   min/max altitude over 61 days per degree
 //
 // Degree 80 needs ../shared/reference/gravity/GL0660B_deg80.grv (not shipped); without it
 // those rows are skipped. Figures are quoted in tests/orbit/propagation/README.md.
@@ -10,7 +10,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <vector>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -114,12 +116,12 @@ void BM_Acceleration(benchmark::State& st) {
 }
 BENCHMARK(BM_Acceleration)->Arg(8)->Arg(20)->Arg(50)->Arg(80);
 
-int altitudeStudy() {
+int altitudeStudy(const std::vector<int>& degrees) {
   std::printf("orbit degree   min_alt_km  max_alt_km  steps  f_evals   wall_s  note\n");
   for (const char* name : kOrbits) {
     const scene::LnssOrbitSettings& o = orbit(name);
     const PosVel x0 = initialState(o);
-    for (int degree : {8, 20, 50, 80}) {
+    for (int degree : degrees) {
       std::optional<GravityField> field = fieldFor(degree);
       if (!field) {
         std::printf("%-5s %6d   (GL0660B_deg80.grv absent)\n", name, degree);
@@ -155,8 +157,22 @@ int altitudeStudy() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
-    if (std::strcmp(argv[i], "--altitude-study") == 0) return altitudeStudy();
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--altitude-study") == 0) {
+      std::vector<int> degrees;  // optional comma-separated list after the flag
+      if (i + 1 < argc) {
+        for (const char* p = argv[i + 1]; *p;) {
+          char* end = nullptr;
+          const long d = std::strtol(p, &end, 10);
+          if (end == p) break;
+          degrees.push_back(static_cast<int>(d));
+          p = *end == ',' ? end + 1 : end;
+        }
+      }
+      if (degrees.empty()) degrees = {8, 20, 50, 80};
+      return altitudeStudy(degrees);
+    }
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
