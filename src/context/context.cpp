@@ -266,11 +266,22 @@ orbit::Trajectory Context::lnssTrajectory(const scene::LnssOrbitSettings& o, con
     for (const Epoch& t : epochs)
       nodes.push_back({t, orbit::propagateTwoBody(x0, orbit::kMoonGm_m3ps2, (t - o.epoch).toSeconds()), {}});
   } else {
+    // The integrator lands a step on every output node, so a fine output grid would force
+    // fine steps: integrate to nodes at most kNodeStep apart, keep the force model's
+    // acceleration at each node, and interpolate with quintic Hermite (measured error at
+    // 300 s nodes: 1.3-1.4 cm for the ELFO and the LLO, tests/orbit/oem).
+    const Duration kNodeStep = Duration::seconds(300.0);
+    const Duration node_step = step < kNodeStep ? kNodeStep : step;
     const PosVel x_start = moveTo(initialMci(o), o.epoch, start);
     const orbit::LunarForceModel force(forceModelSettings(), *ephemeris_, start, stop);
     const orbit::NumericalPropagator prop(force, propagatorSettings());
-    const orbit::PropagationResult r = prop.propagate(x_start, stop - start, step);
-    for (const StateVector& sv : r.samples) nodes.push_back({sv.epoch, sv.pv, {}});
+    const orbit::PropagationResult r = prop.propagate(x_start, stop - start, node_step);
+    for (const StateVector& sv : r.samples) {
+      nodes.push_back({sv.epoch, sv.pv,
+                       force.acceleration((sv.epoch - start).toSeconds(), sv.pv.position_m, sv.pv.velocity_mps)});
+    }
+    orbit::Trajectory dense(FrameId::MoonInertial, std::move(nodes), {}, o.name);
+    return node_step == step ? dense : dense.resampled(step);
   }
   return orbit::Trajectory(FrameId::MoonInertial, std::move(nodes), {}, o.name);
 }

@@ -75,7 +75,7 @@ struct PropagationChoice {
   double srp_area_m2 = 1.0;            //!< [m^2]
   double mass_kg = 100.0;              //!< [kg]
   double reflectivity_cr = 1.3;        //!< [-]
-  double abs_tol_m = 1e-3;             //!< [m] integrator position tolerance
+  double abs_tol_m = 1e-5;             //!< [m] integrator tolerance (1e-5: LLO extremes within 1 m of 1e-7)
   double rel_tol = 1e-12;              //!< [-]
   Duration output_step = Duration::seconds(60.0);  //!< trajectory sampling
 };
