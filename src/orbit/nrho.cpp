@@ -10,6 +10,7 @@
 
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
+#include "lnss/ephem/central_bodies.hpp"
 
 namespace lnss::orbit {
 
@@ -471,7 +472,7 @@ NrhoSolution designNrho(const NrhoSettings& settings, const Ephemeris& eph) {
   const double T_nd = halo.period_nd;
   sol.cr3bp_period_s = T_nd * sys.time_s;
 
-  const EphemerisCentralBodies bodies(eph);
+  const EphemerisBodyStates bodies(eph);
   const FrameService frames(bodies);
   const auto model = makeNrhoForceModel(settings, eph);
   const Epoch& ref = model->referenceEpoch();

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "lnss/core/units.hpp"
+#include "lnss/ephem/central_bodies.hpp"
 #include "lnss/orbit/nrho.hpp"
 
 using namespace lnss;
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
       at.push_back(s.start + Duration::minutes(m));
     }
     const std::vector<StateVector> mci = sampleNrho(sol, *model, at);
-    const EphemerisCentralBodies bodies(eph);
+    const EphemerisBodyStates bodies(eph);
     const FrameService frames(bodies);
     const std::string dir = argv[1];
     std::FILE* fi = std::fopen((dir + "/nrho_mci.csv").c_str(), "w");

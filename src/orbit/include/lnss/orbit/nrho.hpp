@@ -173,6 +173,10 @@ struct NrhoSolution {
  *               iteration does not reach the tolerances in max_iterations.
  *            2) Steps: continueL2HaloToPerilune(); phase from the reference state; patch
  *               points every T/n of CR3BP time; minimum-norm Newton with backtracking.
+ *            3) Revolution periods are not constrained. In this model they follow the
+ *               Earth-Moon distance: the 2025-11-09 + 61 d design has 6.65-7.18 d (mean
+ *               6.97 d), the revolutions through a lunar perigee being the short ones; a
+ *               ballistic arc cannot hold them uniform (test_nrho.cpp explains the check).
  *  Reference: Williams, Lee, Whitley et al., "Targeting cislunar near rectilinear halo
  *            orbits for human space exploration", AAS 17-267 (2017); Zimovan-Spreen, Howell &
  *            Davis (2020), Celest. Mech. Dyn. Astr. 132:28; Howell (1984). */
@@ -196,21 +200,5 @@ std::vector<StateVector> sampleNrho(const NrhoSolution& solution,
                                     const EphemerisPointMassModel& model,
                                     const std::vector<Epoch>& epochs,
                                     double relative_tolerance = 1e-12);
-
-//! The frames module's view of an Ephemeris (the same adapter as lnss::context's, which the
-//! orbit module cannot reach).
-class EphemerisCentralBodies final : public CentralBodyStates {
- public:
-  explicit EphemerisCentralBodies(const Ephemeris& eph) : eph_(&eph) {}
-  PosVel moonFromEarth(const Epoch& t) const override {
-    return eph_->state(Body::Moon, Body::Earth, t);
-  }
-  PosVel earthFromSsb(const Epoch& t) const override {
-    return eph_->state(Body::Earth, Body::SolarSystemBarycenter, t);
-  }
-
- private:
-  const Ephemeris* eph_;
-};
 
 }  // namespace lnss::orbit
