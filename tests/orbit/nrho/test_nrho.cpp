@@ -1,5 +1,6 @@
 // The ephemeris-model NRHO (Moon + Earth + Sun point masses, ErfaEphemeris) over the paper's
-// 61 days. Oracles: the issue's acceptance figures (perilune 4200-4800 km, period 6.8-7.2 d: met by the mean only, see below,
+// 61 days. Oracles: the issue's acceptance figures (perilune 4200-4800 km, period 6.8-7.2 d
+// -- met by the mean period only, see RevolutionsMeetTheIssueRadiiAndMeanPeriod -- and
 // apolune < 80,000 km), the paper's state (Bhamidipati et al., from Williams et al. 2017;
 // 3 printed decimals of km and km/s), the Ephemeris itself (for the interpolation table) and
 // central differences (gravity gradient). The design runs in < 1 s, so these are unit tests.
