@@ -52,14 +52,8 @@ std::optional<GravityField> fieldFor(int degree) {
   return readGrvFile(grv80(), kGl0660bGm_m3ps2, kLunarGravityRadius_m);
 }
 
-// Initial MoonInertial state of a Keplerian scene orbit, as Context::lnssState does it.
-PosVel initialState(const scene::LnssOrbitSettings& o) {
-  const KeplerElements k{o.semi_major_axis_m, o.eccentricity, o.inclination_rad,
-                         o.raan_rad, o.arg_periapsis_rad, o.mean_anomaly_rad};
-  const PosVel p = keplerToCartesian(k, kMoonGm_m3ps2);
-  const Eigen::Matrix3d R = paperContext().frames().rotation(o.frame, FrameId::MoonInertial, o.epoch);
-  return {R * p.position_m, R * p.velocity_mps};
-}
+// Initial MoonInertial state of a scene orbit, exactly as the product computes it.
+PosVel initialState(const scene::LnssOrbitSettings& o) { return paperContext().initialMci(o); }
 
 const scene::LnssOrbitSettings& orbit(const char* name) {
   const scene::LnssOrbitSettings* o = paperContext().scene().findLnss(name);
@@ -91,6 +85,22 @@ void BM_Propagate61Days(benchmark::State& st) {
   st.counters["f_evals"] = static_cast<double>(stats.function_evaluations);
 }
 BENCHMARK(BM_Propagate61Days)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// What `lnss orbit` and the study do: the 61-day trajectory of each paper orbit at the scene's
+// default force model, sampled every 60 s (integrated to 300 s nodes, quintic Hermite in
+// between); the NRHO includes its design (CR3BP continuation + multiple shooting).
+const char* kAllOrbits[] = {"ELFO", "NRHO", "LLO", "PCO"};
+void BM_LnssTrajectory61Days(benchmark::State& st) {
+  const Context& ctx = paperContext();
+  const scene::LnssOrbitSettings& o = orbit(kAllOrbits[st.range(0)]);
+  const Epoch t0 = ctx.scene().scenario.start;
+  for (auto _ : st) {
+    const auto traj = ctx.lnssTrajectory(o, t0, t0 + kSpan, Duration::seconds(60));
+    benchmark::DoNotOptimize(traj.nodes().back().pv.position_m.x());
+  }
+  st.SetLabel(std::string(kAllOrbits[st.range(0)]) + ": " + ctx.lnssModel(o));
+}
+BENCHMARK(BM_LnssTrajectory61Days)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 void BM_ForceModelConstruction61Days(benchmark::State& st) {
   const scene::LnssOrbitSettings& o = orbit("LLO");

@@ -74,6 +74,9 @@ class Context {
    *  Seconds of work for 61 days: build it once and keep it (nothing is cached here). */
   orbit::Trajectory lnssTrajectory(const scene::LnssOrbitSettings& orbit, const Epoch& start,
                                    const Epoch& stop, const Duration& step) const;
+  //! The orbit's initial state in MoonInertial at its own epoch (Keplerian elements refer to
+  //! their frame's axes frozen at that epoch).
+  PosVel initialMci(const scene::LnssOrbitSettings& orbit) const;
   //! A one-line description of how `orbit` is propagated, for provenance.
   std::string lnssModel(const scene::LnssOrbitSettings& orbit) const;
   orbit::ForceModelSettings forceModelSettings() const;
@@ -87,8 +90,6 @@ class Context {
 
  private:
   void record(const std::string& role, const std::filesystem::path& path);
-  //! The orbit's initial state in MoonInertial at its own epoch.
-  PosVel initialMci(const scene::LnssOrbitSettings& orbit) const;
   //! Numerical propagation of x from `from` to `to` with the scene's force model.
   PosVel moveTo(const PosVel& x, const Epoch& from, const Epoch& to) const;
   scene::SceneSettings scene_;
