@@ -15,6 +15,7 @@
 #include "lnss/gnss/tle_constellation.hpp"
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/orbit/nrho.hpp"
+#include "lnss/orbit/oem.hpp"
 
 #ifndef LNSS_VERSION
 #define LNSS_VERSION "0.0.0"
@@ -181,6 +182,54 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
                      "the constellation file gives " + std::to_string(gps_.size()));
   }
   gps_orbits_ = std::make_unique<FilteredOrbits>(std::move(orbits), std::move(keep));
+
+  // ---- LNSS orbit inputs: read (and so check) every file before any long computation -----
+  const orbit::ForceModelSettings fs = forceModelSettings();
+  fs.validate();
+  orbit::GravityField field = fs.gravity_file.empty() ? orbit::defaultLunarGravity()
+                                                      : orbit::readGravityFile(fs.gravity_file);
+  if (!fs.gravity_file.empty()) record("gravity_field", fs.gravity_file);
+  if (fs.degree > field.degree || fs.order > field.order) {
+    throw InputError(scene_.file.string(), 0, "propagation.gravity_degree",
+                     "a degree/order the field has (" + std::to_string(field.degree) + "x" +
+                         std::to_string(field.order) + ")",
+                     "got " + std::to_string(fs.degree) + "x" + std::to_string(fs.order));
+  }
+  gravity_ = field.truncated(fs.degree, fs.order);
+  for (const scene::LnssOrbitSettings& o : scene_.lnss) {
+    if (o.kind == scene::LnssOrbitSettings::Kind::Oem) {
+      record("oem:" + o.name, o.oem_file);
+      (void)oemTrajectory(o);  // parse and select now: a bad file fails here, exit 2
+    }
+  }
+}
+
+orbit::Trajectory Context::oemTrajectory(const scene::LnssOrbitSettings& o) const {
+  const orbit::OemFile f = orbit::readOem(o.oem_file.string());
+  std::vector<const orbit::OemSegment*> segs;
+  std::string names;
+  for (const orbit::OemSegment& seg : f.segments) {
+    if (names.find(seg.metadata.object_name) == std::string::npos)
+      names += (names.empty() ? "" : ", ") + seg.metadata.object_name;
+    if (o.oem_object.empty() || seg.metadata.object_name == o.oem_object) segs.push_back(&seg);
+  }
+  const std::string where = scene_.file.string();
+  if (segs.empty() || (o.oem_object.empty() && names.find(',') != std::string::npos)) {
+    throw InputError(where, 0, "lnss.object_name",
+                     "one OBJECT_NAME of " + o.oem_file.string() + ": " + names,
+                     o.oem_object.empty() ? "the file holds several objects" : "got '" + o.oem_object + "'");
+  }
+  // Join the object's segments (in file order) into one MoonInertial table.
+  std::vector<orbit::Trajectory::Node> nodes;
+  for (const orbit::OemSegment* seg : segs) {
+    const orbit::Trajectory t = seg->trajectory();
+    for (const auto& n : t.nodes()) {
+      const PosVel mci = frames_->convert(n.pv, t.frame(), FrameId::MoonInertial, n.epoch);
+      if (!nodes.empty() && !(n.epoch > nodes.back().epoch)) continue;  // overlapping segments
+      nodes.push_back({n.epoch, mci, {}});
+    }
+  }
+  return orbit::Trajectory(FrameId::MoonInertial, std::move(nodes), {}, o.oem_file.string());
 }
 
 StateVector Context::gpsState(int prn, const Epoch& t, FrameId frame) const {
@@ -228,7 +277,7 @@ PosVel Context::moveTo(const PosVel& x, const Epoch& from, const Epoch& to) cons
     return orbit::propagateTwoBody(x, orbit::kMoonGm_m3ps2, (to - from).toSeconds());
   }
   const Epoch lo = std::min(from, to), hi = std::max(from, to);
-  const orbit::LunarForceModel force(forceModelSettings(), *ephemeris_, lo, hi);
+  const orbit::LunarForceModel force(forceModelSettings(), gravity_, *ephemeris_, lo, hi);
   const orbit::NumericalPropagator prop(force, propagatorSettings());
   return prop.propagateTo(x, (from - lo).toSeconds(), (to - lo).toSeconds());
 }
@@ -256,7 +305,10 @@ orbit::Trajectory Context::lnssTrajectory(const scene::LnssOrbitSettings& o, con
   std::vector<Epoch> epochs;
   for (std::int64_t i = 0; i < grid.count; ++i) epochs.push_back(grid.at(i));
   if (epochs.back() != stop) epochs.push_back(stop);
-  if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
+  if (o.kind == scene::LnssOrbitSettings::Kind::Oem) {
+    const orbit::Trajectory t = oemTrajectory(o);
+    for (const Epoch& e : epochs) nodes.push_back({e, t.state(e), {}});  // CoverageError outside
+  } else if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
     const orbit::NrhoSettings ns = nrhoSettings(o, start, stop, *frames_);
     const orbit::NrhoSolution sol = orbit::designNrho(ns, *ephemeris_);
     const auto model = orbit::makeNrhoForceModel(ns, *ephemeris_);
@@ -273,7 +325,7 @@ orbit::Trajectory Context::lnssTrajectory(const scene::LnssOrbitSettings& o, con
     const Duration kNodeStep = Duration::seconds(300.0);
     const Duration node_step = step < kNodeStep ? kNodeStep : step;
     const PosVel x_start = moveTo(initialMci(o), o.epoch, start);
-    const orbit::LunarForceModel force(forceModelSettings(), *ephemeris_, start, stop);
+    const orbit::LunarForceModel force(forceModelSettings(), gravity_, *ephemeris_, start, stop);
     const orbit::NumericalPropagator prop(force, propagatorSettings());
     const orbit::PropagationResult r = prop.propagate(x_start, stop - start, node_step);
     for (const StateVector& sv : r.samples) {
@@ -287,6 +339,9 @@ orbit::Trajectory Context::lnssTrajectory(const scene::LnssOrbitSettings& o, con
 }
 
 std::string Context::lnssModel(const scene::LnssOrbitSettings& o) const {
+  if (o.kind == scene::LnssOrbitSettings::Kind::Oem) {
+    return "CCSDS OEM " + o.oem_file.string() + " (its own interpolation)";
+  }
   if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
     return "L2 southern NRHO, perilune " + std::to_string(o.perilune_radius_m / 1e3) +
            " km: CR3BP continuation + ephemeris-model multiple shooting (Moon, Earth, Sun point masses)";
@@ -296,7 +351,7 @@ std::string Context::lnssModel(const scene::LnssOrbitSettings& o) const {
   }
   const orbit::ForceModelSettings f = forceModelSettings();
   std::string m = "RKF7(8) (Boost.Odeint) with lunar gravity " +
-                  (f.gravity_file.empty() ? std::string("GL0660B (built-in)") : f.gravity_file.string()) +
+                  (f.gravity_file.empty() ? std::string("GL0660B (built-in)") : gravity_.name) +
                   " " + std::to_string(f.degree) + "x" + std::to_string(f.order);
   if (f.earth) m += " + Earth";
   if (f.sun) m += " + Sun";
@@ -306,7 +361,9 @@ std::string Context::lnssModel(const scene::LnssOrbitSettings& o) const {
 
 StateVector Context::lnssState(const scene::LnssOrbitSettings& o, const Epoch& t, FrameId frame) const {
   PosVel mci;
-  if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
+  if (o.kind == scene::LnssOrbitSettings::Kind::Oem) {
+    mci = oemTrajectory(o).state(t);
+  } else if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
     // Design over a short arc around t (the corrector needs a few revolutions).
     const Epoch start = t - Duration::days(1.0), stop = t + Duration::days(14.0);
     mci = lnssTrajectory(o, start, stop, Duration::hours(1.0)).state(t);

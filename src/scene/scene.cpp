@@ -240,9 +240,10 @@ FrameId parseFrame(TableReader& r, std::string_view key, FrameId fallback,
 
 constexpr double kMoonMeanRadius_m = 1737.4e3;  // IAU WGCCRE 2009 mean radius
 
-void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSettings& o) {
+void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSettings& o,
+              const fs::path& base_dir, const std::vector<fs::path>& data_dirs) {
   o.name = r.requireString("name", "a satellite name such as \"ELFO\"");
-  const std::string kind = r.requireString("orbit", "\"keplerian\", \"cartesian\" or \"nrho\"");
+  const std::string kind = r.requireString("orbit", "\"keplerian\", \"cartesian\", \"nrho\" or \"oem\"");
   if (const auto c = r.optString("center"); c && *c != "moon") {
     r.problem("center", r.get("center"), "\"moon\" (LNSS orbits are Moon-centred)", "got \"" + *c + "\"");
   }
@@ -289,8 +290,13 @@ void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSetting
     if (o.position_m.norm() > 0 && o.position_m.norm() < kMoonMeanRadius_m) {
       r.problem("position_km", r.get("position_km"), "a position outside the Moon (|r| > 1737.4 km)");
     }
+  } else if (kind == "oem") {
+    o.kind = LnssOrbitSettings::Kind::Oem;
+    if (!r.has("file")) r.problem("file", nullptr, "the CCSDS OEM file", "the key is missing");
+    if (auto f = r.optPath("file", base_dir, data_dirs)) o.oem_file = *f;
+    o.oem_object = r.optString("object_name").value_or("");
   } else if (!kind.empty()) {
-    r.problem("orbit", r.get("orbit"), "\"keplerian\", \"cartesian\" or \"nrho\"", "got \"" + kind + "\"");
+    r.problem("orbit", r.get("orbit"), "\"keplerian\", \"cartesian\", \"nrho\" or \"oem\"", "got \"" + kind + "\"");
   }
   r.finish();
 }
@@ -430,7 +436,7 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
       std::size_t i = 0;
       for (const toml::node& e : *arr) {
         TableReader r(*e.as_table(), "lnss[" + std::to_string(i++) + "]", name, problems);
-        readLnss(r, s.scenario, s.lnss.emplace_back());
+        readLnss(r, s.scenario, s.lnss.emplace_back(), base_dir, data_dirs);
       }
     }
   }

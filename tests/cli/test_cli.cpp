@@ -197,3 +197,41 @@ TEST(Cli, OrbitRefusesAnUnknownSatellite) {
   EXPECT_NE(r.out.find("ELFO"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists("/tmp/never.oem"));
 }
+
+TEST(Cli, AnOemFromAnotherToolFliesAsAnLnssOrbit) {
+  // lnss writes an OEM; a scene then takes it back as `orbit = "oem"`, as a GMAT/STK/Orekit
+  // trajectory would come in. At the OEM's own nodes the state must come back to the print
+  // precision of the file (shortest round-trip doubles: exact), through MoonInertial.
+  const std::filesystem::path oem = std::filesystem::temp_directory_path() / "lnss_test_in.oem";
+  const Result w = run("orbit --scene " + std::string(LNSS_SOURCE_DIR) + "/scenes/pco.toml --out " +
+                       oem.string() + " --duration-days 0.5 --step-s 600");
+  ASSERT_EQ(w.code, 0) << w.out;
+  const std::string scene = writeFile("oem_scene.toml",
+      "schema_version = 1\n[scenario]\nname = \"x\"\nstart = \"2025-11-09T00:00:00\"\nduration_days = 0.25\n"
+      "step_s = 60.0\n[constellation]\nsource = \"tle\"\nfile = \"/usr/share/rtklib/TLE_20201201txt.txt\"\n"
+      "satellite_catalog = \"/usr/share/rtklib/TLE_GNSS_SATNO.txt\"\n"
+      "[[lnss]]\nname = \"IMPORTED\"\norbit = \"oem\"\nfile = \"" + oem.string() + "\"\nobject_name = \"PCO\"\n");
+  const Result a = run("ephemeris --scene " + scene + " --satellite IMPORTED --center moon --utc 2025-11-09T01:00:00");
+  ASSERT_EQ(a.code, 0) << a.out;
+  const lnss::orbit::OemFile f = lnss::orbit::readOem(oem.string());
+  const auto& line = f.segments.at(0).lines.at(6);  // 01:00 UTC at 600 s
+  const auto j = nlohmann::json::parse(a.out);
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(j["position_m"][i].get<double>(), line.pv.position_m[i]);
+  // A bad OEM or gravity file is caught by `check`, before any propagation.
+  const std::string bad_oem = writeFile("bad.oem", "CCSDS_OEM_VERS = 2.0\nCREATION_DATE = 2025-01-01T00:00:00\n"
+                                                   "ORIGINATOR = x\nMETA_START\nOBJECT_NAME = A\n");
+  std::string text = std::string(std::istreambuf_iterator<char>(std::ifstream(scene).rdbuf()), {});
+  const std::string bad_scene = writeFile("bad_oem_scene.toml", text.replace(text.find(oem.string()), oem.string().size(), bad_oem));
+  const Result b = run("check " + bad_scene);
+  EXPECT_EQ(b.code, 2) << b.out;
+  EXPECT_NE(b.out.find("bad.oem"), std::string::npos) << b.out;
+  const std::string bad_grav = writeFile("bad.gfc", "product_type gravity_field\nmax_degree 2\nend_of_head\ngfc 2 0 x 0\n");
+  const std::string grav_scene = writeFile("bad_grav_scene.toml",
+      "schema_version = 1\n[scenario]\nname = \"x\"\nstart = \"2025-11-09T00:00:00\"\nduration_days = 0.25\n"
+      "step_s = 60.0\n[constellation]\nsource = \"tle\"\nfile = \"/usr/share/rtklib/TLE_20201201txt.txt\"\n"
+      "satellite_catalog = \"/usr/share/rtklib/TLE_GNSS_SATNO.txt\"\n[propagation]\ngravity_file = \"" + bad_grav +
+      "\"\ngravity_degree = 2\n");
+  const Result g = run("check " + grav_scene);
+  EXPECT_EQ(g.code, 2) << g.out;
+  EXPECT_NE(g.out.find("bad.gfc"), std::string::npos) << g.out;
+}

@@ -22,6 +22,7 @@
 #include "lnss/frames/frames.hpp"
 #include "lnss/gnss/orbit_provider.hpp"
 #include "lnss/gnss/satellite_catalog.hpp"
+#include "lnss/orbit/gravity_field.hpp"
 #include "lnss/orbit/lunar_force_model.hpp"
 #include "lnss/orbit/propagator.hpp"
 #include "lnss/orbit/trajectory.hpp"
@@ -60,6 +61,8 @@ class Context {
   const gnss::GpsOrbitProvider& gpsOrbits() const { return *gps_orbits_; }
   const std::vector<GpsSatellite>& gps() const { return gps_; }
   const std::vector<LoadedFile>& loadedFiles() const { return files_; }
+  //! The lunar gravity field the numerical propagation uses (already truncated).
+  const orbit::GravityField& gravity() const { return gravity_; }
 
   //! A GPS satellite ("G01".."G32") or an LNSS satellite of the scene, in `frame`.
   //! Throws InputError (field "satellite") for an unknown name.
@@ -90,6 +93,8 @@ class Context {
 
  private:
   void record(const std::string& role, const std::filesystem::path& path);
+  //! An "oem" orbit's trajectory, converted to MoonInertial.
+  orbit::Trajectory oemTrajectory(const scene::LnssOrbitSettings& orbit) const;
   //! Numerical propagation of x from `from` to `to` with the scene's force model.
   PosVel moveTo(const PosVel& x, const Epoch& from, const Epoch& to) const;
   scene::SceneSettings scene_;
@@ -100,6 +105,7 @@ class Context {
   std::vector<GpsSatellite> gps_;
   std::vector<LoadedFile> files_;
   std::string constellation_model_;
+  orbit::GravityField gravity_;  //!< the lunar field of [propagation], read and truncated once
 };
 
 }  // namespace lnss

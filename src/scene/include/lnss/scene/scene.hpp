@@ -28,6 +28,7 @@
 //                    raan_deg, arg_periapsis_deg, mean_anomaly_deg, epoch (default start)
 //     cartesian:     frame, epoch, position_km = [x,y,z], velocity_kmps = [vx,vy,vz]
 //     nrho:          as cartesian (the state that phases the design) + perilune_radius_km
+//     oem:           file (CCSDS OEM 2.0 KVN), object_name (optional if it holds one object)
 #pragma once
 
 #include <Eigen/Core>
@@ -83,7 +84,8 @@ struct PropagationChoice {
 struct LnssOrbitSettings {
   //! keplerian / cartesian: propagate that initial state; nrho: design the L2 southern NRHO
   //! (CR3BP continuation, then ephemeris-model multiple shooting) phased on the given state.
-  enum class Kind { Keplerian, Cartesian, Nrho } kind = Kind::Keplerian;
+  //! oem: take the trajectory from a CCSDS OEM file (STK, GMAT, Orekit...), by OBJECT_NAME.
+  enum class Kind { Keplerian, Cartesian, Nrho, Oem } kind = Kind::Keplerian;
   std::string name;
   FrameId frame = FrameId::MoonME;  //!< reference plane (keplerian) or state frame (cartesian)
   Epoch epoch;
@@ -99,6 +101,9 @@ struct LnssOrbitSettings {
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();  //!< [m/s]
   // NRHO design.
   double perilune_radius_m = 4.5e6;   //!< [m]
+  // OEM source.
+  std::filesystem::path oem_file;     //!< resolved, existing
+  std::string oem_object;             //!< OBJECT_NAME to take (empty: the only object)
 };
 
 struct SceneSettings {
