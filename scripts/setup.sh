@@ -61,12 +61,15 @@ build() {
 }
 
 run_main() {
-  # Until the case study exists, the most complete job: every body, GPS and LNSS state of the
-  # paper's scene over its 61 days (10-minute sampling), plus one ephemeris query.
+  # Until the case study exists, the most complete job: the four LNSS orbits of the paper's
+  # scene over its 61 days as CCSDS OEM (numerical force model, designed NRHO), every body, GPS
+  # and LNSS state at 10-minute sampling, and one ephemeris query.
   "$BUILD_DIR"/bin/lnss check scenes/paper.toml > /dev/null
+  mkdir -p out/paper
+  "$BUILD_DIR"/bin/lnss orbit --scene scenes/paper.toml --out out/paper/lnss.oem > out/paper/orbit_summary.json
   "$BUILD_DIR"/bin/lnss states --scene scenes/paper.toml --out out/paper --step-s 600
   "$BUILD_DIR"/bin/lnss ephemeris --body moon --center earth --utc 2026-03-01T12:00:00
-  echo "setup: outputs in out/paper (bodies.csv, gps.csv, lnss.csv, summary.json)"
+  echo "setup: outputs in out/paper (lnss.oem, orbit_summary.json, bodies.csv, gps.csv, lnss.csv, summary.json)"
 }
 
 run_tests() {
