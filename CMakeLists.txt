@@ -28,6 +28,10 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint
+find_package(embree 3 REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(assimp REQUIRED)
+find_package(TBB REQUIRED)
 
 include(cmake/lnss.cmake)
 if(LNSS_BUILD_FUZZERS)
@@ -37,6 +41,8 @@ if(LNSS_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(src)
+set(LNSS_SHAPES_PRIVATE_LINKS embree CGAL::CGAL assimp::assimp TBB::tbb)
+add_subdirectory(shapes)
 add_subdirectory(cli)
 
 if(LNSS_BUILD_TESTS)

@@ -29,6 +29,9 @@ PACKAGES=(
   nlohmann-json3-dev       # JSON outputs
   zlib1g-dev               # gzipped RINEX
   libssl-dev               # SHA-256 of every loaded input (provenance)
+  libembree-dev libtbb-dev  # Embree 3 ray queries, TBB threads
+  libcgal-dev libgmp-dev libmpfr-dev  # CGAL mesh checks, repair, simplification, AABB tree
+  libassimp-dev            # OBJ / PLY / STL / glTF mesh import
   libgtest-dev libbenchmark-dev
   rtklib                   # data: GPS TLEs of 2020-12-01 and the PRN/SVN/block table
 )
