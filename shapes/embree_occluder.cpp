@@ -1,0 +1,258 @@
+#include "lnss/shapes/embree_occluder.hpp"
+
+#include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "embree_handles.hpp"
+#include "lnss/core/error.hpp"
+
+namespace lnss::shapes {
+
+using namespace detail;
+
+void EmbreeOccluderSettings::validate() const {
+  std::vector<InputError> errs;
+  auto need = [&](bool ok, const char* field, const char* expected) {
+    if (!ok) errs.emplace_back("EmbreeOccluderSettings", 0, field, expected);
+  };
+  need(shell_margin_m >= 0.0 && std::isfinite(shell_margin_m), "shell_margin_m", ">= 0 [m]");
+  need(endpoint_margin_m >= 0.0 && std::isfinite(endpoint_margin_m), "endpoint_margin_m",
+       ">= 0 [m]");
+  need(threads >= 0, "threads", ">= 0 (0 = all cores)");
+  if (!errs.empty()) throw InputError::combine(errs);
+}
+
+namespace {
+
+constexpr std::size_t kChunk = 256;  // segments per ray stream
+
+struct Body {
+  SceneHandle scene;
+  bool committed = false;
+  double r_in_m = 0.0;   //!< [m]
+  double r_out_m = 0.0;  //!< [m]
+};
+
+enum : std::uint8_t { kClear = 0, kBlocked = 1, kPending = 2 };
+
+}  // namespace
+
+struct EmbreeOccluder::Impl {
+  EmbreeOccluderSettings settings;
+  std::unique_ptr<DeviceErrors> errors = std::make_unique<DeviceErrors>();
+  DeviceHandle device;
+  Body earth, moon;
+  mutable tbb::task_arena arena;
+  mutable std::atomic<std::uint64_t> segments{0}, rays{0};
+
+  explicit Impl(const EmbreeOccluderSettings& s)
+      : settings(s), arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic) {}
+
+  Body build(const TriangleMesh& mesh) {
+    if (mesh.vertices_m.empty() || mesh.triangles.empty())
+      throw InputError(mesh.name, 0, "triangles", "a non-empty closed mesh");
+    Body body;
+    body.scene = SceneHandle(rtcNewScene(device.get()));
+    errors->throwIfError("rtcNewScene");
+    rtcSetSceneFlags(body.scene.get(), settings.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
+    rtcSetSceneBuildQuality(body.scene.get(), RTC_BUILD_QUALITY_HIGH);
+    GeometryHandle geom(rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          mesh.vertices_m.size()));
+    auto* ix = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
+        geom.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t),
+        mesh.triangles.size()));
+    errors->throwIfError("rtcSetNewGeometryBuffer");
+    for (std::size_t i = 0; i < mesh.vertices_m.size(); ++i)
+      for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(mesh.vertices_m[i][k]);
+    double r_in = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+      const auto& t = mesh.triangles[i];
+      for (int k = 0; k < 3; ++k) {
+        if (t[k] >= mesh.vertices_m.size())
+          throw InputError(mesh.name, 0, "triangles", "indices < vertex count");
+        ix[3 * i + k] = t[k];
+      }
+      const Eigen::Vector3d& a = mesh.vertices_m[t[0]];
+      const Eigen::Vector3d n = (mesh.vertices_m[t[1]] - a).cross(mesh.vertices_m[t[2]] - a);
+      const double nn = n.norm();
+      if (nn > 0.0) r_in = std::min(r_in, std::abs(n.dot(a)) / nn);
+    }
+    rtcCommitGeometry(geom.get());
+    rtcAttachGeometry(body.scene.get(), geom.get());
+    geom.reset();  // the scene holds its own reference
+    rtcCommitScene(body.scene.get());
+    errors->throwIfError("rtcCommitScene");
+    body.committed = true;
+    body.r_in_m = std::max(0.0, r_in - settings.shell_margin_m);
+    body.r_out_m = mesh.maxRadius_m() + settings.shell_margin_m;
+    return body;
+  }
+
+  // Decides one body for one segment (o, d in the body frame, double). Fills `ray` if pending.
+  std::uint8_t prepare(const Body& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                       RTCRay& ray) const {
+    const double dd = d.squaredNorm();
+    const double len = std::sqrt(dd);
+    double t_lo = 0.0, t_hi = 1.0;
+    const double m = settings.endpoint_margin_m;
+    if (len > 2.0 * m) {
+      t_lo = m / len;
+      t_hi = 1.0 - t_lo;
+    } else {
+      t_lo = t_hi = 0.5;
+    }
+    if (settings.mode == EmbreeMode::EmbreeOnly) {
+      fill(ray, o, d, static_cast<float>(t_lo), static_cast<float>(t_hi));
+      return kPending;
+    }
+    const double tc = dd > 0.0 ? -o.dot(d) / dd : t_lo;  // unclamped closest approach
+    const double tm = std::clamp(tc, t_lo, t_hi);
+    const double rho2 = (o + tm * d).squaredNorm();
+    if (rho2 >= b.r_out_m * b.r_out_m) return kClear;
+    if (rho2 < b.r_in_m * b.r_in_m) return kBlocked;
+    const double rc2 = (o + tc * d).squaredNorm();
+    const double half = std::sqrt(std::max(0.0, (b.r_out_m * b.r_out_m - rc2) / dd));
+    const double t0 = std::max(tc - half, t_lo);
+    const double t1 = std::min(tc + half, t_hi);
+    if (!(t1 > t0)) return kClear;
+    fill(ray, o + t0 * d, (t1 - t0) * d, 0.0f, 1.0f);
+    return kPending;
+  }
+
+  static void fill(RTCRay& ray, const Eigen::Vector3d& o, const Eigen::Vector3d& d, float tnear,
+                   float tfar) {
+    ray.org_x = static_cast<float>(o.x());
+    ray.org_y = static_cast<float>(o.y());
+    ray.org_z = static_cast<float>(o.z());
+    ray.tnear = tnear;
+    ray.dir_x = static_cast<float>(d.x());
+    ray.dir_y = static_cast<float>(d.y());
+    ray.dir_z = static_cast<float>(d.z());
+    ray.time = 0.0f;
+    ray.tfar = tfar;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+  }
+
+  template <class PoseOf>
+  void run(std::span<const Segment> segs, PoseOf pose_of, std::span<Blocker> out) const {
+    assert(earth.committed && moon.committed);
+    if (!earth.committed || !moon.committed)
+      throw Error("EmbreeOccluder: query before the scenes were committed");
+    std::atomic<std::uint64_t> cast{0};
+    arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, segs.size(), kChunk),
+          [&](const tbb::blocked_range<std::size_t>& r) {
+            alignas(16) RTCRay er[kChunk];
+            alignas(16) RTCRay mr[kChunk];
+            std::uint32_t ei[kChunk], mi[kChunk];
+            std::uint8_t es[kChunk], ms[kChunk];
+            std::size_t ne = 0, nm = 0;
+            const std::size_t n = r.size();
+            for (std::size_t k = 0; k < n; ++k) {
+              const Segment& s = segs[r.begin() + k];
+              const EpochPoses& p = pose_of(r.begin() + k);
+              const Eigen::Matrix3d& Re = p.earth.rotation;
+              const Eigen::Vector3d oe = Re.transpose() * (s.from_m - p.earth.translation_m);
+              const Eigen::Vector3d de = Re.transpose() * (s.to_m - s.from_m);
+              es[k] = prepare(earth, oe, de, er[ne]);
+              if (es[k] == kPending) ei[ne++] = static_cast<std::uint32_t>(k);
+              if (es[k] == kBlocked) {
+                ms[k] = kClear;
+                continue;
+              }
+              const Eigen::Matrix3d& Rm = p.moon.rotation;
+              const Eigen::Vector3d om = Rm.transpose() * (s.from_m - p.moon.translation_m);
+              const Eigen::Vector3d dm = Rm.transpose() * (s.to_m - s.from_m);
+              ms[k] = prepare(moon, om, dm, mr[nm]);
+              if (ms[k] == kPending) mi[nm++] = static_cast<std::uint32_t>(k);
+            }
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+            if (ne) rtcOccluded1M(earth.scene.get(), &ctx, er, static_cast<unsigned>(ne), sizeof(RTCRay));
+            if (nm) rtcOccluded1M(moon.scene.get(), &ctx, mr, static_cast<unsigned>(nm), sizeof(RTCRay));
+            for (std::size_t j = 0; j < ne; ++j) es[ei[j]] = er[j].tfar < 0.0f ? kBlocked : kClear;
+            for (std::size_t j = 0; j < nm; ++j) ms[mi[j]] = mr[j].tfar < 0.0f ? kBlocked : kClear;
+            for (std::size_t k = 0; k < n; ++k)
+              out[r.begin() + k] = es[k] == kBlocked   ? Blocker::Earth
+                                   : ms[k] == kBlocked ? Blocker::Moon
+                                                       : Blocker::None;
+            cast.fetch_add(ne + nm, std::memory_order_relaxed);
+          },
+          tbb::simple_partitioner());
+    });
+    segments.store(segs.size());
+    rays.store(cast.load());
+    errors->throwIfError("rtcOccluded1M");
+  }
+};
+
+EmbreeOccluder::EmbreeOccluder(const TriangleMesh& earth, const TriangleMesh& moon,
+                               EmbreeOccluderSettings settings) {
+  settings.validate();
+  impl_ = std::make_unique<Impl>(settings);
+  impl_->device = DeviceHandle(rtcNewDevice(nullptr));
+  if (!impl_->device) throw Error("EmbreeOccluder: rtcNewDevice failed (error " +
+                                  std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
+  rtcSetDeviceErrorFunction(impl_->device.get(), &DeviceErrors::callback, impl_->errors.get());
+  impl_->earth = impl_->build(earth);
+  impl_->moon = impl_->build(moon);
+}
+
+EmbreeOccluder::~EmbreeOccluder() {
+  if (impl_) {  // scenes before the device
+    impl_->earth.scene.reset();
+    impl_->moon.scene.reset();
+  }
+}
+EmbreeOccluder::EmbreeOccluder(EmbreeOccluder&&) noexcept = default;
+EmbreeOccluder& EmbreeOccluder::operator=(EmbreeOccluder&&) noexcept = default;
+
+void EmbreeOccluder::setPoses(const BodyPose& earth, const BodyPose& moon) { poses_ = {earth, moon}; }
+
+std::string_view EmbreeOccluder::name() const {
+  return impl_->settings.mode == EmbreeMode::Hybrid ? "embree-hybrid" : "embree-only";
+}
+
+void EmbreeOccluder::occluded(std::span<const Segment> segs, std::span<Blocker> out) const {
+  if (out.size() != segs.size())
+    throw InputError("EmbreeOccluder::occluded", 0, "out", "out.size() == segs.size()");
+  const EpochPoses& p = poses_;
+  impl_->run(segs, [&p](std::size_t) -> const EpochPoses& { return p; }, out);
+}
+
+void EmbreeOccluder::occludedPosed(std::span<const Segment> segs,
+                                   std::span<const std::uint32_t> pose_index,
+                                   std::span<const EpochPoses> poses, std::span<Blocker> out) const {
+  if (out.size() != segs.size() || pose_index.size() != segs.size())
+    throw InputError("EmbreeOccluder::occludedPosed", 0, "out, pose_index", "the same size as segs");
+  for (std::uint32_t k : pose_index)
+    if (k >= poses.size())
+      throw InputError("EmbreeOccluder::occludedPosed", 0, "pose_index", "< poses.size()");
+  impl_->run(segs, [&](std::size_t i) -> const EpochPoses& { return poses[pose_index[i]]; }, out);
+}
+
+EmbreeBatchStats EmbreeOccluder::lastStats() const {
+  return {impl_->segments.load(), impl_->rays.load()};
+}
+double EmbreeOccluder::earthInnerRadius_m() const { return impl_->earth.r_in_m; }
+double EmbreeOccluder::earthOuterRadius_m() const { return impl_->earth.r_out_m; }
+double EmbreeOccluder::moonInnerRadius_m() const { return impl_->moon.r_in_m; }
+double EmbreeOccluder::moonOuterRadius_m() const { return impl_->moon.r_out_m; }
+
+}  // namespace lnss::shapes
