@@ -1,0 +1,84 @@
+// CGAL AABB-tree reference occluder (see cgal_occluder.hpp).
+#include "lnss/shapes/cgal_occluder.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <optional>
+#include <stdexcept>
+
+#include "lnss/core/error.hpp"
+#include "lnss/shapes/mesh_check.hpp"
+
+namespace lnss::shapes {
+namespace {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using SurfaceMesh = CGAL::Surface_mesh<K::Point_3>;
+using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+using Inside = CGAL::Side_of_triangle_mesh<SurfaceMesh, K, CGAL::Default, Tree>;
+}  // namespace
+
+struct CgalAabbOccluder::Body {
+  SurfaceMesh mesh;
+  std::optional<Tree> tree;
+  std::optional<Inside> inside;
+  BodyPose pose;
+
+  explicit Body(TriangleMesh m) {
+    checkMesh(m, false);
+    std::vector<SurfaceMesh::Vertex_index> v;
+    v.reserve(m.vertices_m.size());
+    for (const Eigen::Vector3d& p : m.vertices_m) v.push_back(mesh.add_vertex({p.x(), p.y(), p.z()}));
+    for (const auto& t : m.triangles) {
+      if (mesh.add_face(v[t[0]], v[t[1]], v[t[2]]) == SurfaceMesh::null_face()) {
+        throw InputError(m.name, 0, "triangles", "a valid halfedge mesh");
+      }
+    }
+    tree.emplace(faces(mesh).first, faces(mesh).second, mesh);
+    tree->accelerate_distance_queries();
+    inside.emplace(*tree);
+  }
+
+  bool blocks(const Segment& s, double margin_m) const {
+    const Eigen::Vector3d a = pose.rotation.transpose() * (s.from_m - pose.translation_m);
+    const Eigen::Vector3d b = pose.rotation.transpose() * (s.to_m - pose.translation_m);
+    const K::Point_3 pa(a.x(), a.y(), a.z()), pb(b.x(), b.y(), b.z());
+    if ((*inside)(pa) == CGAL::ON_BOUNDED_SIDE || (*inside)(pb) == CGAL::ON_BOUNDED_SIDE) return true;
+    const double len = (b - a).norm();
+    if (len <= 2.0 * margin_m) return false;
+    const Eigen::Vector3d u = (b - a) / len;
+    const Eigen::Vector3d a2 = a + margin_m * u, b2 = b - margin_m * u;
+    return tree->do_intersect(K::Segment_3({a2.x(), a2.y(), a2.z()}, {b2.x(), b2.y(), b2.z()}));
+  }
+};
+
+CgalAabbOccluder::CgalAabbOccluder(TriangleMesh earth, TriangleMesh moon, double endpoint_margin_m)
+    : earth_(std::make_unique<Body>(std::move(earth))),
+      moon_(std::make_unique<Body>(std::move(moon))),
+      margin_m_(endpoint_margin_m) {}
+CgalAabbOccluder::~CgalAabbOccluder() = default;
+CgalAabbOccluder::CgalAabbOccluder(CgalAabbOccluder&&) noexcept = default;
+CgalAabbOccluder& CgalAabbOccluder::operator=(CgalAabbOccluder&&) noexcept = default;
+
+void CgalAabbOccluder::setPoses(const BodyPose& earth, const BodyPose& moon) {
+  earth_->pose = earth;
+  moon_->pose = moon;
+}
+
+void CgalAabbOccluder::occluded(std::span<const Segment> segs, std::span<Blocker> out) const {
+  if (out.size() != segs.size()) {
+    throw std::invalid_argument("CgalAabbOccluder::occluded: out.size() != segs.size()");
+  }
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    out[i] = earth_->blocks(segs[i], margin_m_)  ? Blocker::Earth
+             : moon_->blocks(segs[i], margin_m_) ? Blocker::Moon
+                                                 : Blocker::None;
+  }
+}
+
+}  // namespace lnss::shapes

@@ -1,0 +1,43 @@
+// lnss/shapes/cgal_occluder.hpp — the reference line-of-sight engine: one CGAL AABB tree per
+// body mesh, exact predicates (Epick kernel), speed secondary.
+//
+// Concept: each body mesh is checked (checkMesh, no repair: give it a clean mesh) and its AABB
+// tree built once in its own body-fixed frame. A query segment (common frame) is mapped into the
+// body frame in double, x_body = Rᵀ (x_common − t), shortened by `endpoint_margin_m` at each end
+// (so an antenna lying exactly on the surface does not block itself), and tested with
+// do_intersect against the tree; independently, an endpoint strictly inside the closed mesh
+// (Side_of_triangle_mesh) blocks. The Earth is tested before the Moon.
+//
+//   CgalAabbOccluder cgal(tessellateEllipsoid(kWgs84A_m, kWgs84B_m, 6, FrameId::ITRF),
+//                         tessellateSphere(kMoonMeanRadius_m, 6, FrameId::MoonME));
+//   cgal.setPoses(earth_pose, moon_pose);
+//   cgal.occluded(segs, out);
+#pragma once
+
+#include <memory>
+
+#include "lnss/shapes/mesh.hpp"
+#include "lnss/shapes/occluder.hpp"
+
+namespace lnss::shapes {
+
+class CgalAabbOccluder final : public Occluder {
+ public:
+  //! Builds both trees; throws InputError if a mesh fails checkMesh(repair = false).
+  CgalAabbOccluder(TriangleMesh earth, TriangleMesh moon, double endpoint_margin_m = 1e-3);
+  ~CgalAabbOccluder() override;
+  CgalAabbOccluder(CgalAabbOccluder&&) noexcept;
+  CgalAabbOccluder& operator=(CgalAabbOccluder&&) noexcept;
+
+  void setPoses(const BodyPose& earth, const BodyPose& moon) override;
+  void occluded(std::span<const Segment> segs, std::span<Blocker> out) const override;
+  std::string_view name() const override { return "cgal-aabb"; }
+
+ private:
+  struct Body;
+  std::unique_ptr<Body> earth_;
+  std::unique_ptr<Body> moon_;
+  double margin_m_;  //!< [m]
+};
+
+}  // namespace lnss::shapes

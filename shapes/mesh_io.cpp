@@ -1,0 +1,151 @@
+#include "lnss/shapes/mesh_io.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
+
+#include "lnss/core/error.hpp"
+
+namespace lnss::shapes {
+namespace {
+
+constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices;
+
+void checkSettings(const MeshImportSettings& s, const std::string& name) {
+  if (!(s.unit_m > 0.0) || !std::isfinite(s.unit_m)) {
+    throw InputError(name, 0, "unit_m", "a finite positive number of metres per file unit");
+  }
+  const Eigen::Matrix3d e = s.file_to_body.transpose() * s.file_to_body - Eigen::Matrix3d::Identity();
+  if (!s.file_to_body.allFinite() || e.cwiseAbs().maxCoeff() > 1e-9 ||
+      std::abs(s.file_to_body.determinant() - 1.0) > 1e-9) {
+    throw InputError(name, 0, "file_to_body", "a proper rotation matrix (orthonormal, det +1)");
+  }
+}
+
+TriangleMesh fromScene(const aiScene* scene, const MeshImportSettings& s, const std::string& name) {
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    throw InputError(name, 0, "file", "a mesh file assimp can read");
+  }
+  TriangleMesh out;
+  out.name = name;
+  out.frame = s.frame;
+  std::map<std::array<double, 3>, std::uint32_t> weld;
+  // Depth-first over the node graph, accumulating transforms (depth bounded: cyclic graphs).
+  struct Item {
+    const aiNode* node;
+    aiMatrix4x4 m;
+    int depth;
+  };
+  std::vector<Item> stack{{scene->mRootNode, scene->mRootNode->mTransformation, 0}};
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    if (it.depth > 64) throw InputError(name, 0, "node graph", "a scene graph at most 64 deep");
+    for (unsigned k = 0; k < it.node->mNumMeshes; ++k) {
+      const unsigned mi = it.node->mMeshes[k];
+      if (mi >= scene->mNumMeshes) throw InputError(name, 0, "mesh index", "a valid mesh index");
+      const aiMesh* mesh = scene->mMeshes[mi];
+      std::vector<std::uint32_t> local(mesh->mNumVertices);
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+        const aiVector3D p = it.m * mesh->mVertices[v];
+        const Eigen::Vector3d x = s.file_to_body * Eigen::Vector3d(p.x, p.y, p.z) * s.unit_m;
+        auto [pos, fresh] = weld.try_emplace({x.x(), x.y(), x.z()},
+                                              static_cast<std::uint32_t>(out.vertices_m.size()));
+        if (fresh) out.vertices_m.push_back(x);
+        local[v] = pos->second;
+      }
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const aiFace& face = mesh->mFaces[f];
+        if (face.mNumIndices != 3) {
+          throw InputError(name, 0, "faces", "triangles or polygons only",
+                           "a point or line primitive (" + std::to_string(face.mNumIndices) +
+                               " indices) in mesh " + std::to_string(mi));
+        }
+        std::array<std::uint32_t, 3> t{};
+        for (int c = 0; c < 3; ++c) {
+          if (face.mIndices[c] >= mesh->mNumVertices) {
+            throw InputError(name, 0, "faces", "vertex indices within the mesh");
+          }
+          t[c] = local[face.mIndices[c]];
+        }
+        out.triangles.push_back(t);
+      }
+    }
+    for (unsigned c = 0; c < it.node->mNumChildren; ++c) {
+      const aiNode* child = it.node->mChildren[c];
+      if (child != nullptr) stack.push_back({child, it.m * child->mTransformation, it.depth + 1});
+    }
+  }
+  if (out.triangles.empty()) throw InputError(name, 0, "faces", "at least one triangle", "none found");
+  return out;
+}
+
+}  // namespace
+
+TriangleMesh importMesh(const std::filesystem::path& file, const MeshImportSettings& settings) {
+  const std::string name = file.string();
+  checkSettings(settings, name);
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(name, kImportFlags);
+  if (scene == nullptr) {
+    throw InputError(name, 0, "file", "a mesh file assimp can read", importer.GetErrorString());
+  }
+  return fromScene(scene, settings, name);
+}
+
+TriangleMesh importMeshFromMemory(std::span<const std::byte> data, const std::string& format_hint,
+                                  const MeshImportSettings& settings, const std::string& name) {
+  checkSettings(settings, name);
+  if (data.empty()) throw InputError(name, 0, "file", "a non-empty mesh file");
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFileFromMemory(data.data(), data.size(), kImportFlags,
+                                                     format_hint.c_str());
+  if (scene == nullptr) {
+    throw InputError(name, 0, "file", "a mesh file assimp can read", importer.GetErrorString());
+  }
+  return fromScene(scene, settings, name);
+}
+
+void exportMesh(const TriangleMesh& mesh, const std::filesystem::path& file, const std::string& format) {
+  if (mesh.triangles.empty()) throw InputError(mesh.name, 0, "triangles", "a non-empty mesh to export");
+  aiScene scene;
+  scene.mRootNode = new aiNode();
+  scene.mRootNode->mNumMeshes = 1;
+  scene.mRootNode->mMeshes = new unsigned[1]{0};
+  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mNumMaterials = 1;
+  scene.mMeshes = new aiMesh*[1]{new aiMesh()};
+  scene.mNumMeshes = 1;
+  aiMesh* m = scene.mMeshes[0];
+  m->mMaterialIndex = 0;
+  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  m->mNumVertices = static_cast<unsigned>(mesh.vertices_m.size());
+  m->mVertices = new aiVector3D[m->mNumVertices];
+  for (unsigned i = 0; i < m->mNumVertices; ++i) {
+    const Eigen::Vector3d& v = mesh.vertices_m[i];
+    m->mVertices[i] = aiVector3D(static_cast<ai_real>(v.x()), static_cast<ai_real>(v.y()),
+                                 static_cast<ai_real>(v.z()));
+  }
+  m->mNumFaces = static_cast<unsigned>(mesh.triangles.size());
+  m->mFaces = new aiFace[m->mNumFaces];
+  for (unsigned f = 0; f < m->mNumFaces; ++f) {
+    m->mFaces[f].mNumIndices = 3;
+    m->mFaces[f].mIndices = new unsigned[3]{mesh.triangles[f][0], mesh.triangles[f][1],
+                                            mesh.triangles[f][2]};
+  }
+  Assimp::Exporter exporter;
+  if (exporter.Export(&scene, format, file.string()) != AI_SUCCESS) {
+    throw InputError(file.string(), 0, "format", "an assimp export format id (ply, plyb, obj)",
+                     exporter.GetErrorString());
+  }
+}
+
+}  // namespace lnss::shapes
