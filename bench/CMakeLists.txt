@@ -8,3 +8,8 @@ target_compile_definitions(bench_foundation PRIVATE LNSS_SOURCE_DIR="${PROJECT_S
 add_executable(bench_orbit bench_orbit.cpp)
 target_link_libraries(bench_orbit PRIVATE lnss::context benchmark::benchmark)
 target_compile_definitions(bench_orbit PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Lines of sight per second: analytic vs Embree hybrid vs Embree alone, 1/2 threads, 3 Moon meshes.
+add_executable(bench_occlusion bench_occlusion.cpp)
+target_link_libraries(bench_occlusion PRIVATE lnss::shapes benchmark::benchmark)
+target_include_directories(bench_occlusion PRIVATE ${PROJECT_SOURCE_DIR}/tests/shapes/occlusion)
