@@ -78,6 +78,8 @@ AnalyticOccluder::AnalyticOccluder(AnalyticOccluderSettings settings) : settings
   const double h = settings_.earth_inflation_m;
   earth_ = Ellipsoid::spheroid(settings_.earth_equatorial_m + h, settings_.earth_polar_m + h);
   moon_ = Ellipsoid::sphere(settings_.moon_radius_m);
+  earth_inv_ = {1.0 / earth_.a_m, 1.0 / earth_.b_m, 1.0 / earth_.c_m};
+  moon_inv_ = Eigen::Vector3d::Constant(1.0 / moon_.a_m);
   arena_ = std::make_unique<Arena>(settings_.threads);
 }
 
@@ -87,18 +89,42 @@ void AnalyticOccluder::setPoses(const BodyPose& earth, const BodyPose& moon) {
   poses_ = {earth, moon};
 }
 
+namespace {
+// Hot kernel: same result as segmentHitsEllipsoid, with precomputed inverse semi-axes, squared
+// comparisons and the endpoint-margin square root taken only when the closest approach falls
+// within the margin of an endpoint.
+inline bool hitsFast(const Eigen::Vector3d& o_B, const Eigen::Vector3d& d_B,
+                     const Eigen::Vector3d& inv, double margin_m) {
+  const Eigen::Vector3d o = o_B.cwiseProduct(inv);
+  const Eigen::Vector3d d = d_B.cwiseProduct(inv);
+  const double dd = d.squaredNorm();
+  double t = dd > 0.0 ? -o.dot(d) / dd : 0.5;
+  const double len2 = d_B.squaredNorm();
+  const double m2 = margin_m * margin_m;
+  if (t < 0.5 ? (t <= 0.0 || t * t * len2 < m2) : (t >= 1.0 || (1.0 - t) * (1.0 - t) * len2 < m2)) {
+    const double len = std::sqrt(len2);
+    double t_lo = 0.5, t_hi = 0.5;
+    if (len > 2.0 * margin_m) {
+      t_lo = margin_m / len;
+      t_hi = 1.0 - t_lo;
+    }
+    t = std::clamp(t, t_lo, t_hi);
+  }
+  return (o + t * d).squaredNorm() < 1.0;
+}
+}  // namespace
+
 Blocker AnalyticOccluder::classify(const Segment& s, const EpochPoses& p) const {
   const double m = settings_.endpoint_margin_m;
+  const Eigen::Vector3d d = s.to_m - s.from_m;
   {
     const Eigen::Matrix3d& R = p.earth.rotation;
     const Eigen::Vector3d a = R.transpose() * (s.from_m - p.earth.translation_m);
-    const Eigen::Vector3d b = R.transpose() * (s.to_m - p.earth.translation_m);
-    if (segmentHitsEllipsoid(a, b, earth_, m)) return Blocker::Earth;
+    const Eigen::Vector3d dB = R.transpose() * d;
+    if (hitsFast(a, dB, earth_inv_, m)) return Blocker::Earth;
   }
   // The Moon is a sphere: its rotation does not matter.
-  const Eigen::Vector3d a = s.from_m - p.moon.translation_m;
-  const Eigen::Vector3d b = s.to_m - p.moon.translation_m;
-  return segmentHitsEllipsoid(a, b, moon_, m) ? Blocker::Moon : Blocker::None;
+  return hitsFast(s.from_m - p.moon.translation_m, d, moon_inv_, m) ? Blocker::Moon : Blocker::None;
 }
 
 void AnalyticOccluder::occluded(std::span<const Segment> segs, std::span<Blocker> out) const {

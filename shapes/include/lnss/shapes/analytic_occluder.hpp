@@ -107,6 +107,8 @@ class AnalyticOccluder final : public Occluder {
   AnalyticOccluderSettings settings_;
   Ellipsoid earth_;
   Ellipsoid moon_;
+  Eigen::Vector3d earth_inv_;  //!< 1 / semi-axes [1/m]
+  Eigen::Vector3d moon_inv_;   //!< [1/m]
   EpochPoses poses_;
   struct Arena;
   std::unique_ptr<Arena> arena_;
