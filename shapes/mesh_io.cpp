@@ -7,8 +7,12 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <string_view>
+#include <algorithm>
 #include <map>
 #include <memory>
 
@@ -18,6 +22,90 @@ namespace lnss::shapes {
 namespace {
 
 constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices;
+
+//! Reads without post-processing (assimp's data-structure validation only), checks the raw faces
+//! ourselves, then triangulates: assimp 5.2.5's Triangulate step aborts (ai_assert) on some
+//! malformed faces (found by fuzz_mesh_import on an OFF file), so it only sees validated meshes.
+const aiScene* readValidated(Assimp::Importer& importer, const aiScene* raw, const std::string& name) {
+  if (raw == nullptr) {
+    throw InputError(name, 0, "file", "a mesh file assimp can read", importer.GetErrorString());
+  }
+  for (unsigned i = 0; i < raw->mNumMeshes; ++i) {
+    const aiMesh* m = raw->mMeshes[i];
+    if (m == nullptr || m->mVertices == nullptr) {
+      throw InputError(name, 0, "mesh", "meshes with vertices", "mesh " + std::to_string(i));
+    }
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices < 3 || face.mIndices == nullptr) {
+        throw InputError(name, 0, "faces", "polygons of 3 or more vertices",
+                         "face " + std::to_string(f) + " of mesh " + std::to_string(i) + " has " +
+                             std::to_string(face.mNumIndices) + " (points and lines are refused)");
+      }
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= m->mNumVertices) {
+          throw InputError(name, 0, "faces", "vertex indices within the mesh",
+                           "face " + std::to_string(f) + " uses vertex " +
+                               std::to_string(face.mIndices[k]) + " of " +
+                               std::to_string(m->mNumVertices));
+        }
+      }
+    }
+  }
+  const aiScene* scene = importer.ApplyPostProcessing(kImportFlags);
+  if (scene == nullptr) {
+    throw InputError(name, 0, "file", "a mesh assimp can triangulate", importer.GetErrorString());
+  }
+  return scene;
+}
+
+//! The formats the toolkit accepts (assimp reads more, but e.g. its OFF importer allocates
+//! whatever vertex count a malformed header declares: found by fuzz_mesh_import).
+void checkFormat(std::string ext, const std::string& name) {
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
+  for (const char* ok : {"obj", "ply", "stl", "gltf", "glb"}) {
+    if (ext == ok) return;
+  }
+  throw InputError(name, 0, "format", "one of obj, ply, stl, gltf, glb", "got '" + ext + "'");
+}
+
+//! PLY header pre-check: assimp 5.2.5 loops forever on some malformed PLY headers (found by
+//! fuzz_mesh_import: a control character inside a 'property' line, no end_header), so the header
+//! must be "ply", then only format/element/property/comment/obj_info lines of printable words
+//! separated by single spaces, then end_header, before assimp sees the file.
+void checkPlyHeader(std::string_view head, const std::string& name) {
+  auto bad = [&](const std::string& why) {
+    throw InputError(name, 0, "PLY header", "ply / format / element / property ... / end_header", why);
+  };
+  std::size_t pos = 0, line_no = 0;
+  while (true) {
+    const std::size_t end = head.find('\n', pos);
+    if (end == std::string_view::npos) bad("no end_header in the first " + std::to_string(head.size()) + " bytes");
+    std::string_view line = head.substr(pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos = end + 1;
+    ++line_no;
+    for (char c : line) {
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) {
+        bad("a control or non-ASCII byte on header line " + std::to_string(line_no));
+      }
+    }
+    if (line_no == 1) {
+      if (line != "ply") bad("the first line is not 'ply'");
+      continue;
+    }
+    if (line == "end_header") return;
+    const std::string_view word = line.substr(0, line.find(' '));
+    if (word == "comment" || word == "obj_info") continue;
+    if (word != "format" && word != "element" && word != "property") {
+      bad("unknown header keyword '" + std::string(word) + "' on line " + std::to_string(line_no));
+    }
+    if (line.find("  ") != std::string_view::npos || line.back() == ' ') {
+      bad("irregular spacing on header line " + std::to_string(line_no));
+    }
+  }
+}
 
 void checkSettings(const MeshImportSettings& s, const std::string& name) {
   if (!(s.unit_m > 0.0) || !std::isfinite(s.unit_m)) {
@@ -93,25 +181,39 @@ TriangleMesh fromScene(const aiScene* scene, const MeshImportSettings& s, const 
 TriangleMesh importMesh(const std::filesystem::path& file, const MeshImportSettings& settings) {
   const std::string name = file.string();
   checkSettings(settings, name);
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(name, kImportFlags);
-  if (scene == nullptr) {
-    throw InputError(name, 0, "file", "a mesh file assimp can read", importer.GetErrorString());
+  checkFormat(file.extension().string(), name);
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".ply") {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(name, 0, "file", "a readable mesh file");
+    std::string head(65536, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    checkPlyHeader(head, name);
   }
-  return fromScene(scene, settings, name);
+  Assimp::Importer importer;
+  const aiScene* raw = importer.ReadFile(name, aiProcess_ValidateDataStructure);
+  return fromScene(readValidated(importer, raw, name), settings, name);
 }
 
 TriangleMesh importMeshFromMemory(std::span<const std::byte> data, const std::string& format_hint,
                                   const MeshImportSettings& settings, const std::string& name) {
   checkSettings(settings, name);
+  checkFormat(format_hint, name);
   if (data.empty()) throw InputError(name, 0, "file", "a non-empty mesh file");
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFileFromMemory(data.data(), data.size(), kImportFlags,
-                                                     format_hint.c_str());
-  if (scene == nullptr) {
-    throw InputError(name, 0, "file", "a mesh file assimp can read", importer.GetErrorString());
+  std::string hint = format_hint;
+  for (char& c : hint) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (hint == "ply" || hint == ".ply") {
+    checkPlyHeader(std::string_view(reinterpret_cast<const char*>(data.data()),
+                                    std::min<std::size_t>(data.size(), 65536)),
+                   name);
   }
-  return fromScene(scene, settings, name);
+  Assimp::Importer importer;
+  const aiScene* raw = importer.ReadFileFromMemory(data.data(), data.size(),
+                                                   aiProcess_ValidateDataStructure,
+                                                   format_hint.c_str());
+  return fromScene(readValidated(importer, raw, name), settings, name);
 }
 
 void exportMesh(const TriangleMesh& mesh, const std::filesystem::path& file, const std::string& format) {

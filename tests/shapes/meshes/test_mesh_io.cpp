@@ -60,6 +60,25 @@ TEST(MeshIo, FromMemoryAndAxes) {
   EXPECT_NEAR(checkMesh(m, false).volume_m3, 8.0, 1e-12);
 }
 
+// A unit tetrahedron in ASCII PLY; oracle: volume 1/6.
+TEST(MeshIo, PlyTetrahedron) {
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  TriangleMesh m = importMesh(tempFile("tetra.ply", ply), MeshImportSettings{});
+  EXPECT_NEAR(checkMesh(m, false).volume_m3, 1.0 / 6.0, 1e-12);
+  // Regression (fuzz_mesh_import): a control byte in a header line, no end_header: assimp
+  // 5.2.5 loops forever on it; the header pre-check refuses it.
+  const std::string bad = "ply\nformat ascii 1.0\nelement vertex 4\nproperty\x18" "float  0 0\n0 1 0\n";
+  try {
+    importMesh(tempFile("bad.ply", bad), MeshImportSettings{});
+    FAIL() << "accepted a malformed PLY header";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "PLY header");
+  }
+}
+
 TEST(MeshIo, BadInputsThrow) {
   EXPECT_THROW(importMesh("/nonexistent/lnss.obj", MeshImportSettings{}), InputError);
   const auto garbage = tempFile("garbage.obj", "this is not a mesh\n");
@@ -67,6 +86,16 @@ TEST(MeshIo, BadInputsThrow) {
   MeshImportSettings neg;
   neg.unit_m = -1.0;
   EXPECT_THROW(importMesh(tempFile("cube2.obj", kCubeObj), neg), InputError);
+  EXPECT_THROW(importMesh(tempFile("cube.off", "OFF\n"), MeshImportSettings{}), InputError);
+  // Regression (fuzz_mesh_import): this OFF made assimp 5.2.5's Triangulate step abort the
+  // process (ai_assert). Faces are now validated before post-processing, and OFF is outside the
+  // accepted formats, so it is refused (by the format check first).
+  const std::string bad_off = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0313\n   0 3 2\x0f"
+                              "3 1 2 3\n";
+  EXPECT_THROW(importMeshFromMemory(std::span(reinterpret_cast<const std::byte*>(bad_off.data()),
+                                              bad_off.size()),
+                                    "off", MeshImportSettings{}),
+               InputError);
   // An open OBJ (one face missing) imports, and checkMesh refuses it.
   const std::string open = std::string(kCubeObj).substr(0, std::string(kCubeObj).rfind("f "));
   TriangleMesh m = importMesh(tempFile("open.obj", open), MeshImportSettings{});

@@ -7,7 +7,11 @@
 // aiProcess_JoinIdenticalVertices, the node transforms of the scene graph, and welds vertices at
 // bit-identical positions across sub-meshes (formats split them per normal/UV, e.g. STL per
 // facet); nothing else is fixed silently: run checkMesh on the result. Point/line primitives are
-// refused (InputError), as is a scene without triangles.
+// refused (InputError), as is a scene without triangles. Formats: obj, ply, stl, gltf, glb only
+// (by extension or hint; others are refused: assimp's OFF importer, for one, allocates whatever a
+// malformed header declares). Faces are validated before assimp's Triangulate step, which
+// aborts on some malformed faces in assimp 5.2.5, and a PLY header is pre-checked (strict
+// keywords, printable ASCII, end_header within 64 KiB) because its parser can loop forever.
 //
 // Precision: assimp stores coordinates as float (ai_real), so imported and exported vertices are
 // quantised to 2^-24 of their magnitude: ~0.1 m at the lunar radius, ~0.4 m at the Earth's.
@@ -34,7 +38,7 @@ struct MeshImportSettings {
 };
 
 TriangleMesh importMesh(const std::filesystem::path& file, const MeshImportSettings& settings);
-//! From memory; format_hint is an extension without dot ("obj", "ply", "stl", "glb", "" = sniff).
+//! From memory; format_hint is an extension without dot ("obj", "ply", "stl", "gltf", "glb").
 TriangleMesh importMeshFromMemory(std::span<const std::byte> data, const std::string& format_hint,
                                   const MeshImportSettings& settings, const std::string& name = "memory");
 
