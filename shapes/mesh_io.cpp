@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <assimp/BaseImporter.h>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -107,6 +108,66 @@ void checkPlyHeader(std::string_view head, const std::string& name) {
   }
 }
 
+//! The content must look like the declared format: assimp falls back to sniffing other importers
+//! when the declared one declines the data (a PLY text declared "glb" reached the PLY parser's
+//! infinite loop in fuzz_mesh_import), so nothing is left for it to guess.
+void checkSignature(std::string_view head, std::size_t total_bytes, std::string ext,
+                    const std::string& name) {
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
+  auto refuseContent = [&](const std::string& expected) {
+    throw InputError(name, 0, "format", "content matching the declared format '" + ext + "'",
+                     "expected " + expected);
+  };
+  const bool ply_magic = head.substr(0, 3) == "ply";
+  if (ext == "ply") {
+    if (!ply_magic) refuseContent("a file starting with 'ply'");
+    checkPlyHeader(head, name);
+  } else if (ply_magic) {
+    refuseContent("not a PLY file");
+  } else if (ext == "glb") {
+    if (head.substr(0, 4) != "glTF") refuseContent("the binary glTF magic 'glTF'");
+  } else if (ext == "gltf") {
+    const std::size_t first = head.find_first_not_of(" \t\r\n");
+    if (first == std::string_view::npos || head[first] != '{') refuseContent("a JSON object");
+  } else if (ext == "stl") {
+    bool binary = false;
+    if (head.size() >= 84) {
+      std::uint32_t n = 0;
+      std::memcpy(&n, head.data() + 80, 4);  // little-endian facet count
+      binary = total_bytes == 84 + 50 * std::uint64_t{n};
+    }
+    if (!binary && head.substr(0, 5) != "solid") refuseContent("ASCII 'solid' or binary 84 + 50 n bytes");
+  }
+}
+
+//! Leaves only the importers that declare `ext`: assimp otherwise tries every other importer
+//! by content when the declared one declines the data, which widens the attack surface to all
+//! of its ~40 parsers.
+void restrictImporters(Assimp::Importer& importer, std::string ext) {
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
+  std::vector<Assimp::BaseImporter*> drop;
+  for (std::size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    const aiImporterDesc* d = importer.GetImporterInfo(i);
+    bool keep = false;
+    if (d != nullptr && d->mFileExtensions != nullptr) {
+      std::string list = d->mFileExtensions;
+      for (char& c : list) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      std::size_t pos = 0;
+      while (pos < list.size()) {
+        const std::size_t end = std::min(list.find(' ', pos), list.size());
+        if (list.compare(pos, end - pos, ext) == 0) keep = true;
+        pos = end + 1;
+      }
+    }
+    if (!keep) drop.push_back(importer.GetImporter(i));
+  }
+  for (Assimp::BaseImporter* imp : drop) {
+    if (imp != nullptr && importer.UnregisterLoader(imp) == AI_SUCCESS) delete imp;
+  }
+}
+
 void checkSettings(const MeshImportSettings& s, const std::string& name) {
   if (!(s.unit_m > 0.0) || !std::isfinite(s.unit_m)) {
     throw InputError(name, 0, "unit_m", "a finite positive number of metres per file unit");
@@ -182,17 +243,18 @@ TriangleMesh importMesh(const std::filesystem::path& file, const MeshImportSetti
   const std::string name = file.string();
   checkSettings(settings, name);
   checkFormat(file.extension().string(), name);
-  std::string ext = file.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".ply") {
+  {
     std::ifstream in(file, std::ios::binary);
     if (!in) throw InputError(name, 0, "file", "a readable mesh file");
     std::string head(65536, '\0');
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(in.gcount()));
-    checkPlyHeader(head, name);
+    std::error_code ec;
+    const auto total = std::filesystem::file_size(file, ec);
+    checkSignature(head, ec ? head.size() : static_cast<std::size_t>(total), file.extension().string(), name);
   }
   Assimp::Importer importer;
+  restrictImporters(importer, file.extension().string());
   const aiScene* raw = importer.ReadFile(name, aiProcess_ValidateDataStructure);
   return fromScene(readValidated(importer, raw, name), settings, name);
 }
@@ -202,14 +264,11 @@ TriangleMesh importMeshFromMemory(std::span<const std::byte> data, const std::st
   checkSettings(settings, name);
   checkFormat(format_hint, name);
   if (data.empty()) throw InputError(name, 0, "file", "a non-empty mesh file");
-  std::string hint = format_hint;
-  for (char& c : hint) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (hint == "ply" || hint == ".ply") {
-    checkPlyHeader(std::string_view(reinterpret_cast<const char*>(data.data()),
-                                    std::min<std::size_t>(data.size(), 65536)),
-                   name);
-  }
+  checkSignature(std::string_view(reinterpret_cast<const char*>(data.data()),
+                                  std::min<std::size_t>(data.size(), 65536)),
+                 data.size(), format_hint, name);
   Assimp::Importer importer;
+  restrictImporters(importer, format_hint);
   const aiScene* raw = importer.ReadFileFromMemory(data.data(), data.size(),
                                                    aiProcess_ValidateDataStructure,
                                                    format_hint.c_str());

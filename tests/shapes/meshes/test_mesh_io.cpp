@@ -79,6 +79,27 @@ TEST(MeshIo, PlyTetrahedron) {
   }
 }
 
+// STL stores one vertex triple per facet; welding bit-identical positions makes it closed.
+TEST(MeshIo, StlTetrahedronIsWelded) {
+  std::string stl = "solid t\n";
+  const char* tris[4][3] = {{"0 0 0", "0 1 0", "1 0 0"}, {"0 0 0", "1 0 0", "0 0 1"},
+                            {"0 0 0", "0 0 1", "0 1 0"}, {"1 0 0", "0 1 0", "0 0 1"}};
+  for (auto& t : tris) {
+    stl += " facet normal 0 0 0\n  outer loop\n";
+    for (const char* v : t) stl += std::string("   vertex ") + v + "\n";
+    stl += "  endloop\n endfacet\n";
+  }
+  stl += "endsolid t\n";
+  TriangleMesh m = importMesh(tempFile("tetra.stl", stl), MeshImportSettings{});
+  EXPECT_EQ(m.vertices_m.size(), 4u);
+  EXPECT_NEAR(checkMesh(m, false).volume_m3, 1.0 / 6.0, 1e-12);
+  // The same bytes declared as glb are refused, not sniffed into the STL (or any other) parser.
+  EXPECT_THROW(importMeshFromMemory(std::span(reinterpret_cast<const std::byte*>(stl.data()),
+                                              stl.size()),
+                                    "glb", MeshImportSettings{}),
+               InputError);
+}
+
 TEST(MeshIo, BadInputsThrow) {
   EXPECT_THROW(importMesh("/nonexistent/lnss.obj", MeshImportSettings{}), InputError);
   const auto garbage = tempFile("garbage.obj", "this is not a mesh\n");

@@ -11,7 +11,10 @@
 // (by extension or hint; others are refused: assimp's OFF importer, for one, allocates whatever a
 // malformed header declares). Faces are validated before assimp's Triangulate step, which
 // aborts on some malformed faces in assimp 5.2.5, and a PLY header is pre-checked (strict
-// keywords, printable ASCII, end_header within 64 KiB) because its parser can loop forever.
+// keywords, printable ASCII, end_header within 64 KiB) because its parser can loop forever. The
+// content must match the declared format (glb magic, gltf JSON, ply magic, stl 'solid' or binary
+// size), and only assimp's importers for the declared format are registered: it would otherwise
+// sniff every other importer when the declared one declines the data.
 //
 // Precision: assimp stores coordinates as float (ai_real), so imported and exported vertices are
 // quantised to 2^-24 of their magnitude: ~0.1 m at the lunar radius, ~0.4 m at the Earth's.
