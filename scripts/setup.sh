@@ -10,7 +10,7 @@
 # Options (environment): BUILD_DIR (default build), JOBS (default: all cores),
 # LNSS_WITH_FIXTURE_TOOLS=1 also installs the Python oracles that regenerate test fixtures,
 # LNSS_WITH_FUZZ=1 also installs clang's libFuzzer runtime (implied by 'fuzz'),
-# FUZZ_SECONDS (default 10) is how long 'fuzz' runs each target.
+# FUZZ_SECONDS (default 10) is how long 'fuzz' runs each target; 0 replays the seeds only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -91,10 +91,16 @@ fuzz_smoke() {
     name=$(basename "$seeds")
     mkdir -p "$corpus/$name"
     cp "$seeds"* "$corpus/$name/"
-    echo "setup: fuzz_$name for ${FUZZ_SECONDS:-10} s"
     local rc=0
-    build-fuzz/bin/fuzz_"$name" -max_total_time="${FUZZ_SECONDS:-10}" -max_len=8192 \
-      -print_final_stats=1 "$corpus/$name" > "$corpus/$name.log" 2>&1 || rc=$?
+    if [[ ${FUZZ_SECONDS:-10} == 0 ]]; then
+      # Replay only: every seed once, deterministic (what CI runs).
+      echo "setup: fuzz_$name replaying $(ls "$seeds" | wc -l) seeds"
+      build-fuzz/bin/fuzz_"$name" -print_final_stats=1 "$seeds"* > "$corpus/$name.log" 2>&1 || rc=$?
+    else
+      echo "setup: fuzz_$name for ${FUZZ_SECONDS:-10} s"
+      build-fuzz/bin/fuzz_"$name" -max_total_time="${FUZZ_SECONDS:-10}" -max_len=8192 \
+        -print_final_stats=1 "$corpus/$name" > "$corpus/$name.log" 2>&1 || rc=$?
+    fi
     grep -E "^stat::number_of_executed_units" "$corpus/$name.log" || true
     if [[ $rc != 0 ]]; then
       tail -n 40 "$corpus/$name.log" >&2
