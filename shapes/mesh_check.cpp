@@ -9,6 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_filter.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <CGAL/boost/graph/helpers.h>
@@ -264,7 +265,9 @@ TriangleMesh simplify(const TriangleMesh& mesh, std::size_t target_triangles) {
   // Closed triangle mesh: E = 3F/2, so stopping at 3T/2 edges leaves about T triangles.
   namespace SMS = CGAL::Surface_mesh_simplification;
   SMS::Count_stop_predicate<SurfaceMesh> stop(target_triangles * 3 / 2);
-  SMS::edge_collapse(sm, stop);
+  // The filter rejects collapses that flip a face normal: without it, a 2M-triangle LDEM_4 mesh
+  // reduced to 100k came out self-intersecting (refused by the re-check below).
+  SMS::edge_collapse(sm, stop, CGAL::parameters::filter(SMS::Bounded_normal_change_filter<>()));
   sm.collect_garbage();
   TriangleMesh out;
   out.name = mesh.name + " (simplified to " + std::to_string(target_triangles) + " triangles)";

@@ -133,4 +133,15 @@ TEST(Ldem4, ThreeHundredThousandTriangleMeshTiming) {
   const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(r.repairs.empty());
   std::printf("checkMesh on %zu triangles: %.2f s; %s\n", r.triangles, dt_s, r.summary().c_str());
+  // Terrain level of detail: 299k -> 30k triangles stays a valid closed mesh (simplify re-checks
+  // it and throws otherwise); its vertices stay within the DEM's radius range, up to the
+  // Lindstrom-Turk placement that may leave it by a fraction of a relief step (1 km allowed).
+  const auto t1 = std::chrono::steady_clock::now();
+  TriangleMesh lod = simplify(m, 30000);
+  std::printf("simplify %zu -> %zu triangles: %.2f s, radius %.1f..%.1f m\n", m.triangles.size(),
+              lod.triangles.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(),
+              lod.minRadius_m(), lod.maxRadius_m());
+  EXPECT_GE(lod.minRadius_m(), 1737400.0 - 8878.5 - 1000.0);
+  EXPECT_LE(lod.maxRadius_m(), 1737400.0 + 10504.0 + 1000.0);
 }

@@ -52,8 +52,8 @@ MeshReport checkMesh(TriangleMesh& mesh, bool repair, double body_radius_m = 0.0
 //! Enclosed volume [m^3] (signed, divergence theorem), no checks.
 double enclosedVolume_m3(const TriangleMesh& mesh);
 
-//! Edge-collapse simplification (CGAL Surface_mesh_simplification, Lindstrom–Turk placement)
-//! down to about target_triangles, then re-checked with checkMesh(repair = true): throws
+//! Edge-collapse simplification (CGAL Surface_mesh_simplification, Lindstrom–Turk placement,
+//! collapses that would flip a face normal rejected) down to about target_triangles, then re-checked with checkMesh(repair = true): throws
 //! InputError if the result cannot be made valid. The input must pass checkMesh.
 TriangleMesh simplify(const TriangleMesh& mesh, std::size_t target_triangles);
 
