@@ -166,7 +166,13 @@ DemLayout demLayout(const Pds3Label& label, const std::string& file_name) {
   d.scale_m = number("SCALING_FACTOR", false, 1.0);
   d.offset_m = number("OFFSET", false, 0.0);
   if (d.scale_m == 0.0) throw InputError(file_name, 0, "SCALING_FACTOR", "a non-zero number");
-  if (const std::string* img = label.find("^IMAGE")) d.image_file = unquote(*img);
+  if (const std::string* img = label.find("^IMAGE")) {
+    if (trim(*img).starts_with("(") || trim(*img).find_first_of("0123456789") == 0) {
+      throw InputError(file_name, 0, "^IMAGE", "a plain image file name",
+                       "got '" + *img + "' (attached labels and record offsets are not supported)");
+    }
+    d.image_file = unquote(*img);
+  }
   return d;
 }
 

@@ -8,7 +8,8 @@
 // height above the reference sphere [m] = DN·scale. Everything the reader needs comes from the
 // label (LINES, LINE_SAMPLES, SAMPLE_BITS = 16, SAMPLE_TYPE = LSB_INTEGER or MSB_INTEGER,
 // SCALING_FACTOR, OFFSET in the IMAGE object); the .IMG must hold exactly
-// lines·samples·2 bytes, else InputError(file, 0, <label field>, ...). Nothing is guessed.
+// lines·samples·2 bytes, else InputError(file, 0, <label field>, ...). Nothing is guessed;
+// detached labels only (^IMAGE a plain file name, no record offset: such labels are refused).
 //
 // Sampling: bilinear between pixel centres, longitude wrapping across 0/360°, latitude clamped
 // to the first/last row beyond the outermost pixel centres.

@@ -13,7 +13,8 @@
 //      [0.8, 1.25] of it (a Moon mesh in km is 1000x too small: refused as such)   (refuse)
 // With repair == false, anything that would be repaired is refused instead. A refusal throws
 // lnss::InputError(mesh.name, 0, <check>, <what was expected>); every repair made is listed in
-// the report (and the mesh is modified in place). CGAL types stay in mesh_check.cpp.
+// the report (and the mesh is modified in place). CGAL types stay in mesh_check.cpp (and
+// cgal_occluder.cpp).
 //
 // Conventions: metres; enclosed volume from the divergence theorem (sum of signed tetrahedra
 // against the origin), positive for an outward closed mesh.
