@@ -10,12 +10,14 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <map>
+#include <random>
 #include <memory>
 #include <tuple>
 #include <vector>
 
 #include "lnss/core/units.hpp"
 #include "lnss/shapes/analytic_occluder.hpp"
+#include "lnss/shapes/cgal_occluder.hpp"
 #include "lnss/shapes/embree_occluder.hpp"
 #include "test_meshes.hpp"
 
@@ -138,6 +140,57 @@ void runEmbree(benchmark::State& state, EmbreeMode mode) {
       static_cast<double>(occ.lastStats().rays_cast) / static_cast<double>(w.segs.size());
 }
 
+// Grazing rays only: GPS-shell origins aimed within +-5 km of the Moon's limb, one pose. Every
+// segment reaches the mesh, so this is where the mesh engines are compared head to head
+// (issue 4: Embree at least 10x CGAL on the same grazing rays).
+const std::vector<Segment>& grazingSegments() {
+  static const std::vector<Segment> segs = [] {
+    std::vector<Segment> v;
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::uniform_real_distribution<double> off(-5e3, 5e3);
+    const Eigen::Vector3d moon(384400e3, 0, 0);
+    for (int i = 0; i < 20000; ++i) {
+      const Eigen::Vector3d from = 26560e3 * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
+      const Eigen::Vector3d d = (moon - from).normalized();
+      const Eigen::Vector3d side = d.cross(Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng))).normalized();
+      // Scale the lateral offset so the line passes the Moon's centre at R + off (a graze).
+      const double L = (moon - from).norm();
+      v.push_back({from, moon + (kMoonR_m + off(rng)) * (L + 1e7) / L * side + 1e7 * d});
+    }
+    return v;
+  }();
+  return segs;
+}
+const BodyPose kGrazingMoonPose{Eigen::Matrix3d::Identity(), Eigen::Vector3d(384400e3, 0, 0)};
+
+void runGrazing(benchmark::State& state, Occluder& occ, std::size_t triangles) {
+  occ.setPoses(BodyPose{}, kGrazingMoonPose);
+  const auto& segs = grazingSegments();
+  std::vector<Blocker> out(segs.size());
+  for (auto _ : state) {
+    occ.occluded(segs, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  report(state, segs.size(), out);
+  state.counters["moon_triangles"] = static_cast<double>(triangles);
+}
+
+void BM_GrazingEmbreeOnly(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  EmbreeOccluderSettings st;
+  st.mode = EmbreeMode::EmbreeOnly;
+  st.threads = 1;
+  EmbreeOccluder occ(earthMesh(), moonMesh(level), st);
+  runGrazing(state, occ, moonMesh(level).size());
+}
+
+void BM_GrazingCgal(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  CgalAabbOccluder occ(earthMesh(), moonMesh(level));
+  runGrazing(state, occ, moonMesh(level).size());
+}
+
 void BM_Hybrid(benchmark::State& state) { runEmbree(state, EmbreeMode::Hybrid); }
 void BM_EmbreeOnly(benchmark::State& state) { runEmbree(state, EmbreeMode::EmbreeOnly); }
 
@@ -148,4 +201,6 @@ BENCHMARK(BM_Hybrid)->ArgNames({"moon_level", "threads"})
     ->ArgsProduct({{5, 7, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EmbreeOnly)->ArgNames({"moon_level", "threads"})
     ->ArgsProduct({{5, 7, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GrazingEmbreeOnly)->ArgName("moon_level")->Arg(5)->Arg(7)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GrazingCgal)->ArgName("moon_level")->Arg(5)->Arg(7)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -23,19 +23,22 @@ using namespace lnss::shapes;
 TEST(ThreeEngines, CgalEmbreeAndAnalyticAgreeOnASphereOutsideTheSilhouetteBand) {
   // 100 000 segments from a GPS-like shell to points near the Moon limb, Moon icosphere mesh.
   // Disagreements are allowed only when the analytic grazing distance g lies in the band
-  // [-(sagitta + 2 m), +2 m]: the mesh lies inside the sphere by at most one chord sagitta.
+  // [-(depth + 2 m), +2 m]: the inscribed mesh lies inside the sphere by at most `depth`.
   const double r_moon = 1737.4e3;
   const int level = 7;  // 327 680 triangles
   TriangleMesh moon = tessellateSphere(r_moon, level, FrameId::MoonME);
   TriangleMesh earth = tessellateEllipsoid(6378137.0, 6356752.314245, 5, FrameId::ITRF);
-  // Sagitta of the longest edge: s = r (1 - cos(l / 2r)), r the largest radius of the body.
+  // How far the inscribed mesh lies inside the true surface: the largest r_max - (distance of
+  // a face plane from the centre), reached at a face centroid (deeper than any edge midpoint:
+  // the chord sagitta alone under-estimates it by ~4/3).
   auto sagitta = [](const TriangleMesh& m) {
-    double l_max = 0;
-    for (const auto& t : m.triangles)
-      for (int k = 0; k < 3; ++k)
-        l_max = std::max(l_max, (m.vertices_m[t[k]] - m.vertices_m[t[(k + 1) % 3]]).norm());
-    const double r = m.maxRadius_m();
-    return r * (1 - std::cos(l_max / (2 * r)));
+    double plane_min = 1e300;
+    for (const auto& t : m.triangles) {
+      const Eigen::Vector3d& p0 = m.vertices_m[t[0]];
+      const Eigen::Vector3d n = (m.vertices_m[t[1]] - p0).cross(m.vertices_m[t[2]] - p0).normalized();
+      plane_min = std::min(plane_min, std::abs(n.dot(p0)));
+    }
+    return m.maxRadius_m() - plane_min;
   };
   const double band_lo = -(sagitta(moon) + 2.0), band_hi = 2.0;
   // Segments from the far side of the GPS shell also graze the Earth: its own band.
@@ -62,7 +65,9 @@ TEST(ThreeEngines, CgalEmbreeAndAnalyticAgreeOnASphereOutsideTheSilhouetteBand) 
     // Aim past the Moon so the line grazes its limb by -5..+5 km.
     const Eigen::Vector3d d = (moon_pose.translation_m - from).normalized();
     Eigen::Vector3d side = d.cross(Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng))).normalized();
-    const Eigen::Vector3d to = moon_pose.translation_m + (r_moon + off(rng)) * side + 1e7 * d;
+    // The lateral offset is scaled so the line passes the Moon's centre at r_moon + off.
+    const double L = (moon_pose.translation_m - from).norm();
+    const Eigen::Vector3d to = moon_pose.translation_m + (r_moon + off(rng)) * (L + 1e7) / L * side + 1e7 * d;
     segs.push_back({from, to});
     g_moon.push_back(grazingDistance_m(from - moon_pose.translation_m, to - moon_pose.translation_m,
                                        Ellipsoid::sphere(r_moon)));
@@ -77,7 +82,12 @@ TEST(ThreeEngines, CgalEmbreeAndAnalyticAgreeOnASphereOutsideTheSilhouetteBand) 
     const bool in_band = (g_moon[i] > band_lo && g_moon[i] < band_hi) ||
                          (g_earth[i] > earth_band_lo && g_earth[i] < band_hi);
     grazing += in_band;
-    if (!in_band && (a[i] != e[i] || a[i] != c[i])) ++outside_band;
+    if (!in_band && (a[i] != e[i] || a[i] != c[i])) {
+      ++outside_band;
+      ADD_FAILURE() << "segment " << i << ": analytic " << toString(a[i]) << ", embree " << toString(e[i])
+                    << ", cgal " << toString(c[i]) << ", g_moon " << g_moon[i] << " m, g_earth " << g_earth[i]
+                    << " m, |from| " << segs[i].from_m.norm();
+    }
     // The two mesh engines see the same triangles: they may differ only within the float
     // budget of Embree's hybrid path (< 2 m) of the mesh surface, which the band also covers.
     if (e[i] != c[i] && !in_band) ++ec_disagree;
