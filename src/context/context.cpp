@@ -16,6 +16,13 @@
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/orbit/nrho.hpp"
 #include "lnss/orbit/oem.hpp"
+#include "lnss/shapes/analytic_occluder.hpp"
+#include "lnss/shapes/builders.hpp"
+#include "lnss/shapes/cgal_occluder.hpp"
+#include "lnss/shapes/dem.hpp"
+#include "lnss/shapes/embree_occluder.hpp"
+#include "lnss/shapes/mesh_check.hpp"
+#include "lnss/shapes/mesh_io.hpp"
 
 #ifndef LNSS_VERSION
 #define LNSS_VERSION "0.0.0"
@@ -196,6 +203,34 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
                      "got " + std::to_string(fs.degree) + "x" + std::to_string(fs.order));
   }
   gravity_ = field.truncated(fs.degree, fs.order);
+  // ---- body shapes: built or read, then checked (and repaired where possible) by CGAL ------
+  const scene::ShapesChoice& sh = scene_.shapes;
+  earth_mesh_ = shapes::tessellateEllipsoid(shapes::kWgs84A_m, shapes::kWgs84B_m, sh.earth_mesh_level,
+                                            FrameId::ITRF, sh.earth_grazing_altitude_m);
+  switch (sh.moon) {
+    case scene::ShapesChoice::Moon::Sphere:
+      moon_mesh_ = shapes::tessellateSphere(shapes::kMoonMeanRadius_m, sh.moon_mesh_level, FrameId::MoonME);
+      break;
+    case scene::ShapesChoice::Moon::Dem: {
+      record("moon_dem_label", sh.moon_dem);
+      const shapes::Dem dem = shapes::readPds3Dem(sh.moon_dem);
+      moon_mesh_ = shapes::demToMesh(dem, sh.moon_dem_decimation, FrameId::MoonME);
+      break;
+    }
+    case scene::ShapesChoice::Moon::Mesh: {
+      record("moon_mesh", sh.moon_mesh);
+      shapes::MeshImportSettings mi;
+      mi.unit_m = sh.moon_mesh_unit_m;
+      mi.frame = sh.moon_mesh_frame;
+      moon_mesh_ = shapes::importMesh(sh.moon_mesh, mi);
+      break;
+    }
+  }
+  for (auto [mesh, radius_m] : {std::pair{&earth_mesh_, shapes::kWgs84A_m}, std::pair{&moon_mesh_, shapes::kMoonMeanRadius_m}}) {
+    const shapes::MeshReport rep = shapes::checkMesh(*mesh, /*repair=*/true, radius_m);
+    for (const std::string& r : rep.repairs) mesh_repairs_.push_back(mesh->name + ": " + r);
+  }
+
   for (const scene::LnssOrbitSettings& o : scene_.lnss) {
     if (o.kind == scene::LnssOrbitSettings::Kind::Oem) {
       record("oem:" + o.name, o.oem_file);
@@ -235,6 +270,21 @@ orbit::Trajectory Context::oemTrajectory(const scene::LnssOrbitSettings& o) cons
 StateVector Context::gpsState(int prn, const Epoch& t, FrameId frame) const {
   const PosVel ecef = gps_orbits_->stateEcef(prn, t);
   return frames_->convert(StateVector{t, FrameId::ITRF, ecef}, frame);
+}
+
+std::unique_ptr<shapes::Occluder> Context::makeOccluder(OcclusionEngine engine) const {
+  switch (engine) {
+    case OcclusionEngine::Analytic: {
+      shapes::AnalyticOccluderSettings a;
+      a.earth_inflation_m = scene_.shapes.earth_grazing_altitude_m;
+      return std::make_unique<shapes::AnalyticOccluder>(a);
+    }
+    case OcclusionEngine::Embree:
+      return std::make_unique<shapes::EmbreeOccluder>(earth_mesh_, moon_mesh_, shapes::EmbreeOccluderSettings{});
+    case OcclusionEngine::Cgal:
+      return std::make_unique<shapes::CgalAabbOccluder>(earth_mesh_, moon_mesh_);
+  }
+  return nullptr;
 }
 
 orbit::ForceModelSettings Context::forceModelSettings() const {
@@ -399,6 +449,10 @@ nlohmann::json Context::provenance() const {
           {"files", files},
           {"ephemeris", std::string(ephemeris_->name())},
           {"constellation", constellation_model_},
+          {"shapes", {{"earth", earth_mesh_.name + ", " + std::to_string(earth_mesh_.size()) + " triangles"},
+                      {"moon", moon_mesh_.name + ", " + std::to_string(moon_mesh_.size()) + " triangles"},
+                      {"earth_grazing_altitude_m", scene_.shapes.earth_grazing_altitude_m},
+                      {"mesh_repairs", mesh_repairs_}}},
           {"lnss_orbit_models", [&] {
              nlohmann::json m = nlohmann::json::object();
              for (const auto& o : scene_.lnss) m[o.name] = lnssModel(o);

@@ -428,6 +428,36 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
     r.finish();
   }
 
+  if (const toml::table* t = top.optTable("shapes")) {
+    TableReader r(*t, "shapes", name, problems);
+    ShapesChoice& sh = s.shapes;
+    sh.earth_grazing_altitude_m = r.optNumber("earth_grazing_altitude_km", 0.0, 2000.0, "a grazing altitude 0..2000 km").value_or(0.0) * units::kKilometre;
+    if (auto n = r.optNumber("earth_mesh_level", 0, 8, "an icosphere level 0..8")) sh.earth_mesh_level = static_cast<int>(*n);
+    const std::string moon = r.optString("moon").value_or("sphere");
+    if (moon == "sphere") sh.moon = ShapesChoice::Moon::Sphere;
+    else if (moon == "dem") sh.moon = ShapesChoice::Moon::Dem;
+    else if (moon == "mesh") sh.moon = ShapesChoice::Moon::Mesh;
+    else r.problem("moon", r.get("moon"), "\"sphere\", \"dem\" or \"mesh\"", "got \"" + moon + "\"");
+    if (auto n = r.optNumber("moon_mesh_level", 0, 8, "an icosphere level 0..8")) sh.moon_mesh_level = static_cast<int>(*n);
+    if (r.has("moon_dem")) {
+      if (auto f = r.optPath("moon_dem", base_dir, data_dirs)) sh.moon_dem = *f;
+    } else if (sh.moon == ShapesChoice::Moon::Dem) {
+      r.problem("moon_dem", nullptr, "the PDS3 label (.LBL) of the DEM", "moon = \"dem\" needs it");
+    }
+    if (auto n = r.optNumber("moon_dem_decimation", 1, 64, "a decimation 1..64")) sh.moon_dem_decimation = static_cast<int>(*n);
+    if (r.has("moon_mesh")) {
+      if (auto f = r.optPath("moon_mesh", base_dir, data_dirs)) sh.moon_mesh = *f;
+    } else if (sh.moon == ShapesChoice::Moon::Mesh) {
+      r.problem("moon_mesh", nullptr, "a mesh file (OBJ, PLY, STL, glTF/GLB)", "moon = \"mesh\" needs it");
+    }
+    const std::string units_name = r.optString("moon_mesh_units").value_or("m");
+    if (units_name == "m") sh.moon_mesh_unit_m = 1.0;
+    else if (units_name == "km") sh.moon_mesh_unit_m = units::kKilometre;
+    else r.problem("moon_mesh_units", r.get("moon_mesh_units"), "\"m\" or \"km\"", "got \"" + units_name + "\"");
+    sh.moon_mesh_frame = parseFrame(r, "moon_mesh_frame", FrameId::MoonME, {FrameId::MoonME, FrameId::MoonPA});
+    r.finish();
+  }
+
   if (const toml::node* n = top.get("lnss")) {
     const toml::array* arr = n->as_array();
     if (!arr || !arr->is_array_of_tables()) {

@@ -235,3 +235,37 @@ TEST(Cli, AnOemFromAnotherToolFliesAsAnLnssOrbit) {
   EXPECT_EQ(g.code, 2) << g.out;
   EXPECT_NE(g.out.find("bad.gfc"), std::string::npos) << g.out;
 }
+
+TEST(Cli, AMoonMeshIsCheckedAndAWronglyScaledOneRefused) {
+  // An icosahedron with vertices on a 1737.4 radius sphere, written in km (OBJ, 1-based faces).
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0, k = 1737.4 / std::sqrt(1.0 + t * t);
+  const double v[12][3] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  const int f[20][3] = {{1, 12, 6}, {1, 6, 2}, {1, 2, 8}, {1, 8, 11}, {1, 11, 12}, {2, 6, 10}, {6, 12, 5},
+                        {12, 11, 3}, {11, 8, 7}, {8, 2, 9}, {4, 10, 5}, {4, 5, 3}, {4, 3, 7}, {4, 7, 9},
+                        {4, 9, 10}, {5, 10, 6}, {3, 5, 12}, {7, 3, 11}, {9, 7, 8}, {10, 9, 2}};
+  std::string obj;
+  char line[128];
+  for (const auto& p : v) {
+    std::snprintf(line, sizeof line, "v %.9f %.9f %.9f\n", p[0] * k, p[1] * k, p[2] * k);
+    obj += line;
+  }
+  for (const auto& q : f) {
+    std::snprintf(line, sizeof line, "f %d %d %d\n", q[0], q[1], q[2]);
+    obj += line;
+  }
+  const std::string mesh = writeFile("moon_km.obj", obj);
+  auto scene = [&](const char* units) {
+    return writeFile(std::string("mesh_") + units + ".toml",
+        "schema_version = 1\n[scenario]\nname = \"x\"\nstart = \"2025-11-09T00:00:00\"\nduration_days = 1.0\n"
+        "step_s = 60.0\n[constellation]\nsource = \"tle\"\nfile = \"/usr/share/rtklib/TLE_20201201txt.txt\"\n"
+        "satellite_catalog = \"/usr/share/rtklib/TLE_GNSS_SATNO.txt\"\n[shapes]\nmoon = \"mesh\"\nmoon_mesh = \"" +
+        mesh + "\"\nmoon_mesh_units = \"" + units + "\"\n");
+  };
+  const Result ok = run("check " + scene("km"));
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("20 triangles"), std::string::npos) << ok.out;
+  const Result bad = run("check " + scene("m"));  // the same file read as metres: 1000x too small
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("1000"), std::string::npos) << bad.out;
+}

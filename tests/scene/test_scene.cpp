@@ -140,3 +140,15 @@ TEST(SceneSchema, PropagationSectionAndNrhoOrbit) {
                 .field(),
             "lnss[0].perilune_radius_km");
 }
+
+TEST(SceneSchema, ShapesSection) {
+  const SceneSettings d = parseScene(minimal(), "ok.toml", ".");
+  EXPECT_EQ(d.shapes.moon, ShapesChoice::Moon::Sphere);
+  EXPECT_EQ(d.shapes.earth_grazing_altitude_m, 0.0);
+  const SceneSettings s = parseScene(minimal("[shapes]\nearth_grazing_altitude_km = 80\nmoon_mesh_level = 4\n"), "ok.toml", ".");
+  EXPECT_DOUBLE_EQ(s.shapes.earth_grazing_altitude_m, 80e3);
+  EXPECT_EQ(s.shapes.moon_mesh_level, 4);
+  EXPECT_EQ(parseError(minimal("[shapes]\nmoon = \"cheese\"\n")).field(), "shapes.moon");
+  EXPECT_EQ(parseError(minimal("[shapes]\nmoon = \"dem\"\n")).field(), "shapes.moon_dem");
+  EXPECT_EQ(parseError(minimal("[shapes]\nmoon_mesh_units = \"furlong\"\n")).field(), "shapes.moon_mesh_units");
+}

@@ -27,6 +27,8 @@
 #include "lnss/orbit/propagator.hpp"
 #include "lnss/orbit/trajectory.hpp"
 #include "lnss/scene/scene.hpp"
+#include "lnss/shapes/mesh.hpp"
+#include "lnss/shapes/occluder.hpp"
 
 namespace lnss {
 
@@ -61,6 +63,14 @@ class Context {
   const gnss::GpsOrbitProvider& gpsOrbits() const { return *gps_orbits_; }
   const std::vector<GpsSatellite>& gps() const { return gps_; }
   const std::vector<LoadedFile>& loadedFiles() const { return files_; }
+  //! The Earth and Moon meshes of [shapes], built (or read) and CGAL-checked at load.
+  const shapes::TriangleMesh& earthMesh() const { return earth_mesh_; }
+  const shapes::TriangleMesh& moonMesh() const { return moon_mesh_; }
+  //! What the CGAL checks repaired, per body (empty: clean).
+  const std::vector<std::string>& meshRepairs() const { return mesh_repairs_; }
+  enum class OcclusionEngine { Analytic, Embree, Cgal };
+  //! A line-of-sight engine on this scene's bodies (analytic: the ellipsoid and sphere).
+  std::unique_ptr<shapes::Occluder> makeOccluder(OcclusionEngine engine) const;
   //! The lunar gravity field the numerical propagation uses (already truncated).
   const orbit::GravityField& gravity() const { return gravity_; }
 
@@ -106,6 +116,8 @@ class Context {
   std::vector<LoadedFile> files_;
   std::string constellation_model_;
   orbit::GravityField gravity_;  //!< the lunar field of [propagation], read and truncated once
+  shapes::TriangleMesh earth_mesh_, moon_mesh_;
+  std::vector<std::string> mesh_repairs_;
 };
 
 }  // namespace lnss

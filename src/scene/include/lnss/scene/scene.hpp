@@ -22,6 +22,10 @@
 //                    gravity_order, earth_third_body, sun_third_body,
 //                    solar_radiation_pressure, srp_area_m2, mass_kg, reflectivity_cr,
 //                    abs_tol_m, rel_tol, output_step_s                   (all optional)
+//   [shapes]         earth_grazing_altitude_km, earth_mesh_level, moon = "sphere" | "dem" |
+//                    "mesh", moon_mesh_level, moon_dem (PDS3 .LBL), moon_dem_decimation,
+//                    moon_mesh (OBJ/PLY/STL/glTF), moon_mesh_units = "m" | "km",
+//                    moon_mesh_frame = "MoonME" | "MoonPA"                (all optional)
 //   [[lnss]]         name, orbit = "keplerian" | "cartesian" | "nrho", center = "moon",
 //     keplerian:     frame (reference plane: "MoonME", "MoonPA", "MoonInertial"),
 //                    semi_major_axis_km | altitude_km, eccentricity, inclination_deg,
@@ -81,6 +85,19 @@ struct PropagationChoice {
   Duration output_step = Duration::seconds(60.0);  //!< trajectory sampling
 };
 
+//! The body shapes for lines of sight ([shapes]); the context builds and CGAL-checks them.
+struct ShapesChoice {
+  double earth_grazing_altitude_m = 0.0;  //!< [m] atmosphere / ionosphere mask (inflation)
+  int earth_mesh_level = 6;               //!< icosphere subdivision of the WGS84 ellipsoid
+  enum class Moon { Sphere, Dem, Mesh } moon = Moon::Sphere;
+  int moon_mesh_level = 6;                //!< icosphere subdivision of the 1737.4 km sphere
+  std::filesystem::path moon_dem;         //!< PDS3 label (.LBL) of an equirectangular DEM
+  int moon_dem_decimation = 2;            //!< every n-th DEM pixel
+  std::filesystem::path moon_mesh;        //!< any mesh assimp reads (OBJ, PLY, STL, glTF/GLB)
+  double moon_mesh_unit_m = 1.0;          //!< [m per file unit] (1000 for km)
+  FrameId moon_mesh_frame = FrameId::MoonME;  //!< declared body-fixed axes of the mesh
+};
+
 struct LnssOrbitSettings {
   //! keplerian / cartesian: propagate that initial state; nrho: design the L2 southern NRHO
   //! (CR3BP continuation, then ephemeris-model multiple shooting) phased on the given state.
@@ -114,6 +131,7 @@ struct SceneSettings {
   EopSettings earth_orientation;
   ConstellationSettings constellation;
   PropagationChoice propagation;
+  ShapesChoice shapes;
   std::vector<LnssOrbitSettings> lnss;
 
   //! Collects every problem (not just the first) and throws one InputError listing them.
