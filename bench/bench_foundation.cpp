@@ -34,25 +34,18 @@ static void BM_EpochToJd2Tdb(benchmark::State& st) {
 }
 BENCHMARK(BM_EpochToJd2Tdb);
 
-static void BM_ErfaMoonGeocentric(benchmark::State& st) {
-  const ErfaEphemeris eph;
+// The Moon's geocentric state from one ephemeris backend, every 60 s.
+template <class Backend>
+static void BM_MoonGeocentric(benchmark::State& st) {
+  const Backend eph;
   Epoch t = kT0;
   for (auto _ : st) {
     benchmark::DoNotOptimize(eph.state(Body::Moon, Body::Earth, t));
     t = t + Duration::seconds(60.0);
   }
 }
-BENCHMARK(BM_ErfaMoonGeocentric);
-
-static void BM_SwissMoonGeocentric(benchmark::State& st) {
-  const SwissEphemeris eph;
-  Epoch t = kT0;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(eph.state(Body::Moon, Body::Earth, t));
-    t = t + Duration::seconds(60.0);
-  }
-}
-BENCHMARK(BM_SwissMoonGeocentric);
+BENCHMARK_TEMPLATE(BM_MoonGeocentric, ErfaEphemeris);
+BENCHMARK_TEMPLATE(BM_MoonGeocentric, SwissEphemeris);
 
 static void BM_FrameTransform(benchmark::State& st) {
   const ErfaEphemeris eph;

@@ -10,6 +10,7 @@
 
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
+#include "lnss/ephem/central_bodies.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
 
@@ -17,13 +18,11 @@ using namespace lnss;
 
 namespace {
 
-class ErfaBodies final : public CentralBodyStates {
- public:
-  PosVel moonFromEarth(const Epoch& t) const override { return eph.state(Body::Moon, Body::Earth, t); }
-  PosVel earthFromSsb(const Epoch& t) const override {
-    return eph.state(Body::Earth, Body::SolarSystemBarycenter, t);
-  }
+// The frames module's view of the default ephemeris (the adapter every caller uses).
+struct ErfaBodies {
   ErfaEphemeris eph;
+  EphemerisBodyStates states{eph};
+  PosVel moonFromEarth(const Epoch& t) const { return states.moonFromEarth(t); }
 };
 
 // A kinematically exact stand-in for the ephemeris (circular, inclined lunar orbit; Earth on a
@@ -53,7 +52,7 @@ constexpr FrameId kAll[] = {FrameId::ICRF,  FrameId::GCRF,   FrameId::MoonInerti
 
 TEST(FrameService, RoundTripsEveryPairToMicrometres) {
   ErfaBodies bodies;
-  FrameService frames(bodies);
+  FrameService frames(bodies.states);
   const PosVel x{{1.2e7, -3.4e7, 2.1e7}, {1500.0, -2200.0, 800.0}};
   for (FrameId a : kAll) {
     for (FrameId b : kAll) {
@@ -109,7 +108,7 @@ TEST(ItrfFrame, MatchesAstropyGcrsToItrsWithItsEop) {
       x = std::stod(cell);
     }
     EopSettings eop{v[0], v[1] * units::kArcsecond, v[2] * units::kArcsecond};
-    FrameService frames(bodies, eop);
+    FrameService frames(bodies.states, eop);
     const Epoch t = Epoch::parse(utc, TimeScale::UTC);
     const PosVel g{{v[3], v[4], v[5]}, {v[6], v[7], v[8]}};
     const PosVel i = frames.convert(g, FrameId::GCRF, FrameId::ITRF, t);
@@ -137,7 +136,7 @@ TEST(MoonFrames, EarthStaysNearTheMeanSubEarthPointWithinOpticalLibration) {
   // The mean-Earth frame points its +x axis at the mean direction of Earth: the sub-Earth
   // point wanders only by the optical librations (|lon| < 8.2 deg, |lat| < 6.9 deg).
   ErfaBodies bodies;
-  FrameService frames(bodies);
+  FrameService frames(bodies.states);
   for (int day = 0; day < 61; ++day) {
     const Epoch t = kT + Duration::days(day);
     const Eigen::Vector3d earth_me =
@@ -151,7 +150,7 @@ TEST(MoonFrames, EarthStaysNearTheMeanSubEarthPointWithinOpticalLibration) {
 
 TEST(EarthMoonRotating, EarthOnMinusXAndMoonMotionInThePlane) {
   ErfaBodies bodies;
-  FrameService frames(bodies);
+  FrameService frames(bodies.states);
   const PosVel earth = frames.convert(PosVel{}, FrameId::GCRF, FrameId::EarthMoonRotating, kT);
   const double d = bodies.moonFromEarth(kT).position_m.norm();
   EXPECT_NEAR(earth.position_m.x(), -d, 1e-6);
@@ -165,7 +164,7 @@ TEST(EarthMoonRotating, EarthOnMinusXAndMoonMotionInThePlane) {
 TEST(TemeFrame, DiffersFromGcrfByPrecessionNutationOfDate) {
   // TEME (of date, 2025) vs GCRF (J2000): precession over 25.8 years ~ 0.36 deg.
   ErfaBodies bodies;
-  FrameService frames(bodies);
+  FrameService frames(bodies.states);
   const Eigen::AngleAxisd aa(frames.rotation(FrameId::TEME, FrameId::GCRF, kT));
   EXPECT_NEAR(aa.angle() / units::kDegree, 50.29 * 25.85 / 3600.0, 0.02);
 }
