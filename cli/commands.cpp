@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "subcommand.hpp"
 
 #include <cstdio>
 #include <ctime>
@@ -17,6 +18,11 @@
 
 namespace lnss::cli {
 namespace fs = std::filesystem;
+
+// The subcommands that live in their own files (see subcommand.hpp).
+std::vector<std::unique_ptr<Subcommand> (*)()> subcommandFactories() {
+  return {};
+}
 using nlohmann::json;
 
 namespace {
@@ -63,19 +69,6 @@ Epoch nowUtc() {
 }
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-// Writes `text` to `path` through a temporary file in the same folder and a rename, so a
-// reader never sees a half-written file.
-void writeAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(tmp.string(), 0, "", "a writable output path", "cannot create it");
-    out << text;
-    if (!out.flush()) throw Error("write failed: " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
 
 }  // namespace
 
@@ -124,6 +117,11 @@ void Commands::registerAll(CLI::App& app) {
   check_ = app.add_subcommand("check", "Validate a scene file and print what it loads, as JSON.");
   check_->add_option("scene", check_opt_.scene, "scene file (TOML)")->required();
   check_->add_option("--data-dir", check_opt_.data_dirs, "extra folders to resolve relative paths");
+
+  for (auto& make : subcommandFactories()) {
+    extra_.push_back(make());
+    extra_apps_.push_back(extra_.back()->add(app));
+  }
 }
 
 int Commands::run() {
@@ -131,6 +129,8 @@ int Commands::run() {
   if (states_->parsed()) return runStates();
   if (check_->parsed()) return runCheck();
   if (orbit_->parsed()) return runOrbit();
+  for (std::size_t i = 0; i < extra_.size(); ++i)
+    if (extra_apps_[i]->parsed()) return extra_[i]->run();
   throw UsageError("no subcommand given (see lnss --help)");
 }
 

@@ -3,8 +3,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "subcommand.hpp"
 
 namespace lnss::cli {
 
@@ -50,6 +53,8 @@ class Commands {
   StatesOptions states_opt_;
   CheckOptions check_opt_;
   OrbitOptions orbit_opt_;
+  std::vector<std::unique_ptr<Subcommand>> extra_;
+  std::vector<CLI::App*> extra_apps_;
 };
 
 }  // namespace lnss::cli
