@@ -43,6 +43,7 @@ endif()
 add_subdirectory(src)
 set(LNSS_SHAPES_PRIVATE_LINKS embree CGAL::CGAL assimp::assimp TBB::tbb)
 add_subdirectory(shapes)
+add_subdirectory(render)
 add_subdirectory(cli)
 
 if(LNSS_BUILD_TESTS)

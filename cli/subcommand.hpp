@@ -22,4 +22,7 @@ class Subcommand {
 //! reader never sees a half-written file.
 void writeAtomically(const std::filesystem::path& path, const std::string& text);
 
+//! `lnss render` (render_command.cpp): PNG snapshots, orbit plots, time-lapses.
+std::unique_ptr<Subcommand> makeRenderCommand();
+
 }  // namespace lnss::cli

@@ -34,6 +34,10 @@ PACKAGES=(
   libassimp-dev            # OBJ / PLY / STL / glTF mesh import
   libgtest-dev libbenchmark-dev
   rtklib                   # data: GPS TLEs of 2020-12-01 and the PRN/SVN/block table
+  libosmesa6-dev           # render/: off-screen OpenGL (Mesa llvmpipe, no display or GPU)
+  libfreetype-dev fonts-dejavu-core  # render/: labels (FreeType, DejaVu Sans)
+  libpng-dev libstb-dev    # render/: PNG output (libpng), JPEG texture maps (stb_image)
+  xplanet-images openuniverse-common  # render/: Earth and Moon texture maps
 )
 if [[ ${LNSS_WITH_FIXTURE_TOOLS:-0} == 1 ]]; then
   PACKAGES+=(python3-erfa python3-astropy python3-sgp4 python3-numpy python3-poliastro)

@@ -1,0 +1,335 @@
+#include "lnss/render/figures.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "lnss/shapes/builders.hpp"
+
+namespace lnss::render {
+
+namespace {
+
+constexpr std::uint32_t kLayerSight = 1;  // lines of sight (not in the view from the LNSS)
+constexpr std::uint32_t kLayerBeams = 2;  // GPS beam cones (only in the view from the LNSS)
+constexpr std::uint32_t kLayerAll = kLayerSight | kLayerBeams | 4;
+
+const Rgba kNeutral{0.85f, 0.85f, 0.80f, 1.0f};
+const Rgba kBlockedEarth{0.45f, 0.52f, 0.62f, 0.9f};
+const Rgba kBlockedMoon{0.62f, 0.56f, 0.50f, 0.9f};
+const Rgba kLnss{1.0f, 0.25f, 0.25f, 1.0f};
+
+// A body, with a coarse sphere for panels where it covers few pixels (a 1.3 M-triangle Moon
+// then costs nothing in the Earth-Moon overview).
+BodyItem body(Figure& f, const shapes::TriangleMesh* mesh, const shapes::BodyPose& pose, const Texture* tex,
+              Rgba colour) {
+  BodyItem b;
+  b.mesh = mesh;
+  b.pose = pose;
+  b.texture = tex;
+  b.colour = colour;
+  if (mesh && mesh->size() > 20000) {
+    const double r = 0.5 * (mesh->minRadius_m() + mesh->maxRadius_m());
+    f.owned.push_back(std::make_unique<shapes::TriangleMesh>(shapes::tessellateSphere(r, 5, mesh->frame)));
+    b.far_mesh = f.owned.back().get();
+  }
+  return b;
+}
+
+// An open cone (apex, unit axis, half-angle, slant length) as triangles.
+Surface cone(const Eigen::Vector3d& apex, const Eigen::Vector3d& axis, double half_angle_rad, double length_m,
+             Rgba colour, std::uint32_t layers) {
+  Surface s;
+  s.colour = colour;
+  s.layers = layers;
+  const Eigen::Vector3d a = axis.normalized();
+  const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
+  const int n = 48;
+  s.vertices_m.push_back(apex);
+  const double h = length_m * std::cos(half_angle_rad), r = length_m * std::sin(half_angle_rad);
+  for (int i = 0; i < n; ++i) {
+    const double t = 2.0 * std::numbers::pi * i / n;
+    s.vertices_m.push_back(apex + a * h + (u * std::cos(t) + v * std::sin(t)) * r);
+  }
+  for (int i = 0; i < n; ++i)
+    s.triangles.push_back({0u, static_cast<std::uint32_t>(1 + i), static_cast<std::uint32_t>(1 + (i + 1) % n)});
+  return s;
+}
+
+// Screen basis of the snapshot: Earth on the left, Moon on the right, seen from `el` above the
+// plane spanned by the Earth-Moon line and the common frame's z axis.
+struct SnapshotBasis {
+  Eigen::Vector3d u, w, k;
+  Eigen::Vector3d eyeDir(double el_deg) const {
+    const double el = el_deg * std::numbers::pi / 180.0;
+    return std::cos(el) * w + std::sin(el) * k;
+  }
+};
+
+SnapshotBasis snapshotBasis(const SnapshotData& d) {
+  SnapshotBasis b;
+  b.u = (d.moon_pose.translation_m - d.earth_pose.translation_m).normalized();
+  Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  if (std::abs(b.u.dot(z)) > 0.99) z = Eigen::Vector3d::UnitY();
+  b.w = b.u.cross(z).normalized();
+  b.k = b.w.cross(b.u);
+  return b;
+}
+
+Camera orthoAt(const Eigen::Vector3d& target, const Eigen::Vector3d& eye_dir, const Eigen::Vector3d& up, double height_m) {
+  Camera c;
+  c.projection = Camera::Projection::Orthographic;
+  c.target_m = target;
+  c.eye_m = target + eye_dir;
+  c.up = up;
+  c.ortho_height_m = height_m;
+  return c;
+}
+
+std::string prnList(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& p : v) s += (s.empty() ? "" : " ") + p;
+  return s;
+}
+
+// Scene content and legend shared by the snapshot and the view from the LNSS.
+void snapshotContent(Figure& f, const SnapshotData& d) {
+  Scene3D& s = f.scene;
+  s.sun_direction = d.sun_direction.normalized();
+  s.ambient = 0.3f;  // the night side of a body must still show its map and the lines on it
+  if (d.earth_mesh) s.bodies.push_back(body(f, d.earth_mesh, d.earth_pose, d.earth_texture, Rgba{0.25f, 0.45f, 0.8f, 1}));
+  if (d.moon_mesh) s.bodies.push_back(body(f, d.moon_mesh, d.moon_pose, d.moon_texture, Rgba{0.62f, 0.6f, 0.57f, 1}));
+
+  bool any_cn0 = false, any_unknown = false;
+  std::vector<std::string> by_earth, by_moon;
+  // Blocked lines first, so the clear ones are drawn over them.
+  for (int pass = 0; pass < 2; ++pass)
+    for (const SightLine& l : d.lines) {
+      const bool blocked = l.blocker != shapes::Blocker::None;
+      if (blocked != (pass == 0)) continue;
+      Polyline pl;
+      pl.points_m = {l.gps_m, l.lnss_m};
+      pl.colour = sightColour(l, d.cn0_min_dbhz, d.cn0_max_dbhz);
+      pl.layers = kLayerSight;
+      if (blocked) {
+        pl.style = LineStyle::Dashed;
+        pl.width_px = 1.5f;
+        (l.blocker == shapes::Blocker::Earth ? by_earth : by_moon).push_back(l.prn);
+      } else {
+        pl.width_px = 2.0f;
+        (std::isfinite(l.cn0_dbhz) ? any_cn0 : any_unknown) = true;
+      }
+      s.lines.push_back(pl);
+      Marker m;
+      m.position_m = l.gps_m;
+      m.colour = blocked ? Rgba{0.55f, 0.55f, 0.55f, 1} : pl.colour;
+      m.size_px = 7.0f;
+      m.label = l.prn;
+      s.markers.push_back(m);
+      if (d.main_lobe_deg > 0) {
+        // GPS antennas point at the Earth centre; the beam cones reach past the limb.
+        const Eigen::Vector3d axis = d.earth_pose.translation_m - l.gps_m;
+        // 31 overlapping cones: faint each, so that their overlap (the beams that reach past the
+        // limb toward the LNSS) builds up instead of washing the frame out.
+        const double len = 2.0 * axis.norm();
+        Rgba c = blocked ? Rgba{0.6f, 0.6f, 0.6f, 0.015f} : pl.colour;
+        if (!blocked) c.a = 0.03f;
+        s.surfaces.push_back(cone(l.gps_m, axis, d.main_lobe_deg * std::numbers::pi / 180.0, len, c, kLayerBeams));
+        if (d.side_lobe_deg > d.main_lobe_deg) {
+          c.a *= 0.3f;
+          s.surfaces.push_back(cone(l.gps_m, axis, d.side_lobe_deg * std::numbers::pi / 180.0, len, c, kLayerBeams));
+        }
+      }
+    }
+  if (!d.lnss_track_m.empty()) {
+    Polyline t;
+    t.points_m = d.lnss_track_m;
+    t.colour = Rgba{1.0f, 0.45f, 0.45f, 0.8f};
+    t.width_px = 1.5f;
+    t.layers = kLayerSight;
+    s.lines.push_back(t);
+  }
+  Marker lm;
+  lm.position_m = d.lnss_m;
+  lm.colour = kLnss;
+  lm.size_px = 11.0f;
+  lm.label = d.lnss_name;
+  lm.layers = kLayerSight;
+  s.markers.push_back(lm);
+
+  Overlay& o = f.overlay;
+  o.title = d.title;
+  o.notes = d.notes;
+  using K = LegendEntry::Kind;
+  o.legend.push_back({K::Marker, "LNSS " + d.lnss_name, kLnss, LineStyle::Solid});
+  const auto count = [](std::size_t n) { return " (" + std::to_string(n) + ")"; };
+  std::size_t clear = d.lines.size() - by_earth.size() - by_moon.size();
+  if (any_cn0) o.legend.push_back({K::Line, "clear line of sight, coloured by C/N0" + count(clear), colourMap(0.8), LineStyle::Solid});
+  if (any_unknown) o.legend.push_back({K::Line, "clear line of sight, C/N0 unknown" + count(clear), kNeutral, LineStyle::Solid});
+  o.legend.push_back({K::Line, "blocked by the Earth" + count(by_earth.size()), kBlockedEarth, LineStyle::Dashed});
+  for (std::size_t i = 0; i < by_earth.size(); i += 8)
+    o.legend.push_back({K::Text, "    " + prnList({by_earth.begin() + i, by_earth.begin() + std::min(i + 8, by_earth.size())}), {}, {}});
+  o.legend.push_back({K::Line, "blocked by the Moon" + count(by_moon.size()), kBlockedMoon, LineStyle::Dashed});
+  for (std::size_t i = 0; i < by_moon.size(); i += 8)
+    o.legend.push_back({K::Text, "    " + prnList({by_moon.begin() + i, by_moon.begin() + std::min(i + 8, by_moon.size())}), {}, {}});
+  if (d.main_lobe_deg > 0) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "GPS beam: main lobe %.1f\u00b0", d.main_lobe_deg);
+    std::string txt = buf;
+    if (d.side_lobe_deg > d.main_lobe_deg) {
+      std::snprintf(buf, sizeof buf, ", side lobes to %.0f\u00b0", d.side_lobe_deg);
+      txt += buf;
+    }
+    o.legend.push_back({K::Text, txt + " (view from the LNSS)", {}, {}});
+  }
+  if (any_cn0) {
+    o.colour_bar.enabled = true;
+    o.colour_bar.min = d.cn0_min_dbhz;
+    o.colour_bar.max = d.cn0_max_dbhz;
+    o.colour_bar.label = "C/N0 [dB-Hz]";
+  }
+}
+
+Panel lnssPanel(const SnapshotData& d, const SnapshotBasis& b, int x, int y, int w, int h) {
+  Panel p;
+  p.x = x;
+  p.y = y;
+  p.width = w;
+  p.height = h;
+  p.camera.projection = Camera::Projection::Perspective;
+  p.camera.eye_m = d.lnss_m;
+  p.camera.target_m = d.earth_pose.translation_m;
+  p.camera.up = b.k;
+  p.camera.near_m = 500.0;
+  double r_gps = 0.0;
+  for (const auto& l : d.lines) r_gps = std::max(r_gps, (l.gps_m - d.earth_pose.translation_m).norm());
+  const double dist = (d.lnss_m - d.earth_pose.translation_m).norm();
+  p.camera.vfov_deg = 2.0 * std::atan(1.5 * std::max(r_gps, 2e7) / dist) * 180.0 / std::numbers::pi;
+  p.title = "View from " + d.lnss_name + " toward the Earth";
+  p.layers = kLayerBeams | 4;
+  p.scale_bar = false;
+  return p;
+}
+
+}  // namespace
+
+Rgba sightColour(const SightLine& s, double lo, double hi) {
+  if (s.blocker == shapes::Blocker::Earth) return kBlockedEarth;
+  if (s.blocker == shapes::Blocker::Moon) return kBlockedMoon;
+  if (!std::isfinite(s.cn0_dbhz)) return kNeutral;
+  return colourMap((s.cn0_dbhz - lo) / std::max(hi - lo, 1e-9));
+}
+
+Figure snapshotFigure(const SnapshotData& d, int W, int H) {
+  Figure f;
+  snapshotContent(f, d);
+  const SnapshotBasis b = snapshotBasis(d);
+  const Eigen::Vector3d E = d.earth_pose.translation_m, M = d.moon_pose.translation_m;
+  const double em = (M - E).norm();
+  const int top = std::max(1, H / 22);  // room for the figure title
+  const int lw = W * 62 / 100, hh = (H - top) / 2;
+  const Eigen::Vector3d eye = b.eyeDir(35.0);
+  // Fixed body-light labels are in the legend; the three orthographic panels share one direction.
+  Panel a;
+  a.x = 0, a.y = top, a.width = lw, a.height = hh;
+  const double aspect_a = static_cast<double>(lw) / hh;
+  a.camera = orthoAt(0.5 * (E + M), eye, b.k, std::max(1.2 * em / aspect_a, 0.4 * em));
+  a.title = "Earth\u2013Moon system";
+  a.marker_labels = false;
+  a.layers = kLayerSight | 4;
+  Panel e = a;
+  e.y = top + hh, e.width = lw / 2, e.height = H - top - hh;
+  double r_gps = 0.0;
+  for (const auto& l : d.lines) r_gps = std::max(r_gps, (l.gps_m - E).norm());
+  e.camera = orthoAt(E, eye, b.k, 2.5 * std::max(r_gps, 1e7));
+  e.title = "Earth and the GPS satellites";
+  e.marker_labels = true;
+  Panel m = e;
+  m.x = lw / 2, m.width = lw - lw / 2;
+  double r_l = (d.lnss_m - M).norm();
+  for (const auto& q : d.lnss_track_m) r_l = std::max(r_l, (q - M).norm());
+  m.camera = orthoAt(M, eye, b.k, std::max(2.4 * r_l, 4.0 * 1.7374e6));
+  m.title = "Moon and " + d.lnss_name;
+  Panel v = lnssPanel(d, b, lw, top, W - lw, (H - top) * 55 / 100);
+  f.panels = {a, e, m, v};
+  f.overlay.legend_x = lw + W / 160;
+  f.overlay.legend_y = top + v.height + H / 100;
+  return f;
+}
+
+Figure lnssViewFigure(const SnapshotData& d, int W, int H) {
+  Figure f;
+  snapshotContent(f, d);
+  const int top = std::max(1, H / 22);
+  Panel v = lnssPanel(d, snapshotBasis(d), 0, top, W, H - top);
+  f.panels = {v};
+  return f;
+}
+
+Figure orbitFigure(const OrbitPlot& p, int W, int H) {
+  Figure f;
+  Scene3D& s = f.scene;
+  s.sun_direction = p.sun_direction.normalized();
+  s.ambient = 0.35f;  // orbit plots are about the tracks: keep the body's night side visible
+  if (p.body_mesh) s.bodies.push_back(body(f, p.body_mesh, p.body_pose, p.body_texture, p.body_colour));
+  for (const auto& t : p.tracks) {
+    Polyline l;
+    l.points_m = t.points_m;
+    l.colour = t.colour;
+    l.width_px = 2.5f;
+    s.lines.push_back(l);
+    f.overlay.legend.push_back({LegendEntry::Kind::Line, t.name, t.colour, LineStyle::Solid});
+  }
+  for (const auto& l : p.extra_lines) s.lines.push_back(l);
+  s.markers = p.markers;
+  f.overlay.title = p.title;
+  f.overlay.notes = p.notes;
+
+  const double az = p.azimuth_deg * std::numbers::pi / 180.0, el = p.elevation_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d eye(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  const Eigen::Vector3d origin = p.body_pose.translation_m;
+  const int top = std::max(1, H / 22);
+  const int n = p.zoom_tracks.empty() ? 1 : 2;
+  for (int i = 0; i < n; ++i) {
+    Panel pan;
+    pan.x = i * W / n;
+    pan.y = top;
+    pan.width = (i + 1) * W / n - pan.x;
+    pan.height = H - top;
+    // Fit the (chosen) content in the screen plane: its bounding box sets centre and height.
+    const Eigen::Vector3d fwd = -eye, right = fwd.cross(Eigen::Vector3d::UnitZ()).normalized(), up = right.cross(fwd);
+    const double rb = p.body_mesh ? p.body_mesh->maxRadius_m() * 1.3 : 1.0;
+    double x0 = -rb, x1 = rb, y0 = -rb, y1 = rb;
+    const auto take = [&](const Eigen::Vector3d& q) {
+      const Eigen::Vector3d d = q - origin;
+      x0 = std::min(x0, d.dot(right)), x1 = std::max(x1, d.dot(right));
+      y0 = std::min(y0, d.dot(up)), y1 = std::max(y1, d.dot(up));
+    };
+    for (const auto& t : p.tracks) {
+      if (i == 1 && std::find(p.zoom_tracks.begin(), p.zoom_tracks.end(), t.name) == p.zoom_tracks.end()) continue;
+      for (const auto& q : t.points_m) take(q);
+    }
+    if (i == 0) {
+      for (const auto& l : p.extra_lines)
+        for (const auto& q : l.points_m) take(q);
+      for (const auto& m : p.markers) take(m.position_m);
+    }
+    const double aspect = static_cast<double>(pan.width) / pan.height;
+    Camera c = orthoAt(origin + right * (0.5 * (x0 + x1)) + up * (0.5 * (y0 + y1)), eye, Eigen::Vector3d::UnitZ(),
+                       1.15 * std::max(y1 - y0, (x1 - x0) / aspect));
+    pan.camera = c;
+    pan.axes.enabled = true;
+    pan.axes.origin_m = origin;
+    // Axes about a third of the view, so their labels stay inside the panel.
+    pan.axes.length_m = niceStep(0.3 * c.ortho_height_m, 1);
+    pan.axes.names = p.axis_names;
+    if (i == 1) {
+      for (const auto& z : p.zoom_tracks) pan.title += (pan.title.empty() ? "" : ", ") + z;
+      pan.title += " (zoom)";
+    }
+    f.panels.push_back(pan);
+  }
+  return f;
+}
+
+}  // namespace lnss::render
