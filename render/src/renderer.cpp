@@ -270,9 +270,13 @@ Renderer::Renderer(RenderOptions options) : impl_(std::make_unique<Impl>()) {
   glGenRenderbuffers(1, &m.ms_colour);
   glGenRenderbuffers(1, &m.ms_depth);
   glBindRenderbuffer(GL_RENDERBUFFER, m.ms_colour);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, m.samples, GL_RGBA8, W, H);
+  // 0 = single-sampled (a request of 1 may be rounded up to the next supported count).
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, m.samples > 1 ? m.samples : 0, GL_RGBA8, W, H);
+  GLint got = 0;
+  glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &got);
+  m.samples = std::max(1, got);  // what the driver really allocated
   glBindRenderbuffer(GL_RENDERBUFFER, m.ms_depth);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, m.samples, GL_DEPTH_COMPONENT32F, W, H);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, m.samples > 1 ? m.samples : 0, GL_DEPTH_COMPONENT32F, W, H);
   glBindFramebuffer(GL_FRAMEBUFFER, m.ms_fbo);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.ms_colour);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.ms_depth);
