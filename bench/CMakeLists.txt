@@ -13,3 +13,7 @@ target_compile_definitions(bench_orbit PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(bench_occlusion bench_occlusion.cpp)
 target_link_libraries(bench_occlusion PRIVATE lnss::shapes benchmark::benchmark)
 target_include_directories(bench_occlusion PRIVATE ${PROJECT_SOURCE_DIR}/tests/shapes/occlusion)
+
+# A 1920x1080 visibility snapshot with a 1.3 M-triangle Moon (target: under 2 s).
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE lnss::render benchmark::benchmark)

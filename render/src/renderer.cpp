@@ -464,6 +464,17 @@ Image Renderer::render(const Scene3D& scene, std::span<const Panel> panels, cons
         dist_px_scale = mpp * std::max(z, 1.0) / std::max((p.camera.target_m - p.camera.eye_m).norm(), 1.0);
       }
       const double radius_px = full.max_radius_m / dist_px_scale;
+      // Off-panel bodies cost their whole vertex stage in llvmpipe: cull them by bounding circle.
+      // Perspective: the bounding circle is only approximate off-axis; be generous, and never
+      // cull a body that is near the eye.
+      const bool persp = p.camera.projection == Camera::Projection::Perspective;
+      const double cull_r = persp ? 2.0 * radius_px : radius_px;
+      bool front = true;
+      const Eigen::Vector2d cpx = p.camera.project(c, p.width, p.height, &front);
+      const bool near_eye = persp && (c - p.camera.eye_m).norm() < 3.0 * full.max_radius_m;
+      if (front && !near_eye && (cpx.x() + cull_r < 0 || cpx.y() + cull_r < 0 || cpx.x() - cull_r > p.width ||
+                    cpx.y() - cull_r > p.height))
+        continue;
       const GpuMesh& g = (b.far_mesh && radius_px < b.lod_radius_px) ? meshes.at(b.far_mesh) : full;
       Eigen::Matrix4d model = Eigen::Matrix4d::Identity();
       model.block<3, 3>(0, 0) = b.pose.rotation;
