@@ -206,6 +206,11 @@ Panel lnssPanel(const SnapshotData& d, const SnapshotBasis& b, int x, int y, int
   const double dist = (d.lnss_m - d.earth_pose.translation_m).norm();
   p.camera.vfov_deg = 2.0 * std::atan(1.5 * std::max(r_gps, 2e7) / dist) * 180.0 / std::numbers::pi;
   p.title = "View from " + d.lnss_name + " toward the Earth";
+  // Say so when the Moon hides the Earth's centre (the panel then shows lunar ground).
+  const Eigen::Vector3d M = d.moon_pose.translation_m, to_e = d.earth_pose.translation_m - d.lnss_m;
+  const double s = std::clamp((M - d.lnss_m).dot(to_e) / to_e.squaredNorm(), 0.0, 1.0);
+  const double r_moon = d.moon_mesh ? d.moon_mesh->minRadius_m() : 0.0;
+  if ((d.lnss_m + s * to_e - M).norm() < r_moon) p.title += " (the Moon hides it)";
   p.layers = kLayerBeams | 4;
   p.scale_bar = false;
   return p;
