@@ -48,3 +48,11 @@ TEST(RenderCli, BadInputIsExitCode2NamingIt) {
     EXPECT_FALSE(fs::exists(out));
   }
 }
+
+TEST(RenderCli, HelpDocumentsTheOptions) {
+  const auto r = run("render --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* opt : {"--scene", "--utc", "--out", "--width", "--height", "--view", "--satellite", "--span-s",
+                          "--frame-step-s", "--earth-texture", "--moon-texture"})
+    EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
+}
