@@ -139,7 +139,8 @@ render::Figure RenderCommand::snapshot(const Epoch& t, bool lnss_only) {
   const FrameId G = FrameId::GCRF;
   render::SnapshotData d;
   d.lnss_name = orbit_->name;
-  d.title = orbit_->name + "  \u00b7  " + t.toIso8601(TimeScale::UTC, 0) + " UTC  \u00b7  visibility snapshot";
+  d.title = orbit_->name + "  \u00b7  " + t.toIso8601(TimeScale::UTC, 0) + " UTC  \u00b7  " +
+            (lnss_only ? "GPS beams seen from the LNSS" : "visibility snapshot");
   d.earth_mesh = &ctx.earthMesh();
   d.moon_mesh = &ctx.moonMesh();
   const Eigen::Vector3d r_EM = ctx.bodyState(Body::Moon, Body::Earth, t).position_m;

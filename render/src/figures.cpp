@@ -46,6 +46,8 @@ Surface cone(const Eigen::Vector3d& apex, const Eigen::Vector3d& axis, double ha
   const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
   const int n = 48;
   s.vertices_m.push_back(apex);
+  s.vertex_alpha.assign(n + 1, 0.0f);  // bright at the antenna, fading out at the far rim
+  s.vertex_alpha[0] = 1.0f;
   const double h = length_m * std::cos(half_angle_rad), r = length_m * std::sin(half_angle_rad);
   for (int i = 0; i < n; ++i) {
     const double t = 2.0 * std::numbers::pi * i / n;
@@ -132,8 +134,8 @@ void snapshotContent(Figure& f, const SnapshotData& d) {
         // 31 overlapping cones: faint each, so that their overlap (the beams that reach past the
         // limb toward the LNSS) builds up instead of washing the frame out.
         const double len = 2.0 * axis.norm();
-        Rgba c = blocked ? Rgba{0.6f, 0.6f, 0.6f, 0.015f} : pl.colour;
-        if (!blocked) c.a = 0.03f;
+        Rgba c = blocked ? Rgba{0.6f, 0.6f, 0.6f, 0.03f} : pl.colour;
+        if (!blocked) c.a = 0.06f;
         s.surfaces.push_back(cone(l.gps_m, axis, d.main_lobe_deg * std::numbers::pi / 180.0, len, c, kLayerBeams));
         if (d.side_lobe_deg > d.main_lobe_deg) {
           c.a *= 0.3f;

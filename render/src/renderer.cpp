@@ -141,10 +141,12 @@ noperspective in float v_s;
 uniform vec4 colour;
 uniform float dash;
 uniform int round_point;
+uniform int fade;  // surfaces: v_s is a per-vertex alpha factor
 out vec4 frag;
 void main() {
   if (dash > 0.0 && fract(v_s / dash) > 0.55) discard;
   vec4 c = colour;
+  if (fade == 1) c.a *= v_s;
   if (round_point == 1) {
     float r = 2.0 * length(gl_PointCoord - vec2(0.5));
     if (r > 1.0) discard;
@@ -547,6 +549,7 @@ Image Renderer::render(const Scene3D& scene, std::span<const Panel> panels, cons
     }
     glUseProgram(m.line_prog);
     setMat4(m.line_prog, "vp", vp);
+    glUniform1i(glGetUniformLocation(m.line_prog, "fade"), 0);
     glBindVertexArray(m.line_vao);
     glBindBuffer(GL_ARRAY_BUFFER, m.line_vbo);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(buf.size() * sizeof(float)), buf.data(), GL_STREAM_DRAW);
@@ -579,7 +582,8 @@ Image Renderer::render(const Scene3D& scene, std::span<const Panel> panels, cons
         for (const auto& t : f.triangles)
           for (auto i : t) {
             const Eigen::Vector3d d = f.vertices_m[i] - ref;
-            sb.insert(sb.end(), {static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z()), 0.0f});
+            const float a = f.vertex_alpha.empty() ? 1.0f : f.vertex_alpha[i];
+            sb.insert(sb.end(), {static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z()), a});
           }
         sr.push_back(r);
       }
@@ -587,10 +591,12 @@ Image Renderer::render(const Scene3D& scene, std::span<const Panel> panels, cons
       glDepthMask(GL_FALSE);
       glUniform1f(glGetUniformLocation(m.line_prog, "dash"), 0.0f);
       glUniform1i(glGetUniformLocation(m.line_prog, "round_point"), 0);
+      glUniform1i(glGetUniformLocation(m.line_prog, "fade"), 1);
       for (const Range& r : sr) {
         setColour(m.line_prog, "colour", r.colour);
         glDrawArrays(GL_TRIANGLES, r.first, r.count);
       }
+      glUniform1i(glGetUniformLocation(m.line_prog, "fade"), 0);
       glDepthMask(GL_TRUE);
     }
 

@@ -70,6 +70,7 @@ struct Marker {
 struct Surface {
   std::vector<Eigen::Vector3d> vertices_m;
   std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<float> vertex_alpha;  //!< per-vertex factor on colour.a (empty: 1), e.g. a fading beam
   Rgba colour{1, 1, 1, 0.1f};
   std::uint32_t layers = ~0u;
 };
