@@ -18,6 +18,8 @@ class Subcommand {
   virtual int run() = 0;
 };
 
+std::unique_ptr<Subcommand> makeVisibilityCommand();
+
 //! Writes `text` to `path` through a temporary file in the same folder and a rename, so a
 //! reader never sees a half-written file.
 void writeAtomically(const std::filesystem::path& path, const std::string& text);

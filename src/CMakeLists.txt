@@ -1,10 +1,12 @@
 # Modules, lowest first; each links only downward:
-#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss; all <- context <- cli
+#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss <- link; all <- context <- cli
 add_subdirectory(core)
 add_subdirectory(time)
 add_subdirectory(frames)
 add_subdirectory(ephem)
 add_subdirectory(gnss)
+add_subdirectory(link)
 add_subdirectory(orbit)
 add_subdirectory(scene)
 add_subdirectory(context)
+add_subdirectory(visibility)

@@ -1,4 +1,5 @@
 #include "lnss/context/context.hpp"
+#include "lnss/core/units.hpp"
 
 #include <openssl/evp.h>
 
@@ -231,6 +232,33 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
     for (const std::string& r : rep.repairs) mesh_repairs_.push_back(mesh->name + ": " + r);
   }
 
+  // ---- link budget: GPS transmit antennas per block and the LNSS receiver -----------------
+  const scene::GpsAntennaChoice& ga = scene_.gps_antennas;
+  link::GpsTransmitters tx;
+  if (ga.model_file.empty()) {
+    tx = link::defaultGpsTransmitters();
+  } else {
+    record("gps_antenna_model", ga.model_file);
+    tx = link::readGpsTransmitters(ga.model_file);
+  }
+  for (const auto& [block, o] : ga.overrides) {
+    record("gps_antenna_pattern:" + block, o.pattern_file);
+    const int idx = block == "IIR" ? 0 : block == "IIR-M" ? 1 : block == "IIF" ? 2 : 3;
+    tx.blocks[idx].pattern = link::readPatternFile(o.pattern_file, o.offset_db);
+    tx.sources[idx] = o.pattern_file.string();
+  }
+  for (link::Transmitter& t : tx.blocks) t.tx_power_dbw += ga.tx_power_offset_db;
+  const link::ReceiverSettings& rs = scene_.receiver;
+  std::shared_ptr<const link::AntennaPattern> rx;
+  if (!rs.pattern_file.empty()) {
+    record("receiver_pattern", rs.pattern_file);
+    rx = link::readPatternFile(rs.pattern_file);
+  } else {
+    rx = std::make_shared<link::ParabolicBeamPattern>(rs.boresight_gain_dbi, rs.beamwidth_3db_deg * units::kDegree,
+                                                      rs.sidelobe_floor_dbi, scene_.file.string() + " [receiver]");
+  }
+  link_ = std::make_unique<link::LinkBudget>(std::move(tx), std::move(rx), rs);
+
   for (const scene::LnssOrbitSettings& o : scene_.lnss) {
     if (o.kind == scene::LnssOrbitSettings::Kind::Oem) {
       record("oem:" + o.name, o.oem_file);
@@ -457,6 +485,20 @@ nlohmann::json Context::provenance() const {
              nlohmann::json m = nlohmann::json::object();
              for (const auto& o : scene_.lnss) m[o.name] = lnssModel(o);
              return m;
+           }()},
+          {"link", [&] {
+             const link::ReceiverSettings& r = link_->receiver();
+             nlohmann::json blocks = nlohmann::json::object();
+             const char* names[4] = {"IIR", "IIR-M", "IIF", "III"};
+             for (int i = 0; i < 4; ++i)
+               blocks[names[i]] = {{"tx_power_dbw", link_->transmitters().blocks[i].tx_power_dbw},
+                                   {"pattern", link_->transmitters().blocks[i].pattern->describe()}};
+             return nlohmann::json{{"gps_blocks", blocks},
+                                   {"receiver_pattern", link_->receivePattern().describe()},
+                                   {"system_noise_temperature_k", r.system_noise_temperature_k},
+                                   {"losses_db", r.losses_db},
+                                   {"cn0_threshold_dbhz", r.cn0_threshold_dbhz},
+                                   {"min_track_duration_s", r.min_track_duration_s}};
            }()},
           {"earth_orientation", {{"ut1_minus_utc_s", eop.ut1_minus_utc_s},
                                  {"xp_rad", eop.xp_rad}, {"yp_rad", eop.yp_rad}}}};

@@ -317,6 +317,11 @@ void SceneSettings::validate() const {
   if (scenario.step <= Duration()) problems.emplace_back(f, 0, "scenario.step_s", "> 0");
   if (scenario.step > scenario.duration && scenario.duration > Duration())
     problems.emplace_back(f, 0, "scenario.step_s", "a step no longer than the duration");
+  try {
+    receiver.validate(f + " [receiver]");
+  } catch (const InputError& e) {
+    problems.push_back(e);
+  }
   std::set<std::string> names;
   for (const LnssOrbitSettings& o : lnss) {
     if (!names.insert(o.name).second)
@@ -455,6 +460,46 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
     else if (units_name == "km") sh.moon_mesh_unit_m = units::kKilometre;
     else r.problem("moon_mesh_units", r.get("moon_mesh_units"), "\"m\" or \"km\"", "got \"" + units_name + "\"");
     sh.moon_mesh_frame = parseFrame(r, "moon_mesh_frame", FrameId::MoonME, {FrameId::MoonME, FrameId::MoonPA});
+    r.finish();
+  }
+
+  if (const toml::table* t = top.optTable("receiver")) {
+    TableReader r(*t, "receiver", name, problems);
+    link::ReceiverSettings& rx = s.receiver;
+    rx.boresight_gain_dbi = r.optNumber("boresight_gain_dbi", -20.0, 80.0, "a gain -20..80 dBi").value_or(rx.boresight_gain_dbi);
+    rx.beamwidth_3db_deg = r.optNumber("beamwidth_3db_deg", 1e-3, 180.0, "a 3 dB beamwidth in (0, 180] deg").value_or(rx.beamwidth_3db_deg);
+    rx.sidelobe_floor_dbi = r.optNumber("sidelobe_floor_dbi", -100.0, 80.0, "a floor -100..80 dBi").value_or(rx.sidelobe_floor_dbi);
+    if (r.has("pattern_file"))
+      if (auto f = r.optPath("pattern_file", base_dir, data_dirs)) rx.pattern_file = f->string();
+    rx.system_noise_temperature_k = r.optNumber("system_noise_temperature_k", 1.0, 1e5, "a temperature 1..1e5 K").value_or(rx.system_noise_temperature_k);
+    rx.losses_db = r.optNumber("losses_db", 0.0, 30.0, "losses 0..30 dB").value_or(rx.losses_db);
+    rx.cn0_threshold_dbhz = r.optNumber("cn0_threshold_dbhz", 0.0, 60.0, "a threshold 0..60 dB-Hz").value_or(rx.cn0_threshold_dbhz);
+    rx.min_track_duration_s = r.optNumber("min_track_duration_s", 0.0, 86400.0, "a duration 0..86400 s").value_or(rx.min_track_duration_s);
+    r.finish();
+  }
+
+  if (const toml::table* t = top.optTable("gps_antennas")) {
+    TableReader r(*t, "gps_antennas", name, problems);
+    GpsAntennaChoice& g = s.gps_antennas;
+    if (r.has("model"))
+      if (auto f = r.optPath("model", base_dir, data_dirs)) g.model_file = *f;
+    g.tx_power_offset_db = r.optNumber("tx_power_offset_db", -30.0, 30.0, "an offset -30..30 dB").value_or(0.0);
+    for (const char* block : {"IIR", "IIR-M", "IIF", "III"}) {
+      const toml::node* n = r.get(block);
+      if (!n) continue;
+      const toml::table* bt = n->as_table();
+      if (!bt) {
+        r.problem(block, n, "a table {pattern_file = \"...\", offset_db = 0.0}");
+        continue;
+      }
+      TableReader br(*bt, std::string("gps_antennas.") + block, name, problems);
+      GpsAntennaChoice::Override o;
+      if (auto f = br.optPath("pattern_file", base_dir, data_dirs)) o.pattern_file = *f;
+      else if (!br.has("pattern_file")) br.problem("pattern_file", nullptr, "a pattern file", "the key is missing");
+      o.offset_db = br.optNumber("offset_db", -30.0, 30.0, "an offset -30..30 dB").value_or(0.0);
+      br.finish();
+      g.overrides[block] = o;
+    }
     r.finish();
   }
 

@@ -22,6 +22,7 @@
 #include "lnss/frames/frames.hpp"
 #include "lnss/gnss/orbit_provider.hpp"
 #include "lnss/gnss/satellite_catalog.hpp"
+#include "lnss/link/link_budget.hpp"
 #include "lnss/orbit/gravity_field.hpp"
 #include "lnss/orbit/lunar_force_model.hpp"
 #include "lnss/orbit/propagator.hpp"
@@ -71,6 +72,9 @@ class Context {
   enum class OcclusionEngine { Analytic, Embree, Cgal };
   //! A line-of-sight engine on this scene's bodies (analytic: the ellipsoid and sphere).
   std::unique_ptr<shapes::Occluder> makeOccluder(OcclusionEngine engine) const;
+  //! The link budget of [receiver] and [gps_antennas] (built-in block model unless the scene
+  //! names one), built at load so that bad antenna files fail before any run.
+  const link::LinkBudget& linkBudget() const { return *link_; }
   //! The lunar gravity field the numerical propagation uses (already truncated).
   const orbit::GravityField& gravity() const { return gravity_; }
 
@@ -118,6 +122,7 @@ class Context {
   orbit::GravityField gravity_;  //!< the lunar field of [propagation], read and truncated once
   shapes::TriangleMesh earth_mesh_, moon_mesh_;
   std::vector<std::string> mesh_repairs_;
+  std::unique_ptr<link::LinkBudget> link_;
 };
 
 }  // namespace lnss

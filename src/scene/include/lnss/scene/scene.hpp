@@ -37,12 +37,14 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "lnss/frames/frames.hpp"
 #include "lnss/time/epoch.hpp"
+#include "lnss/link/link_budget.hpp"
 
 namespace lnss::scene {
 
@@ -98,6 +100,18 @@ struct ShapesChoice {
   FrameId moon_mesh_frame = FrameId::MoonME;  //!< declared body-fixed axes of the mesh
 };
 
+//! The GPS transmit antennas ([gps_antennas]): the per-block model file (empty: the built-in
+//! scenes/antennas/gps_l1_blocks.toml) and per-block pattern files that replace its shapes.
+struct GpsAntennaChoice {
+  std::filesystem::path model_file;
+  struct Override {
+    std::filesystem::path pattern_file;  //!< 1-D angle-gain table or 2-D grid (lnss/link/antenna.hpp)
+    double offset_db = 0.0;              //!< added to the file's values (e.g. -GCF for directivity)
+  };
+  std::map<std::string, Override> overrides;  //!< by block name: IIR, IIR-M, IIF, III
+  double tx_power_offset_db = 0.0;            //!< shifts every block's power (sensitivity)
+};
+
 struct LnssOrbitSettings {
   //! keplerian / cartesian: propagate that initial state; nrho: design the L2 southern NRHO
   //! (CR3BP continuation, then ephemeris-model multiple shooting) phased on the given state.
@@ -132,6 +146,8 @@ struct SceneSettings {
   ConstellationSettings constellation;
   PropagationChoice propagation;
   ShapesChoice shapes;
+  link::ReceiverSettings receiver;  //!< [receiver]; pattern_file resolved
+  GpsAntennaChoice gps_antennas;    //!< [gps_antennas]
   std::vector<LnssOrbitSettings> lnss;
 
   //! Collects every problem (not just the first) and throws one InputError listing them.

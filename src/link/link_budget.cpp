@@ -1,0 +1,154 @@
+#include "lnss/link/link_budget.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+
+namespace lnss::link {
+namespace {
+
+// scenes/antennas/gps_l1_blocks.toml, embedded at build time (see CMakeLists.txt).
+#include "gps_l1_blocks.inc"
+
+constexpr const char* kBlockNames[4] = {"IIR", "IIR-M", "IIF", "III"};
+
+}  // namespace
+
+int GpsTransmitters::blockIndex(gnss::GpsBlock b) {
+  switch (b) {
+    case gnss::GpsBlock::IIR: return 0;
+    case gnss::GpsBlock::IIRM: return 1;
+    case gnss::GpsBlock::IIF: return 2;
+    case gnss::GpsBlock::III: return 3;
+    default: break;
+  }
+  throw InputError("constellation", 0, "block", "a GPS block with a transmit model (IIR, IIR-M, IIF, III)",
+                   "got " + std::string(gnss::toString(b)));
+}
+
+GpsTransmitters parseGpsTransmitters(const std::string& text, const std::string& name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(name, e.source().begin.line, "", "valid TOML", std::string(e.description()));
+  }
+  auto line = [&](const toml::node* n) { return n ? static_cast<std::size_t>(n->source().begin.line) : 0u; };
+  if (root["format"].value_or(std::string()) != "lnss-gps-antennas/1")
+    throw InputError(name, line(root.get("format")), "format", "\"lnss-gps-antennas/1\"", "");
+  GpsTransmitters out;
+  out.frequency_hz = root["frequency_hz"].value_or(kGpsL1_hz);
+  if (!(out.frequency_hz > 0)) throw InputError(name, line(root.get("frequency_hz")), "frequency_hz", "a positive frequency [Hz]", "");
+  const toml::array* blocks = root["block"].as_array();
+  if (!blocks) throw InputError(name, 0, "block", "[[block]] tables for IIR, IIR-M, IIF and III", "none");
+  std::array<bool, 4> seen{};
+  std::vector<InputError> errors;
+  for (const toml::node& n : *blocks) {
+    const toml::table* t = n.as_table();
+    if (!t) continue;
+    const std::string bname = (*t)["name"].value_or(std::string());
+    int idx = -1;
+    for (int i = 0; i < 4; ++i)
+      if (bname == kBlockNames[i]) idx = i;
+    if (idx < 0) {
+      errors.emplace_back(name, line(&n), "block.name", "IIR, IIR-M, IIF or III", "got '" + bname + "' (unknown block)");
+      continue;
+    }
+    if (seen[idx]) errors.emplace_back(name, line(&n), "block.name", "each block once", bname + " repeats");
+    seen[idx] = true;
+    auto num = [&](const char* key) -> double {
+      const toml::node* v = t->get(key);
+      if (!v || !(v->is_floating_point() || v->is_integer())) {
+        errors.emplace_back(name, line(v ? v : &n), std::string("block.") + key, "a number", "missing in block " + bname);
+        return std::nan("");
+      }
+      return v->value_or(0.0);
+    };
+    RingArrayParameters p;
+    const double power = num("tx_power_dbw");
+    p.inner_ring_radius_wavelengths = num("inner_ring_radius_wavelengths");
+    p.outer_ring_radius_wavelengths = num("outer_ring_radius_wavelengths");
+    p.outer_ring_amplitude = num("outer_ring_amplitude");
+    p.outer_ring_phase_rad = num("outer_ring_phase_rad");
+    p.element_exponent = num("element_exponent");
+    p.back_floor_db = num("back_floor_db");
+    p.gain_correction_db = num("gain_correction_db");
+    if (!errors.empty()) continue;
+    if (!(power > -10 && power < 40)) {
+      errors.emplace_back(name, line(t->get("tx_power_dbw")), "block.tx_power_dbw", "a transmit power in (-10, 40) dBW", "");
+      continue;
+    }
+    try {
+      out.blocks[idx].pattern = std::make_shared<RingArrayPattern>(p, std::string("ring-array ") + bname + " (" + name + ")");
+    } catch (const InputError& e) {
+      errors.emplace_back(name, line(&n), "block " + bname + "." + e.field(), e.expected(), "");
+      continue;
+    }
+    out.blocks[idx].tx_power_dbw = power;
+  }
+  for (int i = 0; i < 4; ++i)
+    if (!seen[i]) errors.emplace_back(name, 0, "block", std::string("a [[block]] named ") + kBlockNames[i], "missing");
+  if (!errors.empty()) throw InputError::combine(errors);
+  out.sources.assign(4, name);
+  return out;
+}
+
+GpsTransmitters readGpsTransmitters(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, "", "a readable GPS antenna model file", "cannot open it");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parseGpsTransmitters(s.str(), path.string());
+}
+
+const std::string& defaultGpsTransmittersText() {
+  static const std::string text(kGpsL1BlocksToml);
+  return text;
+}
+
+GpsTransmitters defaultGpsTransmitters() {
+  return parseGpsTransmitters(defaultGpsTransmittersText(), "built-in scenes/antennas/gps_l1_blocks.toml");
+}
+
+void ReceiverSettings::validate(const std::string& where) const {
+  std::vector<InputError> errors;
+  auto need = [&](bool ok, const char* field, const char* expected) {
+    if (!ok) errors.emplace_back(where, 0, field, expected, "");
+  };
+  need(std::isfinite(boresight_gain_dbi) && boresight_gain_dbi > -20 && boresight_gain_dbi < 80, "boresight_gain_dbi", "a gain in (-20, 80) dBi");
+  need(std::isfinite(beamwidth_3db_deg) && beamwidth_3db_deg > 0 && beamwidth_3db_deg <= 180, "beamwidth_3db_deg", "a beamwidth in (0, 180] deg");
+  need(std::isfinite(sidelobe_floor_dbi) && sidelobe_floor_dbi <= boresight_gain_dbi, "sidelobe_floor_dbi", "a floor at or below the boresight gain");
+  need(std::isfinite(system_noise_temperature_k) && system_noise_temperature_k >= 1 && system_noise_temperature_k <= 1e5, "system_noise_temperature_k", "a temperature in [1, 1e5] K");
+  need(std::isfinite(losses_db) && losses_db >= 0 && losses_db <= 30, "losses_db", "losses in [0, 30] dB");
+  need(std::isfinite(cn0_threshold_dbhz) && cn0_threshold_dbhz > 0 && cn0_threshold_dbhz < 60, "cn0_threshold_dbhz", "a threshold in (0, 60) dB-Hz");
+  need(std::isfinite(min_track_duration_s) && min_track_duration_s >= 0 && min_track_duration_s <= 86400, "min_track_duration_s", "a duration in [0, 86400] s");
+  if (!errors.empty()) throw InputError::combine(errors);
+}
+
+LinkBudget::LinkBudget(GpsTransmitters tx, std::shared_ptr<const AntennaPattern> rx, ReceiverSettings rs)
+    : tx_(std::move(tx)), rx_(std::move(rx)), rs_(std::move(rs)) {
+  rs_.validate("receiver");
+  for (int i = 0; i < 4; ++i)
+    if (!tx_.blocks[i].pattern) throw InputError("gps antennas", 0, kBlockNames[i], "a transmit pattern", "missing");
+  if (!rx_) throw InputError("receiver", 0, "pattern", "a receive pattern", "missing");
+  lambda_m_ = units::kSpeedOfLight_mps / tx_.frequency_hz;
+  n0_dbw_hz_ = kBoltzmann_dbw_per_k_hz + 10.0 * std::log10(rs_.system_noise_temperature_k);
+}
+
+LinkTerms LinkBudget::evaluate(gnss::GpsBlock block, double tx_off, double tx_az, double rx_off, double range_m,
+                               double power_offset_db) const {
+  const Transmitter& t = tx_.of(block);
+  LinkTerms out{};
+  out.tx_power_dbw = t.tx_power_dbw + power_offset_db;
+  out.tx_gain_dbi = t.pattern->gain_dbi(tx_off, tx_az);
+  out.rx_gain_dbi = rx_->gain_dbi(rx_off, 0.0);
+  out.path_loss_db = 20.0 * std::log10(4.0 * units::kPi * range_m / lambda_m_);
+  out.cn0_dbhz = out.tx_power_dbw + out.tx_gain_dbi + out.rx_gain_dbi - out.path_loss_db - rs_.losses_db - n0_dbw_hz_;
+  return out;
+}
+
+}  // namespace lnss::link

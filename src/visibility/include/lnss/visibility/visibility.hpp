@@ -1,0 +1,159 @@
+// lnss/visibility/visibility.hpp — from geometry to what a receiver at the LNSS tracks.
+//
+// Pipeline (DESIGN.md): for every epoch of the grid and every GPS satellite, the line of sight
+// GPS antenna -> LNSS antenna (light time applied: the GPS state at transmission t_rx - range/c)
+// is tested against the Earth and Moon (the Occluder of the scene's shapes) and against the GPS
+// satellite's own bus (off-boresight > 90 deg leaves through the back of the Earth-deck panel);
+// unblocked lines get their link budget (C/N0). A satellite is trackable while unblocked with
+// C/N0 above the threshold; its trackable spans are found event-exactly (the 60 s scan brackets
+// each transition, bisection narrows it to `refine_tolerance_s`), and the access intervals are
+// the trackable spans lasting at least the minimum tracking duration (the paper's 40 s).
+// Metrics follow on the grid (as the paper) and exactly from the intervals.
+//
+//   VisibilityModel model(ctx, lnss_trajectory, link_budget, start, stop, settings);
+//   Timeline tl = computeTimeline(model, *ctx.makeOccluder(Context::OcclusionEngine::Embree), grid);
+//   tl.metrics.visible_ge1_percent ...
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "lnss/context/context.hpp"
+#include "lnss/frames/rotation_table.hpp"
+#include "lnss/link/link_budget.hpp"
+#include "lnss/orbit/trajectory.hpp"
+#include "lnss/shapes/occluder.hpp"
+#include "lnss/visibility/interval_set.hpp"
+
+namespace lnss::visibility {
+
+struct VisibilitySettings {
+  double refine_tolerance_s = 1e-3;  //!< event edges to 1 ms
+  double power_offset_db = 0.0;      //!< added to every GPS transmit power (sensitivity)
+  bool light_time = true;            //!< GPS state at transmission time
+  double gps_node_step_s = 300.0;    //!< GPS state table spacing (cubic Hermite, < 0.3 m)
+  void validate() const;             //!< throws InputError naming the field
+};
+
+//! Why a line of sight is not usable.
+enum class Block : std::uint8_t { None = 0, Earth = 1, Moon = 2, GpsBody = 3 };
+std::string_view toString(Block b);
+
+//! One GPS -> LNSS line at one reception epoch.
+struct LosSample {
+  Block block = Block::None;
+  double range_m = 0.0;            //!< GPS antenna at transmission -> LNSS at reception
+  double range_rate_mps = 0.0;
+  double tx_off_boresight_rad = 0.0, tx_azimuth_rad = 0.0, rx_off_boresight_rad = 0.0;
+  link::LinkTerms link{};
+  Eigen::Vector3d gps_m = Eigen::Vector3d::Zero();   //!< GPS antenna at transmission, GCRF
+  Eigen::Vector3d lnss_m = Eigen::Vector3d::Zero();  //!< LNSS antenna at reception, GCRF
+};
+
+//! Everything sampled once for a run: GPS, Moon and Sun state tables, Earth and Moon attitude
+//! tables, the LNSS trajectory, and the link budget. Evaluation is const (thread-safe); the
+//! Occluder passed in carries the per-epoch poses.
+class VisibilityModel {
+ public:
+  VisibilityModel(const Context& ctx, const orbit::Trajectory& lnss_mci, const link::LinkBudget& link,
+                  const Epoch& start, const Epoch& stop, VisibilitySettings settings = {});
+  std::size_t satelliteCount() const { return sats_.size(); }
+  const std::vector<GpsSatellite>& satellites() const { return sats_; }
+  const Epoch& origin() const { return start_; }
+  const link::LinkBudget& link() const { return link_; }
+  const VisibilitySettings& settings() const { return settings_; }
+  //! All satellites at reception time origin + t_s (poses the occluder once).
+  void evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const;
+  //! One satellite (poses the occluder).
+  LosSample evaluateOne(double t_s, std::size_t sat, shapes::Occluder& occ) const;
+  //! trackable = unblocked and C/N0 above the receiver threshold.
+  bool trackable(const LosSample& s) const {
+    return s.block == Block::None && s.link.cn0_dbhz > link_.receiver().cn0_threshold_dbhz;
+  }
+  PosVel lnssGcrf(double t_s) const;
+  PosVel gpsGcrf(std::size_t sat, double t_s) const;
+
+ private:
+  void pose(double t_s, const PosVel& lnss, shapes::Occluder& occ) const;
+  LosSample line(double t_s, std::size_t sat, const PosVel& lnss, shapes::Occluder* occ_single) const;
+  Epoch start_;
+  std::vector<GpsSatellite> sats_;
+  std::vector<orbit::Trajectory> gps_;  //!< GCRF
+  orbit::Trajectory moon_, sun_;        //!< geocentric, GCRF
+  const orbit::Trajectory& lnss_;       //!< MoonInertial
+  RotationTable earth_rot_, moon_rot_;  //!< body-fixed -> GCRF
+  const link::LinkBudget& link_;
+  VisibilitySettings settings_;
+};
+
+//! What an epoch without a visible satellite lacked.
+enum class EmptyCause : std::uint8_t {
+  None = 0,         //!< not empty
+  Occulted = 1,     //!< some satellite had C/N0 above threshold but the Earth or Moon blocked it
+  LinkLimited = 2,  //!< no satellite reached the threshold, blocked or not
+  ShortTrack = 3,   //!< some satellite was trackable, but not for the minimum duration
+};
+std::string_view toString(EmptyCause c);
+
+struct Metrics {
+  // On the grid (as the paper: a grid epoch counts when >= k satellites are visible there;
+  // an ECOP is a run of consecutive empty epochs, lasting run length x step).
+  double visible_ge1_percent = 0, visible_ge4_percent = 0, max_ecop_s = 0, mean_visible = 0;
+  int ecop_count = 0, max_visible = 0;
+  // Exact, from the access intervals.
+  double visible_ge1_percent_exact = 0, visible_ge4_percent_exact = 0, max_ecop_exact_s = 0,
+         mean_ecop_exact_s = 0;
+  int ecop_count_exact = 0;
+  std::vector<int> ecop_histogram;  //!< exact ECOPs by duration: <5, 5-15, 15-30, 30-60, >=60 min
+  int empty_epochs = 0, empty_occulted = 0, empty_link_limited = 0, empty_short_track = 0;
+  int access_intervals = 0;
+};
+
+struct StageTimes {
+  double tables_s = 0, geometry_s = 0, events_s = 0, metrics_s = 0;
+};
+
+struct Timeline {
+  Epoch start;
+  double step_s = 60.0;
+  int epochs = 0;
+  double duration_s = 0.0;
+  std::vector<GpsSatellite> sats;
+  struct Row {
+    int epoch = 0;
+    int sat = 0;
+    bool visible = false;
+    LosSample los;
+  };
+  std::vector<Row> rows;                 //!< unblocked lines, sorted by epoch then PRN
+  std::vector<IntervalSet> trackable;    //!< per satellite, event-exact, before the duration rule
+  std::vector<IntervalSet> access;       //!< per satellite, >= min tracking duration
+  std::vector<std::uint8_t> visible_count;  //!< per epoch
+  std::vector<std::uint8_t> unblocked_count;
+  std::vector<EmptyCause> cause;         //!< per epoch
+  Metrics metrics;
+  StageTimes times;
+  std::size_t lines_of_sight = 0;        //!< evaluated (grid + refinement)
+};
+
+/*! Writes DIR/schedule.csv (docs/schedule-format.md), DIR/intervals.csv, DIR/timeline.csv
+ *  and DIR/summary.json, each through a temporary name and a rename. `provenance` goes into
+ *  the summary as is. Returns the summary. */
+nlohmann::json writeOutputs(const Timeline& tl, const std::filesystem::path& dir, const nlohmann::json& provenance);
+//! Rewrites DIR/summary.json atomically.
+void writeSummary(const nlohmann::json& summary, const std::filesystem::path& dir);
+std::string scheduleCsv(const Timeline& tl);
+std::string intervalsCsv(const Timeline& tl);
+std::string timelineCsv(const Timeline& tl);
+nlohmann::json summaryJson(const Timeline& tl);
+inline constexpr const char* kScheduleFormat = "lnss-schedule/1";
+
+//! Runs the grid [0, duration] every step (both ends included), refines, applies the
+//! tracking rule and computes the metrics.
+Timeline computeTimeline(const VisibilityModel& model, shapes::Occluder& occ, double step_s, double duration_s);
+
+}  // namespace lnss::visibility

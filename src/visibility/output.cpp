@@ -1,0 +1,169 @@
+#include <charconv>
+#include <cmath>
+#include <fstream>
+
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+#include "lnss/visibility/visibility.hpp"
+
+namespace lnss::visibility {
+namespace {
+
+// Shortest representation that reads back to the same double (docs/schedule-format.md).
+void put(std::string& o, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  o.append(buf, r.ptr);
+}
+void put(std::string& o, int v) {
+  char buf[16];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  o.append(buf, r.ptr);
+}
+
+std::vector<std::string> utcStrings(const Timeline& tl) {
+  std::vector<std::string> u(tl.epochs);
+  for (int i = 0; i < tl.epochs; ++i) u[i] = (tl.start + Duration::seconds(i * tl.step_s)).toIso8601(TimeScale::UTC, 3) + "Z";
+  return u;
+}
+
+std::string utcAt(const Timeline& tl, double t_s) {
+  return (tl.start + Duration::seconds(t_s)).toIso8601(TimeScale::UTC, 3) + "Z";
+}
+
+void writeFile(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(tmp.string(), 0, "", "a writable output path", "cannot create it");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out.flush()) throw Error("write failed: " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+std::string scheduleCsv(const Timeline& tl) {
+  const std::vector<std::string> utc = utcStrings(tl);
+  std::string o;
+  o.reserve(tl.rows.size() * 190 + 256);
+  o += "utc,t_s,prn,block,visible,cn0_dbhz,range_m,range_rate_mps,off_boresight_deg,tx_azimuth_deg,"
+       "rx_off_boresight_deg,tx_gain_dbi,rx_gain_dbi\n";
+  for (const Timeline::Row& r : tl.rows) {
+    const LosSample& s = r.los;
+    const GpsSatellite& g = tl.sats[r.sat];
+    o += utc[r.epoch];
+    o += ',';
+    put(o, r.epoch * tl.step_s);
+    o += ',';
+    put(o, g.prn);
+    o += ',';
+    o += gnss::toString(g.block);
+    o += r.visible ? ",1," : ",0,";
+    put(o, s.link.cn0_dbhz);
+    o += ',';
+    put(o, s.range_m);
+    o += ',';
+    put(o, s.range_rate_mps);
+    o += ',';
+    put(o, s.tx_off_boresight_rad / units::kDegree);
+    o += ',';
+    put(o, s.tx_azimuth_rad / units::kDegree);
+    o += ',';
+    put(o, s.rx_off_boresight_rad / units::kDegree);
+    o += ',';
+    put(o, s.link.tx_gain_dbi);
+    o += ',';
+    put(o, s.link.rx_gain_dbi);
+    o += '\n';
+  }
+  return o;
+}
+
+std::string intervalsCsv(const Timeline& tl) {
+  std::string o = "prn,block,start_utc,stop_utc,start_t_s,stop_t_s,duration_s\n";
+  for (std::size_t k = 0; k < tl.sats.size(); ++k)
+    for (const Interval& i : tl.access[k].intervals()) {
+      put(o, tl.sats[k].prn);
+      o += ',';
+      o += gnss::toString(tl.sats[k].block);
+      o += ',' + utcAt(tl, i.start_s) + ',' + utcAt(tl, i.stop_s) + ',';
+      put(o, i.start_s);
+      o += ',';
+      put(o, i.stop_s);
+      o += ',';
+      put(o, i.duration_s());
+      o += '\n';
+    }
+  return o;
+}
+
+std::string timelineCsv(const Timeline& tl) {
+  const std::vector<std::string> utc = utcStrings(tl);
+  std::string o = "utc,t_s,visible_count,unblocked_count,empty_cause\n";
+  for (int i = 0; i < tl.epochs; ++i) {
+    o += utc[i];
+    o += ',';
+    put(o, i * tl.step_s);
+    o += ',';
+    put(o, static_cast<int>(tl.visible_count[i]));
+    o += ',';
+    put(o, static_cast<int>(tl.unblocked_count[i]));
+    o += ',';
+    o += toString(tl.cause[i]);
+    o += '\n';
+  }
+  return o;
+}
+
+nlohmann::json summaryJson(const Timeline& tl) {
+  const Metrics& m = tl.metrics;
+  nlohmann::json j;
+  j["schedule_format"] = kScheduleFormat;
+  j["start_utc"] = tl.start.toIso8601(TimeScale::UTC, 3) + "Z";
+  j["step_s"] = tl.step_s;
+  j["duration_s"] = tl.duration_s;
+  j["epochs"] = tl.epochs;
+  j["gps_satellites"] = tl.sats.size();
+  j["visible_ge1_percent"] = m.visible_ge1_percent;
+  j["visible_ge4_percent"] = m.visible_ge4_percent;
+  j["max_ecop_s"] = m.max_ecop_s;
+  j["ecop_count"] = m.ecop_count;
+  j["mean_visible_count"] = m.mean_visible;
+  j["max_visible_count"] = m.max_visible;
+  j["exact"] = {{"visible_ge1_percent", m.visible_ge1_percent_exact},
+                {"visible_ge4_percent", m.visible_ge4_percent_exact},
+                {"max_ecop_s", m.max_ecop_exact_s},
+                {"mean_ecop_s", m.mean_ecop_exact_s},
+                {"ecop_count", m.ecop_count_exact},
+                {"ecop_histogram_min", {{"lt_5", m.ecop_histogram[0]}, {"5_15", m.ecop_histogram[1]},
+                                        {"15_30", m.ecop_histogram[2]}, {"30_60", m.ecop_histogram[3]},
+                                        {"ge_60", m.ecop_histogram[4]}}},
+                {"access_intervals", m.access_intervals}};
+  j["empty_epochs"] = {{"total", m.empty_epochs}, {"occulted", m.empty_occulted},
+                       {"link_limited", m.empty_link_limited}, {"short_track", m.empty_short_track}};
+  j["lines_of_sight"] = tl.lines_of_sight;
+  j["stage_times_s"] = {{"geometry_and_link", tl.times.geometry_s}, {"events", tl.times.events_s},
+                        {"metrics", tl.times.metrics_s}};
+  return j;
+}
+
+void writeSummary(const nlohmann::json& summary, const std::filesystem::path& dir) {
+  writeFile(dir / "summary.json", summary.dump(2) + "\n");
+}
+
+nlohmann::json writeOutputs(const Timeline& tl, const std::filesystem::path& dir, const nlohmann::json& provenance) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string(), 0, "--out", "a folder that can be created", ec.message());
+  nlohmann::json j = summaryJson(tl);
+  j["provenance"] = provenance;
+  writeFile(dir / "schedule.csv", scheduleCsv(tl));
+  writeFile(dir / "intervals.csv", intervalsCsv(tl));
+  writeFile(dir / "timeline.csv", timelineCsv(tl));
+  writeFile(dir / "summary.json", j.dump(2) + "\n");
+  return j;
+}
+
+}  // namespace lnss::visibility

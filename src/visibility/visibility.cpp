@@ -1,0 +1,303 @@
+#include "lnss/visibility/visibility.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+#include "lnss/link/attitude.hpp"
+
+namespace lnss::visibility {
+namespace {
+
+constexpr double kC = units::kSpeedOfLight_mps;
+// IERS Conventions (2010) nominal Earth rotation rate, for ITRF -> GCRF velocities of the GPS
+// table nodes (LOD variations change it by < 1e-8 relative).
+constexpr double kEarthRotation_radps = 7.292115e-5;
+
+double seconds(std::chrono::steady_clock::time_point a) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+}
+
+orbit::Trajectory bodyTable(const Context& ctx, Body body, const Epoch& a, const Epoch& b, double step_s) {
+  std::vector<orbit::Trajectory::Node> nodes;
+  const int n = static_cast<int>(std::ceil((b - a).toSeconds() / step_s)) + 1;
+  for (int i = 0; i <= n; ++i) {
+    const Epoch t = a + Duration::seconds(step_s * i);
+    nodes.push_back({t, ctx.bodyState(body, Body::Earth, t), std::nullopt});
+  }
+  return orbit::Trajectory(FrameId::GCRF, std::move(nodes), {}, "ephemeris table");
+}
+
+}  // namespace
+
+void VisibilitySettings::validate() const {
+  std::vector<InputError> e;
+  if (!(refine_tolerance_s > 0 && refine_tolerance_s <= 10)) e.emplace_back("visibility", 0, "refine_tolerance_s", "a tolerance in (0, 10] s");
+  if (!std::isfinite(power_offset_db) || std::abs(power_offset_db) > 30) e.emplace_back("visibility", 0, "power_offset_db", "an offset within +-30 dB");
+  if (!(gps_node_step_s >= 10 && gps_node_step_s <= 900)) e.emplace_back("visibility", 0, "gps_node_step_s", "a step in [10, 900] s");
+  if (!e.empty()) throw InputError::combine(e);
+}
+
+std::string_view toString(Block b) {
+  switch (b) {
+    case Block::None: return "none";
+    case Block::Earth: return "earth";
+    case Block::Moon: return "moon";
+    case Block::GpsBody: return "gps_body";
+  }
+  return "?";
+}
+
+std::string_view toString(EmptyCause c) {
+  switch (c) {
+    case EmptyCause::None: return "visible";
+    case EmptyCause::Occulted: return "occulted";
+    case EmptyCause::LinkLimited: return "link_limited";
+    case EmptyCause::ShortTrack: return "short_track";
+  }
+  return "?";
+}
+
+VisibilityModel::VisibilityModel(const Context& ctx, const orbit::Trajectory& lnss_mci, const link::LinkBudget& link,
+                                 const Epoch& start, const Epoch& stop, VisibilitySettings settings)
+    : start_(start),
+      sats_(ctx.gps()),
+      moon_(bodyTable(ctx, Body::Moon, start - Duration::hours(1), stop + Duration::hours(1), 600.0)),
+      sun_(bodyTable(ctx, Body::Sun, start - Duration::hours(2), stop + Duration::hours(2), 3600.0)),
+      lnss_(lnss_mci),
+      earth_rot_(ctx.frames(), ctx.earthMesh().frame, FrameId::GCRF, start - Duration::hours(1), stop + Duration::hours(1), Duration::hours(1)),
+      moon_rot_(ctx.frames(), ctx.moonMesh().frame, FrameId::GCRF, start - Duration::hours(1), stop + Duration::hours(1), Duration::hours(1)),
+      link_(link),
+      settings_(settings) {
+  settings_.validate();
+  if (lnss_mci.frame() != FrameId::MoonInertial) throw UsageError("VisibilityModel: the LNSS trajectory must be MoonInertial");
+  if (ctx.earthMesh().frame != FrameId::ITRF) throw UsageError("VisibilityModel: the Earth mesh must be ITRF-fixed");
+  const auto [l0, l1] = lnss_mci.span();
+  if (l0 > start || l1 < stop)
+    throw CoverageError(lnss_mci.dataset(), (l0 > start ? start : stop).toIso8601(TimeScale::UTC),
+                        l0.toIso8601(TimeScale::UTC) + " .. " + l1.toIso8601(TimeScale::UTC));
+  for (const GpsSatellite& s : sats_) link::GpsTransmitters::blockIndex(s.block);  // refuses unknown blocks up front
+  // GPS tables: ECEF states from the constellation's provider, rotated to GCRF with the
+  // Earth attitude table (r_G = R r_E, v_G = R (v_E + w x r_E)); cubic Hermite between
+  // nodes. Light time reaches ~1.4 s before the first reception epoch: one node of margin.
+  const Epoch a = start - Duration::seconds(settings_.gps_node_step_s), b = stop + Duration::seconds(settings_.gps_node_step_s);
+  const int n = static_cast<int>(std::ceil((b - a).toSeconds() / settings_.gps_node_step_s));
+  std::vector<std::vector<orbit::Trajectory::Node>> nodes(sats_.size());
+  const Eigen::Vector3d w(0, 0, kEarthRotation_radps);
+  for (int i = 0; i <= n; ++i) {
+    const Epoch t = a + Duration::seconds(settings_.gps_node_step_s * i);
+    const Eigen::Matrix3d R = earth_rot_.rotation((t - start_).toSeconds());
+    for (std::size_t k = 0; k < sats_.size(); ++k) {
+      const PosVel e = ctx.gpsOrbits().stateEcef(sats_[k].prn, t);
+      nodes[k].push_back({t, {R * e.position_m, R * (e.velocity_mps + w.cross(e.position_m))}, std::nullopt});
+    }
+  }
+  gps_.reserve(sats_.size());
+  for (std::size_t k = 0; k < sats_.size(); ++k)
+    gps_.emplace_back(FrameId::GCRF, std::move(nodes[k]), orbit::InterpolationSettings{}, sats_[k].id() + " table");
+}
+
+PosVel VisibilityModel::lnssGcrf(double t_s) const {
+  const Epoch t = start_ + Duration::seconds(t_s);
+  return lnss_.state(t) + moon_.state(t);
+}
+
+PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const {
+  return gps_[sat].state(start_ + Duration::seconds(t_s));
+}
+
+void VisibilityModel::pose(double t_s, const PosVel& lnss, shapes::Occluder& occ) const {
+  // The Earth where the signal passes it (about |r_LNSS|/c before reception); the Moon at
+  // reception (the lines pass the Moon within ~0.2 s of it; it turns by < 1 mm meanwhile).
+  const double te = t_s - (settings_.light_time ? lnss.position_m.norm() / kC : 0.0);
+  shapes::BodyPose earth{earth_rot_.rotation(te), Eigen::Vector3d::Zero()};
+  shapes::BodyPose moon{moon_rot_.rotation(t_s), moon_.state(start_ + Duration::seconds(t_s)).position_m};
+  occ.setPoses(earth, moon);
+}
+
+LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, shapes::Occluder* single) const {
+  // Light time: t_tx = t_rx - |r_L(t_rx) - r_G(t_tx)| / c, two fixed-point steps (GPS moves
+  // 4 km/s: the second step changes t_tx by ~1e-5 s, the third would by ~1e-10 s).
+  PosVel G = gpsGcrf(k, t_s);
+  if (settings_.light_time)
+    for (int it = 0; it < 2; ++it) G = gpsGcrf(k, t_s - (L.position_m - G.position_m).norm() / kC);
+  LosSample s;
+  const Eigen::Vector3d d = L.position_m - G.position_m;
+  s.range_m = d.norm();
+  s.gps_m = G.position_m;
+  s.lnss_m = L.position_m;
+  const Eigen::Vector3d u = d / s.range_m;
+  // d(range)/dt_rx with dt_tx/dt_rx = 1 - rangerate/c: rate = u.(v_L - v_G) / (1 - u.v_G/c).
+  s.range_rate_mps = settings_.light_time ? u.dot(L.velocity_mps - G.velocity_mps) / (1.0 - u.dot(G.velocity_mps) / kC)
+                                          : u.dot(L.velocity_mps - G.velocity_mps);
+  const double t_tx = t_s - (settings_.light_time ? s.range_m / kC : 0.0);
+  const Eigen::Vector3d sun = sun_.state(start_ + Duration::seconds(t_tx)).position_m;
+  const link::BodyAngles a = link::gpsBodyAngles(G.position_m, sun, L.position_m);
+  s.tx_off_boresight_rad = a.off_boresight_rad;
+  s.tx_azimuth_rad = a.azimuth_rad;
+  s.rx_off_boresight_rad = link::offBoresight(-L.position_m, -d);
+  const gnss::GpsBlock block = sats_[k].block;
+  s.link = link_.evaluate(block, s.tx_off_boresight_rad, s.tx_azimuth_rad, s.rx_off_boresight_rad, s.range_m, settings_.power_offset_db);
+  if (s.tx_off_boresight_rad > units::kPi / 2) s.block = Block::GpsBody;
+  if (single && s.block == Block::None) {
+    const shapes::Segment seg{G.position_m, L.position_m};
+    shapes::Blocker b = shapes::Blocker::None;
+    single->occluded(std::span<const shapes::Segment>(&seg, 1), std::span<shapes::Blocker>(&b, 1));
+    if (b == shapes::Blocker::Earth) s.block = Block::Earth;
+    if (b == shapes::Blocker::Moon) s.block = Block::Moon;
+  }
+  return s;
+}
+
+void VisibilityModel::evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const {
+  const PosVel L = lnssGcrf(t_s);
+  pose(t_s, L, occ);
+  std::vector<shapes::Segment> segs;
+  std::vector<std::size_t> idx;
+  segs.reserve(sats_.size());
+  for (std::size_t k = 0; k < sats_.size(); ++k) {
+    out[k] = line(t_s, k, L, nullptr);
+    if (out[k].block == Block::None) {
+      // the segment from the GPS antenna at transmission to the LNSS at reception
+      segs.push_back({out[k].gps_m, out[k].lnss_m});
+      idx.push_back(k);
+    }
+  }
+  std::vector<shapes::Blocker> b(segs.size());
+  occ.occluded(segs, b);
+  for (std::size_t j = 0; j < idx.size(); ++j) {
+    if (b[j] == shapes::Blocker::Earth) out[idx[j]].block = Block::Earth;
+    if (b[j] == shapes::Blocker::Moon) out[idx[j]].block = Block::Moon;
+  }
+}
+
+LosSample VisibilityModel::evaluateOne(double t_s, std::size_t sat, shapes::Occluder& occ) const {
+  const PosVel L = lnssGcrf(t_s);
+  pose(t_s, L, occ);
+  return line(t_s, sat, L, &occ);
+}
+
+Timeline computeTimeline(const VisibilityModel& model, shapes::Occluder& occ, double step_s, double duration_s) {
+  if (!(step_s > 0) || !(duration_s > 0))
+    throw InputError("scenario", 0, !(step_s > 0) ? "step_s" : "duration_days", "a positive value", "a zero-length span has no timeline");
+  Timeline tl;
+  tl.start = model.origin();
+  tl.step_s = step_s;
+  tl.duration_s = duration_s;
+  tl.epochs = static_cast<int>(std::floor(duration_s / step_s + 1e-9)) + 1;
+  tl.sats = model.satellites();
+  const std::size_t S = tl.sats.size(), N = static_cast<std::size_t>(tl.epochs);
+  const double thr = model.link().receiver().cn0_threshold_dbhz;
+
+  // 1. The grid.
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::uint8_t> track(N * S, 0), above(N * S, 0);
+  std::vector<LosSample> buf(S);
+  tl.unblocked_count.assign(N, 0);
+  tl.rows.reserve(N * 12);
+  for (std::size_t i = 0; i < N; ++i) {
+    model.evaluate(static_cast<double>(i) * step_s, occ, buf);
+    for (std::size_t k = 0; k < S; ++k) {
+      const LosSample& s = buf[k];
+      above[i * S + k] = s.link.cn0_dbhz > thr && s.block != Block::GpsBody;
+      if (s.block != Block::None) continue;
+      track[i * S + k] = model.trackable(s);
+      ++tl.unblocked_count[i];
+      tl.rows.push_back({static_cast<int>(i), static_cast<int>(k), false, s});
+    }
+  }
+  tl.lines_of_sight = N * S;
+  tl.times.geometry_s = seconds(t0);
+
+  // 2. Events: bisection of every trackable transition between grid epochs.
+  t0 = std::chrono::steady_clock::now();
+  const double tol = model.settings().refine_tolerance_s;
+  tl.trackable.resize(S);
+  tl.access.resize(S);
+  for (std::size_t k = 0; k < S; ++k) {
+    std::vector<Interval> spans;
+    double open = -1.0;
+    bool prev = false;
+    for (std::size_t i = 0; i < N; ++i) {
+      const bool cur = track[i * S + k];
+      if (i == 0) {
+        if (cur) open = 0.0;
+      } else if (cur != prev) {
+        double lo = static_cast<double>(i - 1) * step_s, hi = static_cast<double>(i) * step_s;
+        while (hi - lo > tol) {  // invariant: state(lo) == prev, state(hi) == cur
+          const double mid = 0.5 * (lo + hi);
+          const bool m = model.trackable(model.evaluateOne(mid, k, occ));
+          ++tl.lines_of_sight;
+          (m == prev ? lo : hi) = mid;
+        }
+        const double edge = 0.5 * (lo + hi);
+        if (cur) open = edge;
+        else spans.push_back({open, edge});
+      }
+      prev = cur;
+    }
+    if (prev) spans.push_back({open, static_cast<double>(N - 1) * step_s});
+    tl.trackable[k] = IntervalSet(std::move(spans));
+    tl.access[k] = tl.trackable[k].withMinDuration(model.link().receiver().min_track_duration_s);
+  }
+  tl.times.events_s = seconds(t0);
+
+  // 3. Metrics.
+  t0 = std::chrono::steady_clock::now();
+  Metrics& m = tl.metrics;
+  tl.visible_count.assign(N, 0);
+  for (Timeline::Row& r : tl.rows) {
+    r.visible = track[r.epoch * S + r.sat] && tl.access[r.sat].contains(r.epoch * step_s);
+    if (r.visible) ++tl.visible_count[r.epoch];
+  }
+  tl.cause.assign(N, EmptyCause::None);
+  int ge1 = 0, ge4 = 0, run = 0, max_run = 0;
+  double sum_visible = 0.0;
+  for (std::size_t i = 0; i < N; ++i) {
+    const int c = tl.visible_count[i];
+    sum_visible += c;
+    m.max_visible = std::max(m.max_visible, c);
+    if (c >= 1) ++ge1;
+    if (c >= 4) ++ge4;
+    if (c == 0) {
+      ++m.empty_epochs;
+      bool any_track = false, any_above = false;
+      for (std::size_t k = 0; k < S; ++k) {
+        any_track |= track[i * S + k] != 0;
+        any_above |= above[i * S + k] != 0;
+      }
+      tl.cause[i] = any_track ? EmptyCause::ShortTrack : any_above ? EmptyCause::Occulted : EmptyCause::LinkLimited;
+      if (tl.cause[i] == EmptyCause::ShortTrack) ++m.empty_short_track;
+      if (tl.cause[i] == EmptyCause::Occulted) ++m.empty_occulted;
+      if (tl.cause[i] == EmptyCause::LinkLimited) ++m.empty_link_limited;
+      if (run == 0) ++m.ecop_count;
+      max_run = std::max(max_run, ++run);
+    } else {
+      run = 0;
+    }
+  }
+  m.visible_ge1_percent = 100.0 * ge1 / static_cast<double>(N);
+  m.visible_ge4_percent = 100.0 * ge4 / static_cast<double>(N);
+  m.max_ecop_s = max_run * step_s;
+  m.mean_visible = sum_visible / static_cast<double>(N);
+  const double span = static_cast<double>(N - 1) * step_s;
+  const IntervalSet one = IntervalSet::atLeast(tl.access, 1), four = IntervalSet::atLeast(tl.access, 4);
+  m.visible_ge1_percent_exact = 100.0 * one.totalDuration_s() / span;
+  m.visible_ge4_percent_exact = 100.0 * four.totalDuration_s() / span;
+  const IntervalSet ecop = one.complement(0.0, span);
+  m.ecop_count_exact = static_cast<int>(ecop.size());
+  m.ecop_histogram.assign(5, 0);
+  for (const Interval& e : ecop.intervals()) {
+    m.max_ecop_exact_s = std::max(m.max_ecop_exact_s, e.duration_s());
+    const double min = e.duration_s() / 60.0;
+    ++m.ecop_histogram[min < 5 ? 0 : min < 15 ? 1 : min < 30 ? 2 : min < 60 ? 3 : 4];
+  }
+  m.mean_ecop_exact_s = ecop.empty() ? 0.0 : ecop.totalDuration_s() / static_cast<double>(ecop.size());
+  for (const IntervalSet& a : tl.access) m.access_intervals += static_cast<int>(a.size());
+  tl.times.metrics_s = seconds(t0);
+  return tl;
+}
+
+}  // namespace lnss::visibility
