@@ -44,6 +44,8 @@ class VisibilityCommand final : public Subcommand {
     if (!satellite_.empty()) {
       orbit = s.findLnss(satellite_);
       if (!orbit) throw UsageError("--satellite " + satellite_ + ": not an LNSS satellite of " + scene_);
+    } else if (s.lnss.empty()) {
+      throw InputError(scene_, 0, "lnss", "at least one [[lnss]] satellite", "the scene has none");
     } else if (s.lnss.size() == 1) {
       orbit = &s.lnss.front();
     } else {

@@ -44,7 +44,8 @@ struct CgalAabbOccluder::Body {
     inside.emplace(*tree);
   }
 
-  bool blocks(const Segment& s, double margin_m) const {
+  bool blocks(const Segment& s, double margin_m) const { return blocks(s, pose, margin_m); }
+  bool blocks(const Segment& s, const BodyPose& pose, double margin_m) const {
     const Eigen::Vector3d a = pose.rotation.transpose() * (s.from_m - pose.translation_m);
     const Eigen::Vector3d b = pose.rotation.transpose() * (s.to_m - pose.translation_m);
     const K::Point_3 pa(a.x(), a.y(), a.z()), pb(b.x(), b.y(), b.z());
@@ -78,6 +79,19 @@ void CgalAabbOccluder::occluded(std::span<const Segment> segs, std::span<Blocker
     out[i] = earth_->blocks(segs[i], margin_m_)  ? Blocker::Earth
              : moon_->blocks(segs[i], margin_m_) ? Blocker::Moon
                                                  : Blocker::None;
+  }
+}
+
+void CgalAabbOccluder::occludedPosed(std::span<const Segment> segs, std::span<const std::uint32_t> pose_index,
+                                     std::span<const EpochPoses> poses, std::span<Blocker> out) const {
+  if (out.size() != segs.size() || pose_index.size() != segs.size())
+    throw std::invalid_argument("CgalAabbOccluder::occludedPosed: out, pose_index and segs differ in size");
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    if (pose_index[i] >= poses.size()) throw std::out_of_range("CgalAabbOccluder::occludedPosed: pose_index");
+    const EpochPoses& p = poses[pose_index[i]];
+    out[i] = earth_->blocks(segs[i], p.earth, margin_m_)  ? Blocker::Earth
+             : moon_->blocks(segs[i], p.moon, margin_m_) ? Blocker::Moon
+                                                         : Blocker::None;
   }
 }
 

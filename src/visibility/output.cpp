@@ -1,6 +1,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <tbb/parallel_for.h>
 
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
@@ -15,6 +16,12 @@ void put(std::string& o, double v) {
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   o.append(buf, r.ptr);
 }
+// Fixed decimals: the schedule's columns carry a documented resolution (quantize()).
+void putFixed(std::string& o, double v, int decimals) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  o.append(buf, r.ptr);
+}
 void put(std::string& o, int v) {
   char buf[16];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
@@ -23,7 +30,7 @@ void put(std::string& o, int v) {
 
 std::vector<std::string> utcStrings(const Timeline& tl) {
   std::vector<std::string> u(tl.epochs);
-  for (int i = 0; i < tl.epochs; ++i) u[i] = (tl.start + Duration::seconds(i * tl.step_s)).toIso8601(TimeScale::UTC, 3) + "Z";
+  tbb::parallel_for(0, tl.epochs, [&](int i) { u[i] = (tl.start + Duration::seconds(i * tl.step_s)).toIso8601(TimeScale::UTC, 3) + "Z"; });
   return u;
 }
 
@@ -44,40 +51,72 @@ void writeFile(const std::filesystem::path& path, const std::string& text) {
 
 }  // namespace
 
+ScheduleRow scheduleRow(const Timeline& tl, const Timeline::Row& r) {
+  const LosSample& s = r.los;
+  ScheduleRow o;
+  o.t_s = r.epoch * tl.step_s;
+  o.prn = tl.sats[r.sat].prn;
+  o.block = tl.sats[r.sat].block;
+  o.visible = r.visible;
+  o.cn0_dbhz = quantize(s.link.cn0_dbhz, 4);
+  o.range_m = quantize(s.range_m, 4);
+  o.range_rate_mps = quantize(s.range_rate_mps, 5);
+  o.off_boresight_deg = quantize(s.tx_off_boresight_rad / units::kDegree, 6);
+  o.tx_azimuth_deg = quantize(s.tx_azimuth_rad / units::kDegree, 6);
+  o.rx_off_boresight_deg = quantize(s.rx_off_boresight_rad / units::kDegree, 6);
+  o.tx_gain_dbi = quantize(s.link.tx_gain_dbi, 4);
+  o.rx_gain_dbi = quantize(s.link.rx_gain_dbi, 4);
+  return o;
+}
+
+double quantize(double v, int decimals) {
+  static constexpr double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+  return std::round(v * kPow10[decimals]) / kPow10[decimals];
+}
+
 std::string scheduleCsv(const Timeline& tl) {
   const std::vector<std::string> utc = utcStrings(tl);
-  std::string o;
-  o.reserve(tl.rows.size() * 190 + 256);
-  o += "utc,t_s,prn,block,visible,cn0_dbhz,range_m,range_rate_mps,off_boresight_deg,tx_azimuth_deg,"
-       "rx_off_boresight_deg,tx_gain_dbi,rx_gain_dbi\n";
-  for (const Timeline::Row& r : tl.rows) {
-    const LosSample& s = r.los;
-    const GpsSatellite& g = tl.sats[r.sat];
-    o += utc[r.epoch];
-    o += ',';
-    put(o, r.epoch * tl.step_s);
-    o += ',';
-    put(o, g.prn);
-    o += ',';
-    o += gnss::toString(g.block);
-    o += r.visible ? ",1," : ",0,";
-    put(o, s.link.cn0_dbhz);
-    o += ',';
-    put(o, s.range_m);
-    o += ',';
-    put(o, s.range_rate_mps);
-    o += ',';
-    put(o, s.tx_off_boresight_rad / units::kDegree);
-    o += ',';
-    put(o, s.tx_azimuth_rad / units::kDegree);
-    o += ',';
-    put(o, s.rx_off_boresight_rad / units::kDegree);
-    o += ',';
-    put(o, s.link.tx_gain_dbi);
-    o += ',';
-    put(o, s.link.rx_gain_dbi);
-    o += '\n';
-  }
+  // Rows are formatted in parallel blocks and joined in order.
+  constexpr std::size_t kBlock = 16384;
+  const std::size_t nblocks = (tl.rows.size() + kBlock - 1) / kBlock;
+  std::vector<std::string> parts(nblocks);
+  tbb::parallel_for(std::size_t{0}, nblocks, [&](std::size_t b) {
+    std::string& o = parts[b];
+    o.reserve(kBlock * 130);
+    const std::size_t end = std::min(tl.rows.size(), (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      const ScheduleRow r = scheduleRow(tl, tl.rows[i]);
+      o += utc[tl.rows[i].epoch];
+      o += ',';
+      put(o, r.t_s);
+      o += ',';
+      put(o, r.prn);
+      o += ',';
+      o += gnss::toString(r.block);
+      o += r.visible ? ",1," : ",0,";
+      putFixed(o, r.cn0_dbhz, 4);
+      o += ',';
+      putFixed(o, r.range_m, 4);
+      o += ',';
+      putFixed(o, r.range_rate_mps, 5);
+      o += ',';
+      putFixed(o, r.off_boresight_deg, 6);
+      o += ',';
+      putFixed(o, r.tx_azimuth_deg, 6);
+      o += ',';
+      putFixed(o, r.rx_off_boresight_deg, 6);
+      o += ',';
+      putFixed(o, r.tx_gain_dbi, 4);
+      o += ',';
+      putFixed(o, r.rx_gain_dbi, 4);
+      o += '\n';
+    }
+  });
+  std::string o = std::string(kScheduleHeader) + "\n";
+  std::size_t total = o.size();
+  for (const std::string& p : parts) total += p.size();
+  o.reserve(total);
+  for (const std::string& p : parts) o += p;
   return o;
 }
 

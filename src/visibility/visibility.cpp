@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
@@ -21,12 +23,12 @@ double seconds(std::chrono::steady_clock::time_point a) {
 }
 
 orbit::Trajectory bodyTable(const Context& ctx, Body body, const Epoch& a, const Epoch& b, double step_s) {
-  std::vector<orbit::Trajectory::Node> nodes;
   const int n = static_cast<int>(std::ceil((b - a).toSeconds() / step_s)) + 1;
-  for (int i = 0; i <= n; ++i) {
+  std::vector<orbit::Trajectory::Node> nodes(static_cast<std::size_t>(n) + 1);
+  tbb::parallel_for(0, n + 1, [&](int i) {
     const Epoch t = a + Duration::seconds(step_s * i);
-    nodes.push_back({t, ctx.bodyState(body, Body::Earth, t), std::nullopt});
-  }
+    nodes[i] = {t, ctx.bodyState(body, Body::Earth, t), std::nullopt};
+  });
   return orbit::Trajectory(FrameId::GCRF, std::move(nodes), {}, "ephemeris table");
 }
 
@@ -86,14 +88,15 @@ VisibilityModel::VisibilityModel(const Context& ctx, const orbit::Trajectory& ln
   const int n = static_cast<int>(std::ceil((b - a).toSeconds() / settings_.gps_node_step_s));
   std::vector<std::vector<orbit::Trajectory::Node>> nodes(sats_.size());
   const Eigen::Vector3d w(0, 0, kEarthRotation_radps);
-  for (int i = 0; i <= n; ++i) {
+  for (auto& v : nodes) v.resize(static_cast<std::size_t>(n) + 1);
+  tbb::parallel_for(0, n + 1, [&](int i) {
     const Epoch t = a + Duration::seconds(settings_.gps_node_step_s * i);
     const Eigen::Matrix3d R = earth_rot_.rotation((t - start_).toSeconds());
     for (std::size_t k = 0; k < sats_.size(); ++k) {
       const PosVel e = ctx.gpsOrbits().stateEcef(sats_[k].prn, t);
-      nodes[k].push_back({t, {R * e.position_m, R * (e.velocity_mps + w.cross(e.position_m))}, std::nullopt});
+      nodes[k][i] = {t, {R * e.position_m, R * (e.velocity_mps + w.cross(e.position_m))}, std::nullopt};
     }
-  }
+  });
   gps_.reserve(sats_.size());
   for (std::size_t k = 0; k < sats_.size(); ++k)
     gps_.emplace_back(FrameId::GCRF, std::move(nodes[k]), orbit::InterpolationSettings{}, sats_[k].id() + " table");
@@ -108,21 +111,36 @@ PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const {
   return gps_[sat].state(start_ + Duration::seconds(t_s));
 }
 
-void VisibilityModel::pose(double t_s, const PosVel& lnss, shapes::Occluder& occ) const {
+shapes::EpochPoses VisibilityModel::poses(double t_s, const PosVel& lnss) const {
   // The Earth where the signal passes it (about |r_LNSS|/c before reception); the Moon at
   // reception (the lines pass the Moon within ~0.2 s of it; it turns by < 1 mm meanwhile).
   const double te = t_s - (settings_.light_time ? lnss.position_m.norm() / kC : 0.0);
-  shapes::BodyPose earth{earth_rot_.rotation(te), Eigen::Vector3d::Zero()};
-  shapes::BodyPose moon{moon_rot_.rotation(t_s), moon_.state(start_ + Duration::seconds(t_s)).position_m};
-  occ.setPoses(earth, moon);
+  return {shapes::BodyPose{earth_rot_.rotation(te), Eigen::Vector3d::Zero()},
+          shapes::BodyPose{moon_rot_.rotation(t_s), moon_.state(start_ + Duration::seconds(t_s)).position_m}};
 }
 
-LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, shapes::Occluder* single) const {
-  // Light time: t_tx = t_rx - |r_L(t_rx) - r_G(t_tx)| / c, two fixed-point steps (GPS moves
-  // 4 km/s: the second step changes t_tx by ~1e-5 s, the third would by ~1e-10 s).
-  PosVel G = gpsGcrf(k, t_s);
-  if (settings_.light_time)
-    for (int it = 0; it < 2; ++it) G = gpsGcrf(k, t_s - (L.position_m - G.position_m).norm() / kC);
+Eigen::Vector3d VisibilityModel::sunAt(double t_s) const {
+  // For the yaw-steering azimuth only: taken once per epoch ~1.3 s before reception (the Sun
+  // direction seen from a GPS satellite turns by 1e-5 rad per second at most).
+  return sun_.state(start_ + Duration::seconds(t_s - 1.3)).position_m;
+}
+
+LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,
+                                shapes::Occluder* single) const {
+  // Light time: t_tx = t_rx - |r_L(t_rx) - r_G(t_tx)| / c by fixed-point iteration from the
+  // Earth-centre light time |r_L|/c (within 0.09 s): GPS moves < 4 km/s, so one step leaves
+  // < 350 m x 4e3/3e8 = 5 mm in range (1.5e-11 s), and a second step removes that too.
+  PosVel G;
+  if (settings_.light_time) {
+    double t_tx = t_s - L.position_m.norm() / kC;
+    for (int it = 0; it < 2; ++it) {
+      G = gpsGcrf(k, t_tx);
+      t_tx = t_s - (L.position_m - G.position_m).norm() / kC;
+    }
+    G = gpsGcrf(k, t_tx);
+  } else {
+    G = gpsGcrf(k, t_s);
+  }
   LosSample s;
   const Eigen::Vector3d d = L.position_m - G.position_m;
   s.range_m = d.norm();
@@ -132,14 +150,13 @@ LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, shap
   // d(range)/dt_rx with dt_tx/dt_rx = 1 - rangerate/c: rate = u.(v_L - v_G) / (1 - u.v_G/c).
   s.range_rate_mps = settings_.light_time ? u.dot(L.velocity_mps - G.velocity_mps) / (1.0 - u.dot(G.velocity_mps) / kC)
                                           : u.dot(L.velocity_mps - G.velocity_mps);
-  const double t_tx = t_s - (settings_.light_time ? s.range_m / kC : 0.0);
-  const Eigen::Vector3d sun = sun_.state(start_ + Duration::seconds(t_tx)).position_m;
   const link::BodyAngles a = link::gpsBodyAngles(G.position_m, sun, L.position_m);
   s.tx_off_boresight_rad = a.off_boresight_rad;
   s.tx_azimuth_rad = a.azimuth_rad;
   s.rx_off_boresight_rad = link::offBoresight(-L.position_m, -d);
-  const gnss::GpsBlock block = sats_[k].block;
-  s.link = link_.evaluate(block, s.tx_off_boresight_rad, s.tx_azimuth_rad, s.rx_off_boresight_rad, s.range_m, settings_.power_offset_db);
+  s.link = link_.evaluate(sats_[k].block, s.tx_off_boresight_rad, s.tx_azimuth_rad, s.rx_off_boresight_rad, s.range_m,
+                          settings_.power_offset_db);
+  // The back hemisphere of the Earth-deck panel looks through the satellite's own bus.
   if (s.tx_off_boresight_rad > units::kPi / 2) s.block = Block::GpsBody;
   if (single && s.block == Block::None) {
     const shapes::Segment seg{G.position_m, L.position_m};
@@ -151,22 +168,26 @@ LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, shap
   return s;
 }
 
-void VisibilityModel::evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const {
+void VisibilityModel::evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& p) const {
   const PosVel L = lnssGcrf(t_s);
-  pose(t_s, L, occ);
+  p = poses(t_s, L);
+  const Eigen::Vector3d sun = sunAt(t_s);
+  for (std::size_t k = 0; k < sats_.size(); ++k) out[k] = line(t_s, k, L, sun, nullptr);
+}
+
+void VisibilityModel::evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const {
+  shapes::EpochPoses p;
+  evaluateLines(t_s, out, p);
   std::vector<shapes::Segment> segs;
   std::vector<std::size_t> idx;
-  segs.reserve(sats_.size());
-  for (std::size_t k = 0; k < sats_.size(); ++k) {
-    out[k] = line(t_s, k, L, nullptr);
+  for (std::size_t k = 0; k < sats_.size(); ++k)
     if (out[k].block == Block::None) {
-      // the segment from the GPS antenna at transmission to the LNSS at reception
       segs.push_back({out[k].gps_m, out[k].lnss_m});
       idx.push_back(k);
     }
-  }
   std::vector<shapes::Blocker> b(segs.size());
-  occ.occluded(segs, b);
+  const std::vector<std::uint32_t> zero(segs.size(), 0);
+  occ.occludedPosed(segs, zero, std::span<const shapes::EpochPoses>(&p, 1), b);
   for (std::size_t j = 0; j < idx.size(); ++j) {
     if (b[j] == shapes::Blocker::Earth) out[idx[j]].block = Block::Earth;
     if (b[j] == shapes::Blocker::Moon) out[idx[j]].block = Block::Moon;
@@ -175,8 +196,9 @@ void VisibilityModel::evaluate(double t_s, shapes::Occluder& occ, std::span<LosS
 
 LosSample VisibilityModel::evaluateOne(double t_s, std::size_t sat, shapes::Occluder& occ) const {
   const PosVel L = lnssGcrf(t_s);
-  pose(t_s, L, occ);
-  return line(t_s, sat, L, &occ);
+  const shapes::EpochPoses p = poses(t_s, L);
+  occ.setPoses(p.earth, p.moon);
+  return line(t_s, sat, L, sunAt(t_s), &occ);
 }
 
 Timeline computeTimeline(const VisibilityModel& model, shapes::Occluder& occ, double step_s, double duration_s) {
@@ -191,21 +213,49 @@ Timeline computeTimeline(const VisibilityModel& model, shapes::Occluder& occ, do
   const std::size_t S = tl.sats.size(), N = static_cast<std::size_t>(tl.epochs);
   const double thr = model.link().receiver().cn0_threshold_dbhz;
 
-  // 1. The grid.
+  // 1. The grid, in chunks of epochs: lines and link budgets in parallel (TBB), then one
+  //    occlusion batch per chunk (the engines thread it themselves).
   auto t0 = std::chrono::steady_clock::now();
   std::vector<std::uint8_t> track(N * S, 0), above(N * S, 0);
-  std::vector<LosSample> buf(S);
   tl.unblocked_count.assign(N, 0);
-  tl.rows.reserve(N * 12);
-  for (std::size_t i = 0; i < N; ++i) {
-    model.evaluate(static_cast<double>(i) * step_s, occ, buf);
-    for (std::size_t k = 0; k < S; ++k) {
-      const LosSample& s = buf[k];
-      above[i * S + k] = s.link.cn0_dbhz > thr && s.block != Block::GpsBody;
-      if (s.block != Block::None) continue;
-      track[i * S + k] = model.trackable(s);
-      ++tl.unblocked_count[i];
-      tl.rows.push_back({static_cast<int>(i), static_cast<int>(k), false, s});
+  tl.rows.reserve(N * 16);
+  constexpr std::size_t kChunk = 2048;
+  std::vector<LosSample> buf(kChunk * S);
+  std::vector<shapes::EpochPoses> poses(kChunk);
+  std::vector<shapes::Segment> segs;
+  std::vector<std::uint32_t> pose_index, line_index;
+  std::vector<shapes::Blocker> blockers;
+  for (std::size_t c0 = 0; c0 < N; c0 += kChunk) {
+    const std::size_t n = std::min(kChunk, N - c0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t j = r.begin(); j != r.end(); ++j)
+        model.evaluateLines(static_cast<double>(c0 + j) * step_s, std::span<LosSample>(&buf[j * S], S), poses[j]);
+    });
+    segs.clear();
+    pose_index.clear();
+    line_index.clear();
+    for (std::size_t j = 0; j < n * S; ++j)
+      if (buf[j].block == Block::None) {
+        segs.push_back({buf[j].gps_m, buf[j].lnss_m});
+        pose_index.push_back(static_cast<std::uint32_t>(j / S));
+        line_index.push_back(static_cast<std::uint32_t>(j));
+      }
+    blockers.assign(segs.size(), shapes::Blocker::None);
+    occ.occludedPosed(segs, pose_index, std::span<const shapes::EpochPoses>(poses.data(), n), blockers);
+    for (std::size_t q = 0; q < segs.size(); ++q) {
+      if (blockers[q] == shapes::Blocker::Earth) buf[line_index[q]].block = Block::Earth;
+      if (blockers[q] == shapes::Blocker::Moon) buf[line_index[q]].block = Block::Moon;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t i = c0 + j;
+      for (std::size_t k = 0; k < S; ++k) {
+        const LosSample& s = buf[j * S + k];
+        above[i * S + k] = s.link.cn0_dbhz > thr && s.block != Block::GpsBody;
+        if (s.block != Block::None) continue;
+        track[i * S + k] = model.trackable(s);
+        ++tl.unblocked_count[i];
+        tl.rows.push_back({static_cast<int>(i), static_cast<int>(k), false, s});
+      }
     }
   }
   tl.lines_of_sight = N * S;

@@ -2,6 +2,8 @@
 // 2 usage or input errors) and messages that name what was wrong.
 #include <gtest/gtest.h>
 
+#include "run_cli.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -15,20 +17,8 @@
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(LNSS_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Result = lnss::test::CliResult;
+Result run(const std::string& args) { return lnss::test::runCli(args); }
 
 const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml";
 

@@ -79,12 +79,6 @@ struct AnalyticOccluderSettings {
   void validate() const;                      //!< throws InputError listing every problem
 };
 
-//! One epoch's poses (for batches that span several epochs).
-struct EpochPoses {
-  BodyPose earth;
-  BodyPose moon;
-};
-
 class AnalyticOccluder final : public Occluder {
  public:
   explicit AnalyticOccluder(AnalyticOccluderSettings settings);
@@ -96,7 +90,7 @@ class AnalyticOccluder final : public Occluder {
 
   //! Many epochs in one batch: segs[i] is posed by poses[pose_index[i]] (time-ordered workloads).
   void occludedPosed(std::span<const Segment> segs, std::span<const std::uint32_t> pose_index,
-                     std::span<const EpochPoses> poses, std::span<Blocker> out) const;
+                     std::span<const EpochPoses> poses, std::span<Blocker> out) const override;
 
   //! The single-segment kernel (no allocation).
   Blocker classify(const Segment& s, const EpochPoses& poses) const;

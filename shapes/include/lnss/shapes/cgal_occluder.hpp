@@ -31,6 +31,8 @@ class CgalAabbOccluder final : public Occluder {
 
   void setPoses(const BodyPose& earth, const BodyPose& moon) override;
   void occluded(std::span<const Segment> segs, std::span<Blocker> out) const override;
+  void occludedPosed(std::span<const Segment> segs, std::span<const std::uint32_t> pose_index,
+                     std::span<const EpochPoses> poses, std::span<Blocker> out) const override;
   std::string_view name() const override { return "cgal-aabb"; }
 
  private:

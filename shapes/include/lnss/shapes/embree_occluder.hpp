@@ -90,7 +90,7 @@ class EmbreeOccluder final : public Occluder {
 
   //! Many epochs in one batch: segs[i] is posed by poses[pose_index[i]].
   void occludedPosed(std::span<const Segment> segs, std::span<const std::uint32_t> pose_index,
-                     std::span<const EpochPoses> poses, std::span<Blocker> out) const;
+                     std::span<const EpochPoses> poses, std::span<Blocker> out) const override;
 
   EmbreeBatchStats lastStats() const;
   double earthInnerRadius_m() const;  //!< r_in of the Earth mesh [m]

@@ -34,6 +34,12 @@ struct BodyPose {
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();  //!< body centre in the common frame [m]
 };
 
+//! One epoch's poses (for batches that span several epochs).
+struct EpochPoses {
+  BodyPose earth;
+  BodyPose moon;
+};
+
 class Occluder {
  public:
   virtual ~Occluder() = default;
@@ -41,6 +47,10 @@ class Occluder {
   virtual void setPoses(const BodyPose& earth, const BodyPose& moon) = 0;
   //! out[i] = the body blocking segs[i] (None if clear). out.size() == segs.size().
   virtual void occluded(std::span<const Segment> segs, std::span<Blocker> out) const = 0;
+  //! Many epochs in one batch, without touching the poses set above (thread-safe):
+  //! segs[i] is posed by poses[pose_index[i]].
+  virtual void occludedPosed(std::span<const Segment> segs, std::span<const std::uint32_t> pose_index,
+                             std::span<const EpochPoses> poses, std::span<Blocker> out) const = 0;
   virtual std::string_view name() const = 0;
 };
 

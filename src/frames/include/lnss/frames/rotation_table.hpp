@@ -5,8 +5,9 @@
 // needs it at every epoch and at every event-refinement step. The Earth and Moon turn about
 // axes that move by < 1e-8 rad per hour, so between nodes one hour apart the rotation is a
 // constant-rate turn about a fixed axis, which quaternion slerp reproduces exactly; what is
-// left is the axis motion (precession-nutation, libration), < 5e-8 rad (0.3 m at the Earth's
-// surface, 0.1 m at the Moon's). tests/visibility measures it against the FrameService.
+// left is the axis motion (precession-nutation, libration): measured against the FrameService
+// in tests/visibility, 8e-10 rad for the Earth and 2.4e-9 rad for the Moon over a day with
+// one-hour nodes (5 mm at the Earth's surface, 4 mm at the Moon's).
 //
 //   RotationTable earth(frames, FrameId::ITRF, FrameId::GCRF, start, stop, Duration::hours(1));
 //   Eigen::Matrix3d R = earth.rotation(t_s);   // t_s: seconds since start

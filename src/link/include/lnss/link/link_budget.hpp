@@ -19,7 +19,7 @@
 
 namespace lnss::link {
 
-inline constexpr double kBoltzmann_dbw_per_k_hz = -228.5991631;  //!< 10 log10(1.380649e-23 J/K)
+inline constexpr double kBoltzmann_dbw_per_k_hz = -228.59916717321767;  //!< 10 log10(1.380649e-23 J/K)
 inline constexpr double kGpsL1_hz = 1575.42e6;                    //!< IS-GPS-200 3.3.1.1
 
 struct Transmitter {

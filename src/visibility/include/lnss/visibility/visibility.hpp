@@ -66,6 +66,9 @@ class VisibilityModel {
   const Epoch& origin() const { return start_; }
   const link::LinkBudget& link() const { return link_; }
   const VisibilitySettings& settings() const { return settings_; }
+  //! All satellites at reception time origin + t_s, without the Earth/Moon test; `poses`
+  //! receives the body poses for it and `out[k].block` is None or GpsBody. Thread-safe.
+  void evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses) const;
   //! All satellites at reception time origin + t_s (poses the occluder once).
   void evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const;
   //! One satellite (poses the occluder).
@@ -78,8 +81,10 @@ class VisibilityModel {
   PosVel gpsGcrf(std::size_t sat, double t_s) const;
 
  private:
-  void pose(double t_s, const PosVel& lnss, shapes::Occluder& occ) const;
-  LosSample line(double t_s, std::size_t sat, const PosVel& lnss, shapes::Occluder* occ_single) const;
+  shapes::EpochPoses poses(double t_s, const PosVel& lnss) const;
+  LosSample line(double t_s, std::size_t sat, const PosVel& lnss, const Eigen::Vector3d& sun_m,
+                 shapes::Occluder* occ_single) const;
+  Eigen::Vector3d sunAt(double t_s) const;
   Epoch start_;
   std::vector<GpsSatellite> sats_;
   std::vector<orbit::Trajectory> gps_;  //!< GCRF
@@ -144,6 +149,23 @@ struct Timeline {
  *  and DIR/summary.json, each through a temporary name and a rename. `provenance` goes into
  *  the summary as is. Returns the summary. */
 nlohmann::json writeOutputs(const Timeline& tl, const std::filesystem::path& dir, const nlohmann::json& provenance);
+//! One schedule.csv row in the file's units, each value quantized to the column's resolution
+//! (docs/schedule-format.md), so that writing and reading it back is exact.
+struct ScheduleRow {
+  double t_s = 0.0;
+  int prn = 0;
+  gnss::GpsBlock block = gnss::GpsBlock::Unknown;
+  bool visible = false;
+  double cn0_dbhz = 0, range_m = 0, range_rate_mps = 0, off_boresight_deg = 0, tx_azimuth_deg = 0,
+         rx_off_boresight_deg = 0, tx_gain_dbi = 0, rx_gain_dbi = 0;
+};
+ScheduleRow scheduleRow(const Timeline& tl, const Timeline::Row& r);
+//! round(v * 10^decimals) / 10^decimals: the double that prints as exactly that decimal.
+double quantize(double v, int decimals);
+inline constexpr const char* kScheduleHeader =
+    "utc,t_s,prn,block,visible,cn0_dbhz,range_m,range_rate_mps,off_boresight_deg,tx_azimuth_deg,"
+    "rx_off_boresight_deg,tx_gain_dbi,rx_gain_dbi";
+
 //! Rewrites DIR/summary.json atomically.
 void writeSummary(const nlohmann::json& summary, const std::filesystem::path& dir);
 std::string scheduleCsv(const Timeline& tl);

@@ -1,0 +1,184 @@
+// The visibility timeline on the paper's scenes, over short spans: event edges against a
+// brute-force 1 ms scan, light time and range rate against their definitions, the tracking
+// rule, grid vs exact metrics, the attitude tables against the frame service, and the
+// schedule written and read back exactly.
+#include <gtest/gtest.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "lnss/core/units.hpp"
+#include "lnss/visibility/visibility.hpp"
+
+using namespace lnss;
+using namespace lnss::visibility;
+
+namespace {
+
+struct VisRun {
+  scene::SceneSettings scene;
+  std::unique_ptr<Context> ctx;
+  std::unique_ptr<orbit::Trajectory> traj;
+  std::unique_ptr<VisibilityModel> model;
+  std::unique_ptr<shapes::Occluder> occ;
+  Timeline tl;
+};
+
+VisRun make(const std::string& name, double hours, Context::OcclusionEngine engine = Context::OcclusionEngine::Embree) {
+  VisRun r;
+  r.scene = scene::loadScene(std::string(LNSS_SOURCE_DIR) + "/scenes/" + name + ".toml");
+  r.scene.scenario.duration = Duration::hours(hours);
+  r.ctx = std::make_unique<Context>(r.scene);
+  const Epoch a = r.scene.scenario.start, b = a + r.scene.scenario.duration;
+  r.traj = std::make_unique<orbit::Trajectory>(r.ctx->lnssTrajectory(r.scene.lnss.front(), a, b, Duration::seconds(60)));
+  r.model = std::make_unique<VisibilityModel>(*r.ctx, *r.traj, r.ctx->linkBudget(), a, b);
+  r.occ = r.ctx->makeOccluder(engine);
+  r.tl = computeTimeline(*r.model, *r.occ, 60.0, hours * 3600.0);
+  return r;
+}
+
+VisRun& llo() {
+  static VisRun r = make("llo", 12.0);
+  return r;
+}
+
+}  // namespace
+
+// Oracle: a brute-force scan of the trackable predicate every 1 ms around each edge (the
+// issue's definition); the edge must lie within the refinement tolerance (1 ms) of the first
+// sample where the predicate flips.
+TEST(Visibility, IntervalEdgesMatchABruteForceMillisecondScan) {
+  VisRun& r = llo();
+  int checked = 0;
+  for (std::size_t k = 0; k < r.tl.sats.size() && checked < 8; ++k) {
+    for (const Interval& iv : r.tl.trackable[k].intervals()) {
+      for (const double edge : {iv.start_s, iv.stop_s}) {
+        if (edge <= 0.0 || edge >= r.tl.duration_s || checked >= 8) continue;
+        const double a = edge - 0.25, b = edge + 0.25;
+        bool prev = r.model->trackable(r.model->evaluateOne(a, k, *r.occ));
+        double flip = NAN;
+        for (double t = a + 1e-3; t <= b; t += 1e-3) {
+          const bool cur = r.model->trackable(r.model->evaluateOne(t, k, *r.occ));
+          if (cur != prev) {
+            flip = t;
+            break;
+          }
+          prev = cur;
+        }
+        ASSERT_FALSE(std::isnan(flip)) << "no transition within 0.25 s of the edge at " << edge;
+        EXPECT_LE(std::abs(flip - edge), 1.5e-3) << r.tl.sats[k].id() << " edge " << edge;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 6);
+}
+
+// Oracles: range = c (t_rx - t_tx) by construction of the light-time solution, checked
+// against the GPS table at t_tx; range rate against a central difference of the range over
+// +-0.5 s (cubic-Hermite tables: O(h^2) difference error ~1e-6 m/s).
+TEST(Visibility, LightTimeAndRangeRateFollowTheirDefinitions) {
+  VisRun& r = llo();
+  for (std::size_t k = 0; k < r.tl.sats.size(); k += 5) {
+    const double t = 1234.5;
+    const LosSample s = r.model->evaluateOne(t, k, *r.occ);
+    const double t_tx = t - s.range_m / units::kSpeedOfLight_mps;
+    const Eigen::Vector3d g = r.model->gpsGcrf(k, t_tx).position_m;
+    EXPECT_LT((g - s.gps_m).norm(), 0.02);  // 5 mm x iteration margin
+    EXPECT_NEAR((r.model->lnssGcrf(t).position_m - g).norm(), s.range_m, 0.02);
+    const double rp = r.model->evaluateOne(t + 0.5, k, *r.occ).range_m, rm = r.model->evaluateOne(t - 0.5, k, *r.occ).range_m;
+    EXPECT_NEAR(s.range_rate_mps, rp - rm, 1e-3);
+  }
+}
+
+TEST(Visibility, TrackingRuleAndMetricsAreConsistent) {
+  VisRun& r = llo();
+  const double min_s = r.ctx->linkBudget().receiver().min_track_duration_s;
+  for (const IntervalSet& a : r.tl.access)
+    for (const Interval& i : a.intervals()) EXPECT_GE(i.duration_s(), min_s);
+  for (const Timeline::Row& row : r.tl.rows) {
+    EXPECT_EQ(row.los.block, Block::None);
+    if (row.visible) {
+      EXPECT_GT(row.los.link.cn0_dbhz, r.ctx->linkBudget().receiver().cn0_threshold_dbhz);
+      EXPECT_TRUE(r.tl.access[row.sat].contains(row.epoch * 60.0));
+    }
+  }
+  const Metrics& m = r.tl.metrics;
+  // LLO at 100 km: the Moon hides the Earth for ~40 % of each 2 h orbit.
+  EXPECT_GT(m.empty_occulted, 0);
+  EXPECT_GT(m.visible_ge1_percent, 40.0);
+  EXPECT_LT(m.visible_ge1_percent, 80.0);
+  // Grid vs exact: they differ by the sampling of the ~12 interval edges of a 12 h span,
+  // at most one step (60 s) each: 12 x 60 s / 43200 s = 1.7 %.
+  EXPECT_NEAR(m.visible_ge1_percent, m.visible_ge1_percent_exact, 1.7);
+  EXPECT_NEAR(m.max_ecop_s, m.max_ecop_exact_s, 60.0);
+}
+
+// Oracle: the FrameService (IAU 2006/2000A ITRF, IAU WGCCRE Moon) at off-node epochs; the
+// slerp tables must stay within 1e-8 rad (6 cm at the Earth's surface, far inside the 1 m
+// line-of-sight budget); measured 8e-10 / 2.4e-9 rad (rotation_table.hpp).
+TEST(Visibility, AttitudeTablesReproduceTheFrameService) {
+  VisRun& r = llo();
+  const Epoch a = r.scene.scenario.start;
+  const RotationTable earth(r.ctx->frames(), FrameId::ITRF, FrameId::GCRF, a, a + Duration::days(1), Duration::hours(1));
+  const RotationTable moon(r.ctx->frames(), FrameId::MoonME, FrameId::GCRF, a, a + Duration::days(1), Duration::hours(1));
+  double worst_e = 0, worst_m = 0;
+  for (double t = 0; t < 86400; t += 1111.1) {
+    const Epoch e = a + Duration::seconds(t);
+    const auto ang = [](const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) { return Eigen::AngleAxisd(A.transpose() * B).angle(); };
+    worst_e = std::max(worst_e, ang(earth.rotation(t), r.ctx->frames().rotation(FrameId::ITRF, FrameId::GCRF, e)));
+    worst_m = std::max(worst_m, ang(moon.rotation(t), r.ctx->frames().rotation(FrameId::MoonME, FrameId::GCRF, e)));
+  }
+  std::printf("slerp attitude tables: Earth %.2e rad, Moon %.2e rad\n", worst_e, worst_m);
+  EXPECT_LT(worst_e, 1e-8);
+  EXPECT_LT(worst_m, 1e-8);
+}
+
+// The schedule reads back exactly: every row parsed from the CSV text equals the quantized
+// in-memory row bit for bit (docs/schedule-format.md).
+TEST(Visibility, ScheduleReadsBackLosslessly) {
+  VisRun& r = llo();
+  const std::string csv = scheduleCsv(r.tl);
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, kScheduleHeader);
+  std::size_t i = 0;
+  while (std::getline(in, line)) {
+    ASSERT_LT(i, r.tl.rows.size());
+    const ScheduleRow want = scheduleRow(r.tl, r.tl.rows[i++]);
+    std::vector<std::string> c;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) c.push_back(cell);
+    ASSERT_EQ(c.size(), 13u);
+    auto num = [](const std::string& s) {
+      double v = NAN;
+      std::from_chars(s.data(), s.data() + s.size(), v);
+      return v;
+    };
+    EXPECT_EQ(num(c[1]), want.t_s);
+    EXPECT_EQ(std::stoi(c[2]), want.prn);
+    EXPECT_EQ(c[3], gnss::toString(want.block));
+    EXPECT_EQ(c[4] == "1", want.visible);
+    const double vals[] = {want.cn0_dbhz, want.range_m, want.range_rate_mps, want.off_boresight_deg, want.tx_azimuth_deg,
+                           want.rx_off_boresight_deg, want.tx_gain_dbi, want.rx_gain_dbi};
+    for (int j = 0; j < 8; ++j) EXPECT_EQ(num(c[5 + j]), vals[j]) << line;
+    EXPECT_EQ(c[0], (r.tl.start + Duration::seconds(want.t_s)).toIso8601(TimeScale::UTC, 3) + "Z");
+  }
+  EXPECT_EQ(i, r.tl.rows.size());
+}
+
+// Engines: the analytic ellipsoid/sphere and the Embree meshes give the same timeline apart
+// from lines within the tessellation band of a limb (level-6 meshes: sagitta < 0.5 km, i.e.
+// < 0.3 s of LLO motion per edge), so the exact coverage agrees to 0.05 %.
+TEST(Visibility, AnalyticAndEmbreeEnginesAgree) {
+  VisRun& e = llo();
+  VisRun a = make("llo", 12.0, Context::OcclusionEngine::Analytic);
+  EXPECT_NEAR(a.tl.metrics.visible_ge1_percent_exact, e.tl.metrics.visible_ge1_percent_exact, 0.05);
+  EXPECT_NEAR(a.tl.metrics.visible_ge4_percent_exact, e.tl.metrics.visible_ge4_percent_exact, 0.05);
+  EXPECT_EQ(a.tl.metrics.access_intervals, e.tl.metrics.access_intervals);
+}
