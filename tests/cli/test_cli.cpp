@@ -2,6 +2,8 @@
 // 2 usage or input errors) and messages that name what was wrong.
 #include <gtest/gtest.h>
 
+#include "run_cli.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -11,13 +13,12 @@
 #include <string>
 #include <sys/wait.h>
 
-#include "cli_run.hpp"
 #include "lnss/orbit/oem.hpp"
 
 namespace {
 
-using lnss::test::Result;
-using lnss::test::run;
+using Result = lnss::test::CliResult;
+Result run(const std::string& args) { return lnss::test::runCli(args); }
 
 const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml";
 

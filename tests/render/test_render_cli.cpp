@@ -5,10 +5,11 @@
 
 #include <filesystem>
 
-#include "cli_run.hpp"
+#include "run_cli.hpp"
 
 namespace {
-using lnss::test::run;
+using lnss::test::runCli;
+auto run(const std::string& args) { return runCli(args); }
 namespace fs = std::filesystem;
 const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/llo.toml";
 }  // namespace

@@ -1,4 +1,4 @@
-// Runs the built `lnss` binary (LNSS_CLI) with arguments; shared by the CLI test suites.
+// Runs the built `lnss` binary (LNSS_CLI) with arguments; stdout and stderr together.
 #pragma once
 
 #include <array>
@@ -8,12 +8,12 @@
 
 namespace lnss::test {
 
-struct Result {
+struct CliResult {
   int code;
-  std::string out;  // stdout and stderr together
+  std::string out;
 };
 
-inline Result run(const std::string& args) {
+inline CliResult runCli(const std::string& args) {
   const std::string cmd = std::string(LNSS_CLI) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
