@@ -11,9 +11,11 @@
 
 #include "lnss/context/context.hpp"
 #include "lnss/core/error.hpp"
+#include "lnss/link/link_budget.hpp"
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/render/figures.hpp"
 #include "lnss/scene/scene.hpp"
+#include "lnss/visibility/visibility.hpp"
 #include "subcommand.hpp"
 
 namespace lnss::cli {
@@ -34,6 +36,20 @@ Rgba orbitColour(const std::string& name, std::size_t index) {
   if (name == "PCO") return {0.25f, 0.5f, 1.0f, 1};
   static const Rgba palette[] = {{0.9f, 0.9f, 0.2f, 1}, {0.2f, 0.9f, 0.9f, 1}, {0.9f, 0.4f, 0.4f, 1}};
   return palette[index % 3];
+}
+
+// The beam of a transmit pattern along azimuth 0: the main lobe ends at the first null, the
+// first side lobe at the second. A null is a local minimum of the gain at least 10 dB below the
+// pattern's peak (the shallow dip near boresight that shapes the Earth coverage is not one).
+// 0.1 deg scan to 90 deg; a pattern without nulls gives 0 (no cone drawn).
+std::pair<double, double> beamEdges(const link::AntennaPattern& p) {
+  std::vector<double> g(901);
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = p.gain_dbi(0.1 * static_cast<double>(i) * std::numbers::pi / 180.0, 0.0);
+  const double peak = *std::max_element(g.begin(), g.end());
+  std::vector<double> nulls;
+  for (std::size_t i = 1; i + 1 < g.size() && nulls.size() < 2; ++i)
+    if (g[i] < g[i - 1] && g[i] <= g[i + 1] && g[i] < peak - 10.0) nulls.push_back(0.1 * static_cast<double>(i));
+  return {nulls.size() > 0 ? nulls[0] : 0.0, nulls.size() > 1 ? nulls[1] : 0.0};
 }
 
 class RenderCommand final : public Subcommand {
@@ -57,9 +73,12 @@ class RenderCommand final : public Subcommand {
     c->add_option("--frame-step-s", step_s_, "time-lapse step [s] (default 600)")->check(CLI::PositiveNumber);
     c->add_option("--earth-texture", earth_tex_, std::string("Earth map (equirectangular JPEG/PNG) or 'none' for shaded (default ") + kEarthTexture + ")");
     c->add_option("--moon-texture", moon_tex_, std::string("Moon map or 'none' (default ") + kMoonTexture + ")");
-    c->add_option("--main-lobe-deg", main_lobe_deg_, "GPS main-lobe half-angle drawn in the LNSS view [deg] (default 23.5, 0: none)")
+    c->add_option("--main-lobe-deg", main_lobe_deg_,
+                  "GPS main-lobe half-angle drawn in the LNSS view [deg] (default: the first null of each "
+                  "block's transmit pattern in the scene's link budget; 0: no beams)")
         ->check(CLI::Range(0.0, 90.0));
-    c->add_option("--side-lobe-deg", side_lobe_deg_, "outer edge of the GPS side lobes drawn [deg] (default 60, 0: none)")
+    c->add_option("--side-lobe-deg", side_lobe_deg_,
+                  "outer edge of the first GPS side lobe drawn [deg] (default: the pattern's second null; 0: none)")
         ->check(CLI::Range(0.0, 90.0));
     c->add_option("--samples", samples_, "MSAA samples (default 4)")->check(CLI::Range(1, 16));
     c->add_option("--data-dir", data_dirs_, "extra folders to resolve the scene's relative paths");
@@ -71,7 +90,7 @@ class RenderCommand final : public Subcommand {
  private:
   std::string scene_, utc_, out_, view_ = "snapshot", satellite_, earth_tex_ = kEarthTexture, moon_tex_ = kMoonTexture;
   int width_ = 1920, height_ = 1080, samples_ = 4;
-  double span_s_ = 0.0, step_s_ = 600.0, main_lobe_deg_ = 23.5, side_lobe_deg_ = 60.0;
+  double span_s_ = 0.0, step_s_ = 600.0, main_lobe_deg_ = -1.0, side_lobe_deg_ = -1.0;  // < 0: from the pattern
   std::vector<std::string> data_dirs_;
 
   // Per-run state for the frames of a time-lapse.
@@ -80,6 +99,8 @@ class RenderCommand final : public Subcommand {
   std::optional<render::Texture> earth_texture_, moon_texture_;
   std::unique_ptr<shapes::Occluder> occluder_;
   std::map<std::string, orbit::Trajectory> tracks_;
+  std::optional<visibility::VisibilityModel> vis_;  //!< lines of sight + C/N0 of the chosen LNSS
+  nlohmann::json lines_ = nullptr;                  //!< counts of the last snapshot's lines
   Epoch first_, last_;
 
   render::Figure figureAt(const Epoch& t);
@@ -149,28 +170,58 @@ render::Figure RenderCommand::snapshot(const Epoch& t, bool lnss_only) {
   d.earth_texture = earthTex();
   d.moon_texture = moonTex();
   d.sun_direction = ctx.bodyState(Body::Sun, Body::Earth, t).position_m.normalized();
-  d.lnss_m = ctx.lnssState(*orbit_, t, G).pv.position_m;
+  // Lines of sight exactly as `lnss visibility` evaluates them: GPS at transmission (light
+  // time), blocking by the scene's meshes, the GPS bus, and C/N0 from the scene's link budget.
+  if (!vis_) {
+    const orbit::Trajectory& tr = track(*orbit_);
+    const Epoch a = clampEpoch(first_ - Duration::seconds(600.0), tr.span().first, tr.span().second);
+    const Epoch b = clampEpoch(last_ + Duration::seconds(600.0), tr.span().first, tr.span().second);
+    vis_.emplace(ctx, tr, ctx.linkBudget(), a, b);
+  }
+  std::vector<visibility::LosSample> los(vis_->satelliteCount());
+  vis_->evaluate((t - vis_->origin()).toSeconds(), *occluder_, los);
+  d.lnss_m = vis_->lnssGcrf((t - vis_->origin()).toSeconds()).position_m;
   // The orbit around the epoch, Moon-centred (ICRF axes), placed at the Moon of the epoch.
   const double half = 0.5 * std::min(periodOf(*orbit_), 2.0 * 86400.0);
   for (const auto& q : sample(*orbit_, t - Duration::seconds(half), t + Duration::seconds(half), 400))
     d.lnss_track_m.push_back(r_EM + q);
-  std::vector<shapes::Segment> segs;
-  for (const GpsSatellite& g : ctx.gps()) {
+  const link::LinkBudget& lb = ctx.linkBudget();
+  for (std::size_t k = 0; k < los.size(); ++k) {
+    const GpsSatellite& g = vis_->satellites()[k];
     render::SightLine l;
     l.prn = g.id();
-    l.gps_m = ctx.gpsState(g.prn, t, G).pv.position_m;
-    l.lnss_m = d.lnss_m;
+    l.gps_m = los[k].gps_m;
+    l.lnss_m = los[k].lnss_m;
+    l.blocker = los[k].block == visibility::Block::Earth  ? shapes::Blocker::Earth
+                : los[k].block == visibility::Block::Moon ? shapes::Blocker::Moon
+                                                          : shapes::Blocker::None;
+    l.behind_gps_antenna = los[k].block == visibility::Block::GpsBody;
+    if (los[k].block == visibility::Block::None) l.cn0_dbhz = los[k].link.cn0_dbhz;
+    const auto [main_deg, side_deg] = beamEdges(*lb.transmitters().of(g.block).pattern);
+    l.main_lobe_deg = main_lobe_deg_ >= 0 ? main_lobe_deg_ : main_deg;
+    l.side_lobe_deg = side_lobe_deg_ >= 0 ? side_lobe_deg_ : side_deg;
     d.lines.push_back(l);
-    segs.push_back({l.gps_m, l.lnss_m});
   }
-  std::vector<shapes::Blocker> blocked(segs.size());
-  occluder_->setPoses(d.earth_pose, d.moon_pose);
-  occluder_->occluded(segs, blocked);
-  for (std::size_t i = 0; i < segs.size(); ++i) d.lines[i].blocker = blocked[i];
-  // C/N0: the link-budget module is not in this branch yet; every line stays "unknown" (NaN).
-  d.main_lobe_deg = main_lobe_deg_;
-  d.side_lobe_deg = side_lobe_deg_;
-  d.notes = {"GCRF (Earth-centred, ICRF axes); blocking: " + std::string(occluder_->name()) + " on the scene meshes",
+  d.cn0_threshold_dbhz = lb.receiver().cn0_threshold_dbhz;
+  int above = 0, below = 0, earth = 0, moon = 0, behind = 0;
+  for (const auto& l : d.lines) {
+    if (l.behind_gps_antenna) ++behind;
+    else if (l.blocker == shapes::Blocker::Earth) ++earth;
+    else if (l.blocker == shapes::Blocker::Moon) ++moon;
+    else (l.cn0_dbhz > d.cn0_threshold_dbhz ? above : below)++;
+  }
+  lines_ = {{"utc", t.toIso8601(TimeScale::UTC, 3)}, {"clear_above_threshold", above}, {"clear_below_threshold", below},
+            {"blocked_by_earth", earth}, {"blocked_by_moon", moon}, {"behind_gps_antenna", behind},
+            {"cn0_threshold_dbhz", d.cn0_threshold_dbhz}};
+  d.main_lobe_deg = main_lobe_deg_ >= 0 ? main_lobe_deg_ : (d.lines.empty() ? 0.0 : d.lines.front().main_lobe_deg);
+  d.side_lobe_deg = side_lobe_deg_ >= 0 ? side_lobe_deg_ : (d.lines.empty() ? 0.0 : d.lines.front().side_lobe_deg);
+  d.beam_note = main_lobe_deg_ >= 0 ? "(set with --main-lobe-deg / --side-lobe-deg)"
+                                    : "(nulls of each block's transmit pattern; values of " +
+                                          (d.lines.empty() ? std::string("-") : d.lines.front().prn) + ")";
+  char thr[96];
+  std::snprintf(thr, sizeof thr, "C/N0: the scene's link budget, tracking threshold %.0f dB-Hz; light time applied",
+                lb.receiver().cn0_threshold_dbhz);
+  d.notes = {thr, "GCRF (Earth-centred, ICRF axes); blocking: " + std::string(occluder_->name()) + " on the scene meshes",
              "Earth mesh " + std::to_string(ctx.earthMesh().size()) + " triangles (" + std::string(toString(ctx.earthMesh().frame)) +
                  "), Moon mesh " + std::to_string(ctx.moonMesh().size()) + " triangles (" + std::string(toString(ctx.moonMesh().frame)) + ")"};
   return lnss_only ? render::lnssViewFigure(d, width_, height_) : render::snapshotFigure(d, width_, height_);
@@ -393,6 +444,7 @@ int RenderCommand::run() {
   }
   nlohmann::json summary = {{"view", view_}, {"satellite", orbit_->name}, {"width", width_}, {"height", height_},
                             {"msaa_samples", renderer.samples()}, {"gl", renderer.glVersion()}, {"files", written}};
+  if (!lines_.is_null()) summary["lines_of_sight"] = lines_;  // of the last picture
   std::cout << summary.dump(2) << "\n";
   return 0;
 }

@@ -17,6 +17,7 @@ constexpr std::uint32_t kLayerAll = kLayerSight | kLayerBeams | 4;
 const Rgba kNeutral{0.85f, 0.85f, 0.80f, 1.0f};
 const Rgba kBlockedEarth{0.45f, 0.52f, 0.62f, 0.9f};
 const Rgba kBlockedMoon{0.62f, 0.56f, 0.50f, 0.9f};
+const Rgba kBehindAntenna{0.35f, 0.35f, 0.35f, 0.8f};
 const Rgba kLnss{1.0f, 0.25f, 0.25f, 1.0f};
 
 // A body, with a coarse sphere for panels where it covers few pixels (a 1.3 M-triangle Moon
@@ -102,24 +103,31 @@ void snapshotContent(Figure& f, const SnapshotData& d) {
   if (d.earth_mesh) s.bodies.push_back(body(f, d.earth_mesh, d.earth_pose, d.earth_texture, Rgba{0.25f, 0.45f, 0.8f, 1}));
   if (d.moon_mesh) s.bodies.push_back(body(f, d.moon_mesh, d.moon_pose, d.moon_texture, Rgba{0.62f, 0.6f, 0.57f, 1}));
 
-  bool any_cn0 = false, any_unknown = false;
-  std::vector<std::string> by_earth, by_moon;
+  // Categories, each listed in the legend with its count (and PRNs for the blocked ones).
+  std::vector<std::string> by_earth, by_moon, behind;
+  std::size_t above = 0, below = 0, unknown = 0;
+  const bool has_threshold = std::isfinite(d.cn0_threshold_dbhz);
   // Blocked lines first, so the clear ones are drawn over them.
   for (int pass = 0; pass < 2; ++pass)
     for (const SightLine& l : d.lines) {
-      const bool blocked = l.blocker != shapes::Blocker::None;
+      const bool blocked = l.blocker != shapes::Blocker::None || l.behind_gps_antenna;
       if (blocked != (pass == 0)) continue;
       Polyline pl;
       pl.points_m = {l.gps_m, l.lnss_m};
       pl.colour = sightColour(l, d.cn0_min_dbhz, d.cn0_max_dbhz);
       pl.layers = kLayerSight;
+      pl.width_px = 2.0f;
       if (blocked) {
         pl.style = LineStyle::Dashed;
         pl.width_px = 1.5f;
-        (l.blocker == shapes::Blocker::Earth ? by_earth : by_moon).push_back(l.prn);
+        (l.behind_gps_antenna ? behind : l.blocker == shapes::Blocker::Earth ? by_earth : by_moon).push_back(l.prn);
+      } else if (!std::isfinite(l.cn0_dbhz)) {
+        ++unknown;
+      } else if (has_threshold && l.cn0_dbhz <= d.cn0_threshold_dbhz) {
+        ++below;
+        pl.width_px = 1.2f;  // clear but too weak to track: thinner
       } else {
-        pl.width_px = 2.0f;
-        (std::isfinite(l.cn0_dbhz) ? any_cn0 : any_unknown) = true;
+        ++above;
       }
       s.lines.push_back(pl);
       Marker m;
@@ -128,18 +136,20 @@ void snapshotContent(Figure& f, const SnapshotData& d) {
       m.size_px = 7.0f;
       m.label = l.prn;
       s.markers.push_back(m);
-      if (d.main_lobe_deg > 0) {
+      const double main_deg = l.main_lobe_deg > 0 ? l.main_lobe_deg : d.main_lobe_deg;
+      const double side_deg = l.side_lobe_deg > 0 ? l.side_lobe_deg : d.side_lobe_deg;
+      if (main_deg > 0) {
         // GPS antennas point at the Earth centre; the beam cones reach past the limb.
         const Eigen::Vector3d axis = d.earth_pose.translation_m - l.gps_m;
         // 31 overlapping cones: faint each, so that their overlap (the beams that reach past the
         // limb toward the LNSS) builds up instead of washing the frame out.
         const double len = 2.0 * axis.norm();
         Rgba c = blocked ? Rgba{0.6f, 0.6f, 0.6f, 0.03f} : pl.colour;
-        if (!blocked) c.a = 0.06f;
-        s.surfaces.push_back(cone(l.gps_m, axis, d.main_lobe_deg * std::numbers::pi / 180.0, len, c, kLayerBeams));
-        if (d.side_lobe_deg > d.main_lobe_deg) {
+        if (!blocked) c.a = 0.09f;
+        s.surfaces.push_back(cone(l.gps_m, axis, main_deg * std::numbers::pi / 180.0, len, c, kLayerBeams));
+        if (side_deg > main_deg) {
           c.a *= 0.3f;
-          s.surfaces.push_back(cone(l.gps_m, axis, d.side_lobe_deg * std::numbers::pi / 180.0, len, c, kLayerBeams));
+          s.surfaces.push_back(cone(l.gps_m, axis, side_deg * std::numbers::pi / 180.0, len, c, kLayerBeams));
         }
       }
     }
@@ -165,30 +175,38 @@ void snapshotContent(Figure& f, const SnapshotData& d) {
   using K = LegendEntry::Kind;
   o.legend.push_back({K::Marker, "LNSS " + d.lnss_name, kLnss, LineStyle::Solid});
   const auto count = [](std::size_t n) { return " (" + std::to_string(n) + ")"; };
-  std::size_t clear = d.lines.size() - by_earth.size() - by_moon.size();
-  if (any_cn0) o.legend.push_back({K::Line, "clear line of sight, coloured by C/N0" + count(clear), colourMap(0.8), LineStyle::Solid});
-  if (any_unknown) o.legend.push_back({K::Line, "clear line of sight, C/N0 unknown" + count(clear), kNeutral, LineStyle::Solid});
-  o.legend.push_back({K::Line, "blocked by the Earth" + count(by_earth.size()), kBlockedEarth, LineStyle::Dashed});
-  for (std::size_t i = 0; i < by_earth.size(); i += 8)
-    o.legend.push_back({K::Text, "    " + prnList({by_earth.begin() + i, by_earth.begin() + std::min(i + 8, by_earth.size())}), {}, {}});
-  o.legend.push_back({K::Line, "blocked by the Moon" + count(by_moon.size()), kBlockedMoon, LineStyle::Dashed});
-  for (std::size_t i = 0; i < by_moon.size(); i += 8)
-    o.legend.push_back({K::Text, "    " + prnList({by_moon.begin() + i, by_moon.begin() + std::min(i + 8, by_moon.size())}), {}, {}});
+  char thr[64] = "";
+  if (has_threshold) std::snprintf(thr, sizeof thr, "%.0f dB-Hz", d.cn0_threshold_dbhz);
+  if (above)
+    o.legend.push_back({K::Line, std::string("clear, C/N0 ") + (has_threshold ? std::string("above ") + thr : "known") + count(above),
+                        colourMap(0.75), LineStyle::Solid});
+  if (below) o.legend.push_back({K::Line, std::string("clear, C/N0 at or below ") + thr + " (thin)" + count(below), colourMap(0.2), LineStyle::Solid});
+  if (unknown) o.legend.push_back({K::Line, "clear, C/N0 unknown" + count(unknown), kNeutral, LineStyle::Solid});
+  const auto blockedRows = [&](const std::string& what, const std::vector<std::string>& prns, Rgba c) {
+    o.legend.push_back({K::Line, what + count(prns.size()), c, LineStyle::Dashed});
+    for (std::size_t i = 0; i < prns.size(); i += 8)
+      o.legend.push_back({K::Text, "    " + prnList({prns.begin() + i, prns.begin() + std::min(i + 8, prns.size())}), {}, {}});
+  };
+  blockedRows("blocked by the Earth", by_earth, kBlockedEarth);
+  blockedRows("blocked by the Moon", by_moon, kBlockedMoon);
+  if (!behind.empty()) blockedRows("behind the GPS antenna (> 90° off boresight)", behind, kBehindAntenna);
   if (d.main_lobe_deg > 0) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "GPS beam: main lobe %.1f\u00b0", d.main_lobe_deg);
+    std::snprintf(buf, sizeof buf, "GPS beam cones: main lobe %.1f°", d.main_lobe_deg);
     std::string txt = buf;
     if (d.side_lobe_deg > d.main_lobe_deg) {
-      std::snprintf(buf, sizeof buf, ", side lobes to %.0f\u00b0", d.side_lobe_deg);
+      std::snprintf(buf, sizeof buf, ", first side lobe to %.1f°", d.side_lobe_deg);
       txt += buf;
     }
-    o.legend.push_back({K::Text, txt + " (view from the LNSS)", {}, {}});
+    o.legend.push_back({K::Text, txt, {}, {}});
+    if (!d.beam_note.empty()) o.legend.push_back({K::Text, "    " + d.beam_note, {}, {}});
   }
-  if (any_cn0) {
+  if (above + below > 0) {
     o.colour_bar.enabled = true;
     o.colour_bar.min = d.cn0_min_dbhz;
     o.colour_bar.max = d.cn0_max_dbhz;
     o.colour_bar.label = "C/N0 [dB-Hz]";
+    if (has_threshold) o.colour_bar.marks.push_back({d.cn0_threshold_dbhz, "tracking threshold"});
   }
 }
 
@@ -221,6 +239,7 @@ Panel lnssPanel(const SnapshotData& d, const SnapshotBasis& b, int x, int y, int
 }  // namespace
 
 Rgba sightColour(const SightLine& s, double lo, double hi) {
+  if (s.behind_gps_antenna) return kBehindAntenna;
   if (s.blocker == shapes::Blocker::Earth) return kBlockedEarth;
   if (s.blocker == shapes::Blocker::Moon) return kBlockedMoon;
   if (!std::isfinite(s.cn0_dbhz)) return kNeutral;

@@ -125,7 +125,7 @@ void drawOverlay(Image& img, const Scene3D& scene, std::span<const Panel> panels
   for (const auto& e : overlay.legend) text_w = std::max(text_w, font.width(e.text, fs));
   if (overlay.colour_bar.enabled) text_w = std::max({text_w, font.width(overlay.colour_bar.label, fs), fs * 11});
   const int box_w = sw + text_w + fs * 2;
-  const int bar_h = overlay.colour_bar.enabled ? fs * 4 : 0;
+  const int bar_h = overlay.colour_bar.enabled ? fs * 5 : 0;
   const int box_h = static_cast<int>(overlay.legend.size()) * row_h + bar_h + fs;
   const int bx = overlay.legend_x >= 0 ? overlay.legend_x : img.width - box_w - fs / 2;
   const int by = overlay.legend_y >= 0 ? overlay.legend_y : fs / 2;
@@ -145,9 +145,20 @@ void drawOverlay(Image& img, const Scene3D& scene, std::span<const Panel> panels
     const ColourBar& cb = overlay.colour_bar;
     const int x0 = bx + fs / 2, x1 = bx + box_w - fs / 2, y0 = y - row_h / 2 + fs / 3;
     font.draw(img, x0, y0 + fs, cb.label, fs, white);
-    const int gy = y0 + fs * 14 / 10;
+    const int gy = y0 + fs * 22 / 10;
     for (int x = x0; x < x1; ++x)
       img.fillRect(x, gy, x + 1, gy + fs * 8 / 10, colourMap(static_cast<double>(x - x0) / std::max(1, x1 - x0 - 1)));
+    for (const auto& [v, text] : cb.marks) {
+      const double f = (v - cb.min) / std::max(cb.max - cb.min, 1e-9);
+      if (f < 0 || f > 1) continue;
+      const int mx = x0 + static_cast<int>(std::lround(f * (x1 - x0 - 1)));
+      img.fillRect(mx - 1, gy - fs / 4, mx + 1, gy + fs * 8 / 10 + fs / 4, white);
+      char val[32];
+      std::snprintf(val, sizeof val, "%.0f", v);
+      const int small = std::max(8, fs * 4 / 5);
+      font.draw(img, mx - font.width(val, small) / 2, gy + fs * 8 / 10 + fs, val, small, white);
+      font.draw(img, mx + 4, gy - fs / 3, text, small, grey);
+    }
     char lo[32], hi[32];
     std::snprintf(lo, sizeof lo, "%.0f", cb.min);
     std::snprintf(hi, sizeof hi, "%.0f", cb.max);

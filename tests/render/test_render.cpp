@@ -43,16 +43,21 @@ SightLine sight(const std::string& prn, const Eigen::Vector3d& g, const Eigen::V
   return {prn, g, l, b, cn0};
 }
 
-// The fixed small scene: an LNSS 5000 km over the Moon's pole, four GPS satellites: two clear
-// with C/N0, one clear with C/N0 unknown, one behind the Earth.
+// The fixed small scene: an LNSS 5000 km over the Moon's pole, five GPS satellites: clear with
+// C/N0 above (42) and below (12) the 15 dB-Hz threshold, clear with C/N0 unknown, blocked by the
+// Earth, and one whose line leaves behind its own antenna.
 SnapshotData fixedScene(const Bodies& b) {
   const Eigen::Vector3d L = kMoon + Eigen::Vector3d(0, 0, 5e6);
   SnapshotData d = base(b, L);
   d.lines = {sight("G01", {0, 2.66e7, 0}, L, shapes::Blocker::None, 42.0),
-             sight("G02", {0, -2.66e7, 0}, L, shapes::Blocker::None, 18.0),
+             sight("G02", {0, -2.66e7, 0}, L, shapes::Blocker::None, 12.0),
              sight("G03", {0, 0, 2.66e7}, L, shapes::Blocker::None),
-             sight("G04", {-2.66e7, 0, 0}, L, shapes::Blocker::Earth)};
-  d.main_lobe_deg = 23.5;
+             sight("G04", {-2.66e7, 0, 0}, L, shapes::Blocker::Earth),
+             sight("G05", {1.9e7, 1.9e7, 0}, L, shapes::Blocker::None)};
+  d.lines.back().behind_gps_antenna = true;
+  d.main_lobe_deg = 25.0;
+  d.side_lobe_deg = 36.0;
+  d.cn0_threshold_dbhz = 15.0;
   return d;
 }
 
@@ -84,9 +89,9 @@ Stats compare(const Image& a, const Image& b) {
 // Tolerances (see tests/data/render/README.md): llvmpipe rasterises in fixed point and is
 // bit-identical for one Mesa/LLVM build; another Mesa release or SIMD width may move MSAA coverage
 // on edges and change shading by an LSB, and another FreeType may hint glyphs differently. The
-// whole anti-aliasing contribution (4x MSAA against none) on this scene measures 0.84 mean and
-// 1.0 % of pixels: a driver change moves edges less than that. Text (FreeType) adds room: 1.5 and
-// 1.5 %. A change of content (one line blocked, one C/N0 changed) measures 4.4 and 3.3 %.
+// whole anti-aliasing contribution (4x MSAA against none) on this scene measures 0.90 mean and
+// 1.1 % of pixels: a driver change moves edges less than that. Text (FreeType) adds room: 1.5 and
+// 1.5 %. A change of content (one line blocked, one C/N0 changed) measures 4.8 and 3.4 %.
 constexpr double kMaxMeanAbs = 1.5;
 constexpr double kMaxFracDiffer = 0.015;
 

@@ -1,9 +1,13 @@
-// `lnss render` on the built binary: a small snapshot written atomically, and bad input (epoch
+// `lnss render` on the built binary: a small snapshot written atomically that counts the lines
+// of sight as `lnss visibility` does, and bad input (epoch
 // outside the scene span, unparsable epoch, zero or huge size, missing texture) as exit code 2
 // with a message naming the option or file.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "run_cli.hpp"
 
@@ -14,16 +18,39 @@ namespace fs = std::filesystem;
 const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/llo.toml";
 }  // namespace
 
-TEST(RenderCli, SmallSnapshotIsWrittenWithNoTemporaryLeft) {
+TEST(RenderCli, SnapshotIsWrittenAtomicallyAndAgreesWithLnssVisibility) {
+  // Oracle: `lnss visibility` on the same scene; its schedule lists the unblocked lines of each
+  // epoch with their C/N0. The snapshot at 00:10 must count the same clear lines, and the same
+  // number above the tracking threshold (15 dB-Hz, the scene's receiver).
   const fs::path dir = fs::temp_directory_path() / "lnss_render_cli";
   fs::remove_all(dir);
   fs::create_directories(dir);
+  const std::string elfo = std::string(LNSS_SOURCE_DIR) + "/scenes/elfo.toml";
   const fs::path out = dir / "snap.png";
-  const auto r = run("render --scene " + kScene + " --utc 2025-11-09T00:50:00 --width 160 --height 120 --out " + out.string());
+  const auto r = run("render --scene " + elfo + " --utc 2025-11-09T00:10:00 --width 160 --height 120 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_GT(fs::file_size(out), 1000u);
   EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
-  EXPECT_NE(r.out.find("\"msaa_samples\""), std::string::npos) << r.out;
+  const auto v = run("visibility --scene " + elfo + " --duration-days 0.01 --out " + (dir / "vis").string());
+  ASSERT_EQ(v.code, 0) << v.out;
+  std::ifstream csv(dir / "vis" / "schedule.csv");
+  std::string line;
+  std::getline(csv, line);  // header: utc,t_s,prn,block,visible,cn0_dbhz,...
+  int clear = 0, above = 0;
+  while (std::getline(csv, line)) {
+    if (line.rfind("2025-11-09T00:10:00.000Z,", 0) != 0) continue;
+    std::stringstream ss(line);
+    std::string field;
+    for (int i = 0; i < 6; ++i) std::getline(ss, field, ',');
+    ++clear;
+    above += std::stod(field) > 15.0;
+  }
+  ASSERT_GT(clear, 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  const auto& l = j.at("lines_of_sight");
+  EXPECT_EQ(l.at("clear_above_threshold").get<int>() + l.at("clear_below_threshold").get<int>(), clear) << r.out;
+  EXPECT_EQ(l.at("clear_above_threshold").get<int>(), above) << r.out;
+  EXPECT_EQ(j.at("msaa_samples").get<int>(), 4);
   fs::remove_all(dir);
 }
 

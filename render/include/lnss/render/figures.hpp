@@ -38,6 +38,10 @@ struct SightLine {
   Eigen::Vector3d lnss_m = Eigen::Vector3d::Zero();
   shapes::Blocker blocker = shapes::Blocker::None;
   double cn0_dbhz = std::numeric_limits<double>::quiet_NaN();  //!< NaN: unknown (neutral colour)
+  //! More than 90 deg off the GPS boresight: the signal would leave through the satellite's own
+  //! bus (no Earth/Moon test needed); drawn as blocked.
+  bool behind_gps_antenna = false;
+  double main_lobe_deg = 0.0, side_lobe_deg = 0.0;  //!< this transmitter's beam (0: SnapshotData's)
 };
 
 struct SnapshotData {
@@ -53,10 +57,12 @@ struct SnapshotData {
   Eigen::Vector3d lnss_m = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> lnss_track_m;  //!< its orbit around the epoch (may be empty)
   std::vector<SightLine> lines;               //!< one per GPS satellite
-  double cn0_min_dbhz = 10.0, cn0_max_dbhz = 45.0;  //!< colour bar range
+  double cn0_min_dbhz = 5.0, cn0_max_dbhz = 45.0;  //!< colour bar range
+  double cn0_threshold_dbhz = std::numeric_limits<double>::quiet_NaN();  //!< tracking threshold (NaN: none)
   //! GPS transmit beam half-angles drawn in the view from the LNSS (0: not drawn): the main
   //! lobe and the outer edge of the first side lobes, off the boresight (Earth centre).
   double main_lobe_deg = 0.0, side_lobe_deg = 0.0;
+  std::string beam_note;  //!< where the beam angles come from (legend)
 };
 
 //! Four panels: the Earth-Moon system, the Earth with the GPS shell, the Moon with the LNSS, the

@@ -132,6 +132,7 @@ struct ColourBar {
   bool enabled = false;
   double min = 0.0, max = 1.0;
   std::string label;
+  std::vector<std::pair<double, std::string>> marks;  //!< values marked on the bar (e.g. a threshold)
 };
 
 struct Overlay {
