@@ -2,6 +2,7 @@
 // optionally as a time-lapse. The glue between the Context (states, poses, blocking) and the
 // pure drawing layer lnss::render: every state is computed here, in one common frame.
 #include <cmath>
+#include <numbers>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "lnss/core/error.hpp"
@@ -88,20 +89,30 @@ Image readPng(const std::filesystem::path& path) {
   return decodePng(ss.str(), path.string());
 }
 
-Texture loadTexture(const std::filesystem::path& path) {
-  if (!std::filesystem::is_regular_file(path))
-    throw InputError(path.string(), 0, "texture", "an existing JPEG or PNG map", "no such file");
+Texture decodeTexture(std::string_view bytes, const std::string& name) {
   int w = 0, h = 0, n = 0;
-  stbi_uc* data = stbi_load(path.c_str(), &w, &h, &n, 3);
-  if (!data)
-    throw InputError(path.string(), 0, "texture", "a JPEG or PNG map", stbi_failure_reason());
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw InputError(name, 0, "texture", "a JPEG or PNG map under 2 GiB");
+  stbi_uc* data = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), static_cast<int>(bytes.size()),
+                                        &w, &h, &n, 3);
+  if (!data) throw InputError(name, 0, "texture", "a JPEG or PNG map", stbi_failure_reason());
   Texture t;
   t.width = w;
   t.height = h;
   t.rgb.assign(data, data + static_cast<std::size_t>(w) * h * 3);
-  t.source = path.string();
+  t.source = name;
   stbi_image_free(data);
   return t;
+}
+
+Texture loadTexture(const std::filesystem::path& path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(path.string(), 0, "texture", "an existing JPEG or PNG map", "no such file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (!in) throw InputError(path.string(), 0, "texture", "a readable JPEG or PNG map", "cannot read it");
+  return decodeTexture(ss.str(), path.string());
 }
 
 }  // namespace lnss::render

@@ -233,6 +233,16 @@ TEST(Render, BadInputIsAClearError) {
   EXPECT_THROW(loadTexture(not_png), InputError);
   EXPECT_THROW(readPng(not_png), InputError);
   EXPECT_THROW(decodePng("not a png"), InputError);
+  EXPECT_THROW(decodeTexture("not a jpeg", "x.jpg"), InputError);
+}
+
+TEST(Render, DebianTextureMapsDecode) {
+  // The default maps of `lnss render` (xplanet-images, openuniverse-common; scripts/setup.sh).
+  const Texture earth = loadTexture("/usr/share/xplanet/images/earth.jpg");
+  EXPECT_EQ(earth.width, 2 * earth.height) << "equirectangular";
+  const Texture moon = loadTexture("/usr/share/openuniverse/textures/moon.jpg");
+  EXPECT_EQ(moon.width, 2 * moon.height);
+  EXPECT_EQ(moon.rgb.size(), static_cast<std::size_t>(moon.width) * moon.height * 3) << "grey expanded to RGB";
 }
 
 TEST(Render, FontSearchHonoursLnssFont) {

@@ -56,5 +56,7 @@ struct Texture {
 };
 //! Loads a JPEG/PNG map; InputError (file, field "texture") if missing or undecodable.
 Texture loadTexture(const std::filesystem::path& path);
+//! Decodes JPEG/PNG bytes into a map; InputError (`name`, field "texture") if undecodable.
+Texture decodeTexture(std::string_view bytes, const std::string& name);
 
 }  // namespace lnss::render
