@@ -13,7 +13,6 @@ namespace {
 
 constexpr std::uint32_t kLayerSight = 1;  // lines of sight (not in the view from the LNSS)
 constexpr std::uint32_t kLayerBeams = 2;  // GPS beam cones (only in the view from the LNSS)
-constexpr std::uint32_t kLayerAll = kLayerSight | kLayerBeams | 4;
 
 const Rgba kNeutral{0.85f, 0.85f, 0.80f, 1.0f};
 const Rgba kBlockedEarth{0.45f, 0.52f, 0.62f, 0.9f};
