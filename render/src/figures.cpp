@@ -341,13 +341,16 @@ Figure orbitFigure(const OrbitPlot& p, int W, int H) {
       for (const auto& m : p.markers) take(m.position_m);
     }
     const double aspect = static_cast<double>(pan.width) / pan.height;
+    // Axes about a third of the content's height; their ends and names join the bounding box so
+    // that they stay inside the panel.
+    const double length = niceStep(0.3 * 1.15 * std::max(y1 - y0, (x1 - x0) / aspect), 1);
+    for (int k = 0; k < 3; ++k) take(origin + Eigen::Vector3d::Unit(k) * (1.15 * length));
     Camera c = orthoAt(origin + right * (0.5 * (x0 + x1)) + up * (0.5 * (y0 + y1)), eye, Eigen::Vector3d::UnitZ(),
-                       1.15 * std::max(y1 - y0, (x1 - x0) / aspect));
+                       1.12 * std::max(y1 - y0, (x1 - x0) / aspect));
     pan.camera = c;
     pan.axes.enabled = true;
     pan.axes.origin_m = origin;
-    // Axes about a third of the view, so their labels stay inside the panel.
-    pan.axes.length_m = niceStep(0.3 * c.ortho_height_m, 1);
+    pan.axes.length_m = length;
     pan.axes.names = p.axis_names;
     if (i == 1) {
       for (const auto& z : p.zoom_tracks) pan.title += (pan.title.empty() ? "" : ", ") + z;
