@@ -183,7 +183,7 @@ render::Figure RenderCommand::snapshot(const Epoch& t, bool lnss_only) {
   vis_->evaluate((t - vis_->origin()).toSeconds(), *occluder_, los);
   d.lnss_m = vis_->lnssGcrf((t - vis_->origin()).toSeconds()).position_m;
   // The orbit around the epoch, Moon-centred (ICRF axes), placed at the Moon of the epoch.
-  const double half = 0.5 * std::min(periodOf(*orbit_), 2.0 * 86400.0);
+  const double half = 0.5 * periodOf(*orbit_);  // the whole orbit, centred on the epoch
   for (const auto& q : sample(*orbit_, t - Duration::seconds(half), t + Duration::seconds(half), 400))
     d.lnss_track_m.push_back(r_EM + q);
   const link::LinkBudget& lb = ctx.linkBudget();
