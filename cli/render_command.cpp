@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <unistd.h>
 
 #include "lnss/context/context.hpp"
 #include "lnss/core/error.hpp"

@@ -4,6 +4,7 @@
 // with a message naming the option or file.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -51,6 +52,22 @@ TEST(RenderCli, SnapshotIsWrittenAtomicallyAndAgreesWithLnssVisibility) {
   EXPECT_EQ(l.at("clear_above_threshold").get<int>() + l.at("clear_below_threshold").get<int>(), clear) << r.out;
   EXPECT_EQ(l.at("clear_above_threshold").get<int>(), above) << r.out;
   EXPECT_EQ(j.at("msaa_samples").get<int>(), 4);
+  fs::remove_all(dir);
+}
+
+TEST(RenderCli, TimeLapseWritesNumberedFrames) {
+  const fs::path dir = fs::temp_directory_path() / "lnss_render_lapse";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto r = run("render --scene " + kScene + " --utc 2025-11-09T00:00:00 --view orbits --span-s 1200 --frame-step-s 600 "
+                     "--width 160 --height 120 --out " + (dir / "lapse.png").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"lapse_0000.png", "lapse_0001.png", "lapse_0002.png"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_FALSE(fs::exists(dir / "lapse_0003.png"));
+  EXPECT_FALSE(fs::exists(dir / "lapse.png"));
+  // The MP4 exists exactly when ffmpeg is on PATH (it is never installed by the project).
+  const bool ffmpeg = std::system("command -v ffmpeg > /dev/null 2>&1") == 0;
+  EXPECT_EQ(fs::exists(dir / "lapse.mp4"), ffmpeg) << r.out;
   fs::remove_all(dir);
 }
 
