@@ -13,3 +13,8 @@ target_compile_definitions(bench_orbit PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(bench_occlusion bench_occlusion.cpp)
 target_link_libraries(bench_occlusion PRIVATE lnss::shapes benchmark::benchmark)
 target_include_directories(bench_occlusion PRIVATE ${PROJECT_SOURCE_DIR}/tests/shapes/occlusion)
+
+# A full 61-day visibility timeline per paper orbit, by stage (tables, timeline, outputs).
+add_executable(bench_visibility bench_visibility.cpp)
+target_link_libraries(bench_visibility PRIVATE lnss::visibility benchmark::benchmark)
+target_compile_definitions(bench_visibility PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

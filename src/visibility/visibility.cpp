@@ -22,14 +22,12 @@ double seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
 
-orbit::Trajectory bodyTable(const Context& ctx, Body body, const Epoch& a, const Epoch& b, double step_s) {
-  const int n = static_cast<int>(std::ceil((b - a).toSeconds() / step_s)) + 1;
-  std::vector<orbit::Trajectory::Node> nodes(static_cast<std::size_t>(n) + 1);
-  tbb::parallel_for(0, n + 1, [&](int i) {
-    const Epoch t = a + Duration::seconds(step_s * i);
-    nodes[i] = {t, ctx.bodyState(body, Body::Earth, t), std::nullopt};
-  });
-  return orbit::Trajectory(FrameId::GCRF, std::move(nodes), {}, "ephemeris table");
+// Geocentric Moon or Sun states every step_s over [t0_s, t1_s] (seconds from `origin`).
+UniformHermiteTable bodyTable(const Context& ctx, Body body, const Epoch& origin, double t0_s, double t1_s, double step_s) {
+  const int n = static_cast<int>(std::ceil((t1_s - t0_s) / step_s)) + 1;
+  std::vector<PosVel> nodes(static_cast<std::size_t>(n) + 1);
+  tbb::parallel_for(0, n + 1, [&](int i) { nodes[i] = ctx.bodyState(body, Body::Earth, origin + Duration::seconds(t0_s + step_s * i)); });
+  return UniformHermiteTable(t0_s, step_s, std::move(nodes));
 }
 
 }  // namespace
@@ -66,8 +64,10 @@ VisibilityModel::VisibilityModel(const Context& ctx, const orbit::Trajectory& ln
                                  const Epoch& start, const Epoch& stop, VisibilitySettings settings)
     : start_(start),
       sats_(ctx.gps()),
-      moon_(bodyTable(ctx, Body::Moon, start - Duration::hours(1), stop + Duration::hours(1), 600.0)),
-      sun_(bodyTable(ctx, Body::Sun, start - Duration::hours(2), stop + Duration::hours(2), 3600.0)),
+      // Cubic Hermite error h^4/384 max|x^(4)|: Moon (600 s nodes) ~1e-5 m; Sun (1 h) ~1 m, used
+      // only for the yaw-steering direction.
+      moon_(bodyTable(ctx, Body::Moon, start, -3600.0, (stop - start).toSeconds() + 3600.0, 600.0)),
+      sun_(bodyTable(ctx, Body::Sun, start, -7200.0, (stop - start).toSeconds() + 7200.0, 3600.0)),
       lnss_(lnss_mci),
       earth_rot_(ctx.frames(), ctx.earthMesh().frame, FrameId::GCRF, start - Duration::hours(1), stop + Duration::hours(1), Duration::hours(1)),
       moon_rot_(ctx.frames(), ctx.moonMesh().frame, FrameId::GCRF, start - Duration::hours(1), stop + Duration::hours(1), Duration::hours(1)),
@@ -83,46 +83,61 @@ VisibilityModel::VisibilityModel(const Context& ctx, const orbit::Trajectory& ln
   for (const GpsSatellite& s : sats_) link::GpsTransmitters::blockIndex(s.block);  // refuses unknown blocks up front
   // GPS tables: ECEF states from the constellation's provider, rotated to GCRF with the
   // Earth attitude table (r_G = R r_E, v_G = R (v_E + w x r_E)); cubic Hermite between
-  // nodes. Light time reaches ~1.4 s before the first reception epoch: one node of margin.
-  const Epoch a = start - Duration::seconds(settings_.gps_node_step_s), b = stop + Duration::seconds(settings_.gps_node_step_s);
-  const int n = static_cast<int>(std::ceil((b - a).toSeconds() / settings_.gps_node_step_s));
-  std::vector<std::vector<orbit::Trajectory::Node>> nodes(sats_.size());
+  // nodes (300 s: h^4/384 max|x^(4)| = 0.25 m for a 12 h orbit). Light time reaches ~1.4 s
+  // before the first reception epoch: one node of margin.
+  const double h = settings_.gps_node_step_s, t0 = -h;
+  const int n = static_cast<int>(std::ceil(((stop - start).toSeconds() + 2 * h) / h));
+  std::vector<std::vector<PosVel>> nodes(sats_.size(), std::vector<PosVel>(static_cast<std::size_t>(n) + 1));
   const Eigen::Vector3d w(0, 0, kEarthRotation_radps);
-  for (auto& v : nodes) v.resize(static_cast<std::size_t>(n) + 1);
   tbb::parallel_for(0, n + 1, [&](int i) {
-    const Epoch t = a + Duration::seconds(settings_.gps_node_step_s * i);
-    const Eigen::Matrix3d R = earth_rot_.rotation((t - start_).toSeconds());
+    const double t_s = t0 + h * i;
+    const Epoch t = start_ + Duration::seconds(t_s);
+    const Eigen::Matrix3d R = earth_rot_.rotation(t_s);
     for (std::size_t k = 0; k < sats_.size(); ++k) {
       const PosVel e = ctx.gpsOrbits().stateEcef(sats_[k].prn, t);
-      nodes[k][i] = {t, {R * e.position_m, R * (e.velocity_mps + w.cross(e.position_m))}, std::nullopt};
+      nodes[k][i] = {R * e.position_m, R * (e.velocity_mps + w.cross(e.position_m))};
     }
   });
   gps_.reserve(sats_.size());
-  for (std::size_t k = 0; k < sats_.size(); ++k)
-    gps_.emplace_back(FrameId::GCRF, std::move(nodes[k]), orbit::InterpolationSettings{}, sats_[k].id() + " table");
+  for (std::size_t k = 0; k < sats_.size(); ++k) gps_.emplace_back(t0, h, std::move(nodes[k]));
+}
+
+UniformHermiteTable::UniformHermiteTable(double t0_s, double step_s, std::vector<PosVel> nodes)
+    : t0_s_(t0_s), h_s_(step_s), n_(std::move(nodes)) {
+  if (n_.size() < 2 || !(h_s_ > 0)) throw UsageError("UniformHermiteTable: needs >= 2 nodes and a positive step");
+}
+
+PosVel UniformHermiteTable::at(double t_s) const {
+  const double x = (t_s - t0_s_) / h_s_;
+  const std::size_t i = static_cast<std::size_t>(std::clamp(std::floor(x), 0.0, static_cast<double>(n_.size() - 2)));
+  const double s = x - static_cast<double>(i), s2 = s * s, s3 = s2 * s;
+  const PosVel& a = n_[i];
+  const PosVel& b = n_[i + 1];
+  // Cubic Hermite basis on [0, 1] (the same polynomial as orbit::Trajectory's cubic case).
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -d00, d11 = 3 * s2 - 2 * s;
+  return {h00 * a.position_m + (h10 * h_s_) * a.velocity_mps + h01 * b.position_m + (h11 * h_s_) * b.velocity_mps,
+          (d00 / h_s_) * a.position_m + d10 * a.velocity_mps + (d01 / h_s_) * b.position_m + d11 * b.velocity_mps};
 }
 
 PosVel VisibilityModel::lnssGcrf(double t_s) const {
-  const Epoch t = start_ + Duration::seconds(t_s);
-  return lnss_.state(t) + moon_.state(t);
+  return lnss_.state(start_ + Duration::seconds(t_s)) + moon_.at(t_s);
 }
 
-PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const {
-  return gps_[sat].state(start_ + Duration::seconds(t_s));
-}
+PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const { return gps_[sat].at(t_s); }
 
 shapes::EpochPoses VisibilityModel::poses(double t_s, const PosVel& lnss) const {
   // The Earth where the signal passes it (about |r_LNSS|/c before reception); the Moon at
   // reception (the lines pass the Moon within ~0.2 s of it; it turns by < 1 mm meanwhile).
   const double te = t_s - (settings_.light_time ? lnss.position_m.norm() / kC : 0.0);
   return {shapes::BodyPose{earth_rot_.rotation(te), Eigen::Vector3d::Zero()},
-          shapes::BodyPose{moon_rot_.rotation(t_s), moon_.state(start_ + Duration::seconds(t_s)).position_m}};
+          shapes::BodyPose{moon_rot_.rotation(t_s), moon_.at(t_s).position_m}};
 }
 
 Eigen::Vector3d VisibilityModel::sunAt(double t_s) const {
   // For the yaw-steering azimuth only: taken once per epoch ~1.3 s before reception (the Sun
   // direction seen from a GPS satellite turns by 1e-5 rad per second at most).
-  return sun_.state(start_ + Duration::seconds(t_s - 1.3)).position_m;
+  return sun_.at(t_s - 1.3).position_m;
 }
 
 LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,

@@ -54,6 +54,20 @@ struct LosSample {
   Eigen::Vector3d lnss_m = Eigen::Vector3d::Zero();  //!< LNSS antenna at reception, GCRF
 };
 
+/*! States on a uniform time grid, cubic Hermite between nodes (positions and velocities):
+ *  the hot-loop form of an orbit::Trajectory for tables the run builds itself (direct index,
+ *  time as double seconds from the run's origin, no Epoch arithmetic per call). */
+class UniformHermiteTable {
+ public:
+  UniformHermiteTable() = default;
+  UniformHermiteTable(double t0_s, double step_s, std::vector<PosVel> nodes);
+  PosVel at(double t_s) const;  //!< clamped to the first / last interval
+
+ private:
+  double t0_s_ = 0.0, h_s_ = 1.0;
+  std::vector<PosVel> n_;
+};
+
 //! Everything sampled once for a run: GPS, Moon and Sun state tables, Earth and Moon attitude
 //! tables, the LNSS trajectory, and the link budget. Evaluation is const (thread-safe); the
 //! Occluder passed in carries the per-epoch poses.
@@ -87,8 +101,8 @@ class VisibilityModel {
   Eigen::Vector3d sunAt(double t_s) const;
   Epoch start_;
   std::vector<GpsSatellite> sats_;
-  std::vector<orbit::Trajectory> gps_;  //!< GCRF
-  orbit::Trajectory moon_, sun_;        //!< geocentric, GCRF
+  std::vector<UniformHermiteTable> gps_;  //!< GCRF
+  UniformHermiteTable moon_, sun_;        //!< geocentric, GCRF
   const orbit::Trajectory& lnss_;       //!< MoonInertial
   RotationTable earth_rot_, moon_rot_;  //!< body-fixed -> GCRF
   const link::LinkBudget& link_;
