@@ -1,5 +1,6 @@
 # Modules, lowest first; each links only downward:
-#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss; all <- context <- cli
+#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss; time <- timing;
+#   all <- context <- cli
 add_subdirectory(core)
 add_subdirectory(time)
 add_subdirectory(frames)
@@ -7,4 +8,5 @@ add_subdirectory(ephem)
 add_subdirectory(gnss)
 add_subdirectory(orbit)
 add_subdirectory(scene)
+add_subdirectory(timing)
 add_subdirectory(context)

@@ -1,0 +1,7 @@
+# The timing filter (issue 6): clock models, true clocks, simulated residuals, the two-state
+# Kalman time transfer, metrics, and the lnss-schedule/1 reader.
+lnss_add_module(timing
+  SOURCES clock.cpp allan.cpp process_noise.cpp truth.cpp measurement.cpp filter.cpp
+          schedule.cpp run.cpp metrics.cpp
+  LINKS lnss::core lnss::time Eigen3::Eigen
+  PRIVATE_LINKS tomlplusplus::tomlplusplus)

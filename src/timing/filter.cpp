@@ -1,0 +1,55 @@
+#include "lnss/timing/filter.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "lnss/core/error.hpp"
+#include "lnss/timing/process_noise.hpp"
+
+namespace lnss::timing {
+namespace {
+
+// One scalar measurement z of state component i with variance r, Joseph form.
+void scalarUpdate(Eigen::Vector2d& x, Eigen::Matrix2d& P, int i, double z, double r) {
+  const double S = P(i, i) + r;
+  const Eigen::Vector2d K = P.col(i) / S;
+  x += K * (z - x(i));
+  Eigen::Matrix2d A = Eigen::Matrix2d::Identity();
+  A.col(i) -= K;  // I - K H with H = e_i^T
+  P = A * P * A.transpose() + (r * K) * K.transpose();
+}
+
+}  // namespace
+
+void checkCovariance(const Eigen::Matrix2d& P, const char* where) {
+  const bool finite = P.allFinite();
+  const double scale = std::sqrt(std::abs(P(0, 0) * P(1, 1)));
+  const bool symmetric = std::abs(P(0, 1) - P(1, 0)) <= 1e-9 * scale;
+  const double det = P(0, 0) * P(1, 1) - P(0, 1) * P(1, 0);
+  if (!finite || !symmetric || !(P(0, 0) > 0.0) || !(P(1, 1) > 0.0) || !(det > 0.0)) {
+    throw NumericalError(std::string("clock covariance not symmetric positive definite after ") + where +
+                         ": P = [" + std::to_string(P(0, 0)) + ", " + std::to_string(P(0, 1)) + "; " +
+                         std::to_string(P(1, 0)) + ", " + std::to_string(P(1, 1)) + "]");
+  }
+}
+
+ClockState predict(const ClockState& s, const ClockModel& clock, Duration dt) {
+  const double dt_s = dt.toSeconds();
+  const Eigen::Matrix2d F = transition(dt_s);
+  ClockState out;
+  out.epoch = s.epoch + dt;
+  out.x = F * s.x;
+  out.P = F * s.P * F.transpose() + processNoise(clock, dt_s);
+  return out;
+}
+
+ClockState update(const ClockState& s, std::span<const ClockMeasurement> z) {
+  ClockState out = s;
+  for (const ClockMeasurement& m : z) {
+    scalarUpdate(out.x, out.P, kBias, m.pr_residual_m, m.pr_variance_m2);
+    if (m.has_rate) scalarUpdate(out.x, out.P, kDrift, m.rate_residual_mps, m.rate_variance_m2ps2);
+  }
+  return out;
+}
+
+}  // namespace lnss::timing

@@ -1,0 +1,82 @@
+// lnss/timing/measurement.hpp — simulated pseudorange / pseudorange-rate clock residuals.
+//
+// Concept: with position aiding (the LNSS ephemeris gives the geometric range and range rate
+// to each GPS satellite), the residual "measured minus predicted" of a visible satellite is
+//   pseudorange:      z_rho  = bias_m    + e_dll + e_sis + e_eph        [m]
+//   pseudorange rate: z_rate = drift_mps + e_fll + e_sisr + e_ephv      [m/s]
+// with independent zero-mean Gaussian errors whose variances add into a diagonal,
+// C/N0-dependent (hence time-varying) measurement covariance R (the paper, sec. 2; its
+// ref. bhamidipati2021design). The ephemeris errors are drawn per measurement (white), as the
+// filter models them; their real correlation over an orbit arc is not modelled.
+//
+// Tracking jitter (thermal noise only, BPSK(1) L1 C/A):
+//  * DLL, non-coherent early-minus-late power discriminator, infinite front-end bandwidth
+//    (Kaplan & Hegarty, "Understanding GPS/GNSS", 3rd ed. 2017, ch. 8 (code tracking loop
+//    thermal noise); Betz & Kolodziejski 2009 in the wide-band limit):
+//      sigma_dll = L_chip sqrt( B_L (1 - 0.5 B_L T) d / (2 C/N0) [1 + 2 / (T C/N0 (2 - d))] )
+//  * FLL carrier-frequency tracking (Kaplan & Hegarty 3rd ed. ch. 8, FLL tracking loop
+//    measurement errors):
+//      sigma_fll = lambda_L1 / (2 pi T) sqrt( 4 F B_n / (C/N0) [1 + 1 / (T C/N0)] )
+//    F = 1 at high C/N0, 2 near threshold (the paper's signals sit at 15-25 dB-Hz: default 2).
+// C/N0 linear in Hz (10^(cn0_dbhz/10)), T the coherent integration time, d the early-late
+// spacing in chips, L_chip = c / 1.023 MHz, lambda_L1 = c / 1575.42 MHz.
+//
+//   MeasurementSettings s;            // documented defaults
+//   s.validate();
+//   double sigma_m = pseudorangeSigma_m(s, 20.0);
+#pragma once
+
+#include <random>
+
+namespace lnss::timing {
+
+struct MeasurementSettings {
+  // DLL: a narrow, ephemeris-aided loop, our choice in the range used for weak-signal space
+  // receivers (the paper's refs. capuano2015feasibility, capuano2016gnss); 20 ms = one data bit.
+  double dll_bandwidth_hz = 0.25;       //!< [Hz] DLL noise bandwidth B_L
+  double dll_spacing_chips = 0.5;       //!< [chip] early-late spacing d, in (0, 1]
+  double dll_integration_s = 0.02;      //!< [s] coherent integration T (one C/A data bit)
+  // FLL: an aided frequency loop at 1 Hz (our choice; same sources).
+  double fll_bandwidth_hz = 1.0;        //!< [Hz] FLL noise bandwidth B_n
+  double fll_integration_s = 0.02;      //!< [s] FLL predetection integration T
+  double fll_f_factor = 2.0;            //!< [1] F: 1 at high C/N0, 2 near threshold
+  // GPS signal in space: SPS Performance Standard (2020) URE <= ~0.6-1 m rms in recent years
+  // (1.0 m, rounded up) and URRE <= 0.006 m/s (95 %, any 3 s; used as 1 sigma, conservative).
+  double sis_range_sigma_m = 1.0;       //!< [m]
+  double sis_rate_sigma_mps = 0.006;    //!< [m/s]
+  // LNSS ephemeris used for position aiding: the paper's s_eph = 3 m; the velocity counterpart
+  // 5 mm/s is our assumption (mm/s-level lunar orbit determination), not from the paper.
+  double eph_sigma_m = 3.0;             //!< [m]
+  double eph_velocity_sigma_mps = 0.005;  //!< [m/s]
+  bool use_range_rate = true;           //!< also update with pseudorange-rate residuals
+
+  //! Throws InputError naming every bad field (non-positive bandwidths, spacing outside
+  //! (0, 1], B_L T >= 2, negative sigmas, NaN).
+  void validate() const;
+};
+
+//! C/N0 [dB-Hz] -> [Hz].
+double cn0Linear_hz(double cn0_dbhz);
+//! DLL thermal code jitter [m] at cn0_dbhz.
+double dllJitter_m(const MeasurementSettings& s, double cn0_dbhz);
+//! FLL thermal frequency jitter as range rate [m/s] at cn0_dbhz.
+double fllJitter_mps(const MeasurementSettings& s, double cn0_dbhz);
+//! sqrt(dll^2 + sis^2 + eph^2) [m].
+double pseudorangeSigma_m(const MeasurementSettings& s, double cn0_dbhz);
+//! sqrt(fll^2 + sis_rate^2 + eph_velocity^2) [m/s].
+double rangeRateSigma_mps(const MeasurementSettings& s, double cn0_dbhz);
+
+//! One satellite's residual pair and its (diagonal) covariance.
+struct ClockMeasurement {
+  double pr_residual_m = 0.0;         //!< [m]
+  double pr_variance_m2 = 0.0;        //!< [m^2]
+  double rate_residual_mps = 0.0;     //!< [m/s]
+  double rate_variance_m2ps2 = 0.0;   //!< [m^2/s^2]
+  bool has_rate = false;
+};
+
+//! Simulates the residuals of one satellite at cn0_dbhz for the true clock (bias_m, drift_mps).
+ClockMeasurement simulateMeasurement(const MeasurementSettings& s, double cn0_dbhz, double true_bias_m,
+                                     double true_drift_mps, std::mt19937_64& rng);
+
+}  // namespace lnss::timing

@@ -1,0 +1,74 @@
+// lnss/timing/schedule.hpp — the measurement schedule (lnss-schedule/1) and the filter's view.
+//
+// Concept: docs/schedule-format.md. One CSV row per grid epoch and GPS satellite whose line of
+// sight is not blocked; `visible` = 1 when the tracking rule holds, and only those rows are
+// measurements. The reader is strict: the header must be exactly the 13 columns of
+// lnss-schedule/1 in order; every field must parse completely (no NaN/inf, no spaces); t_s >= 0
+// and non-decreasing, PRN 1..32 strictly increasing within an epoch, block in {IIR, IIR-M, IIF,
+// III}, visible 0 or 1, utc consistent with t_s (one start epoch, to 1 ms). Any violation is an
+// InputError naming file, line, column and what was expected. CRLF line ends are accepted.
+//
+//   Schedule s = readSchedule("out/elfo/schedule.csv");
+//   TrackingPlan plan = trackingPlan(s, 60.0, s.rows.back().t_s);   // visible C/N0 per step
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lnss/time/epoch.hpp"
+
+namespace lnss::timing {
+
+//! The header of lnss-schedule/1, the format's fingerprint.
+inline constexpr std::string_view kScheduleHeader =
+    "utc,t_s,prn,block,visible,cn0_dbhz,range_m,range_rate_mps,off_boresight_deg,tx_azimuth_deg,"
+    "rx_off_boresight_deg,tx_gain_dbi,rx_gain_dbi";
+
+struct ScheduleRow {
+  double t_s = 0.0;                 //!< [s] since the scenario start
+  int prn = 0;                      //!< 1..32
+  std::uint8_t block = 0;           //!< index into kGpsBlocks
+  bool visible = false;             //!< the tracking rule holds
+  double cn0_dbhz = 0.0;            //!< [dB-Hz]
+  double range_m = 0.0;             //!< [m]
+  double range_rate_mps = 0.0;      //!< [m/s]
+  double off_boresight_deg = 0.0;   //!< [deg] at the GPS satellite
+  double tx_azimuth_deg = 0.0;      //!< [deg]
+  double rx_off_boresight_deg = 0.0;  //!< [deg] at the LNSS
+  double tx_gain_dbi = 0.0;         //!< [dBi]
+  double rx_gain_dbi = 0.0;         //!< [dBi]
+};
+
+inline constexpr std::string_view kGpsBlocks[] = {"IIR", "IIR-M", "IIF", "III"};
+
+struct Schedule {
+  std::string file;
+  std::optional<Epoch> start;  //!< scenario start (utc - t_s of the rows); empty for no rows
+  std::vector<ScheduleRow> rows;
+};
+
+Schedule parseSchedule(std::string_view text, const std::string& file);
+Schedule readSchedule(const std::string& path);
+
+/*! The filter's view of a schedule on its grid t_k = k step_s, k = 0..n_steps: the C/N0 of
+ *  the visible satellites at each step, in compressed rows (step k's values are
+ *  cn0_dbhz[offsets[k] .. offsets[k+1])). Rows at times off the grid (t_s not a multiple of
+ *  step_s to 1e-6 s) or past the span are not measurements; they are counted. */
+struct TrackingPlan {
+  double step_s = 60.0;                 //!< [s]
+  std::size_t n_steps = 0;              //!< grid epochs 0..n_steps
+  std::vector<std::size_t> offsets;     //!< size n_steps + 2
+  std::vector<double> cn0_dbhz;         //!< [dB-Hz] visible satellites, step by step
+  std::size_t rows_off_grid = 0;        //!< visible rows not on the grid
+  std::size_t rows_after_span = 0;      //!< visible rows after t = n_steps * step_s
+  std::size_t visibleAt(std::size_t k) const { return offsets[k + 1] - offsets[k]; }
+};
+
+//! Builds the plan over [0, duration_s] (n_steps = floor(duration_s / step_s)).
+TrackingPlan trackingPlan(const Schedule& s, double step_s, double duration_s);
+
+}  // namespace lnss::timing

@@ -1,0 +1,168 @@
+#include "lnss/timing/schedule.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "lnss/core/error.hpp"
+#include "read_file.hpp"
+
+namespace lnss::timing {
+namespace {
+
+constexpr std::array<std::string_view, 13> kColumns{
+    "utc", "t_s", "prn", "block", "visible", "cn0_dbhz", "range_m", "range_rate_mps",
+    "off_boresight_deg", "tx_azimuth_deg", "rx_off_boresight_deg", "tx_gain_dbi", "rx_gain_dbi"};
+
+struct LineParser {
+  const std::string& file;
+  std::size_t line;
+
+  [[noreturn]] void fail(std::size_t col, const std::string& expected, std::string_view got) const {
+    throw InputError(file, line, std::string(kColumns[col]), expected, "got '" + std::string(got) + "'");
+  }
+  double number(std::size_t col, std::string_view f) const {
+    double v = 0.0;
+    const auto [p, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
+    if (f.empty() || ec != std::errc() || p != f.data() + f.size() || !std::isfinite(v))
+      fail(col, "a finite decimal number", f);
+    return v;
+  }
+};
+
+}  // namespace
+
+Schedule parseSchedule(std::string_view text, const std::string& file) {
+  Schedule s;
+  s.file = file;
+  std::size_t pos = 0, line_no = 0;
+  auto nextLine = [&](std::string_view& out) -> bool {
+    if (pos >= text.size()) return false;
+    std::size_t e = text.find('\n', pos);
+    if (e == std::string_view::npos) e = text.size();
+    out = text.substr(pos, e - pos);
+    if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
+    pos = e + 1;
+    ++line_no;
+    return true;
+  };
+  std::string_view line;
+  if (!nextLine(line)) throw InputError(file, 1, "header", std::string(kScheduleHeader), "the file is empty");
+  if (line != kScheduleHeader)
+    throw InputError(file, 1, "header", "the lnss-schedule/1 header '" + std::string(kScheduleHeader) + "'",
+                     "got '" + std::string(line.substr(0, 300)) + "'");
+  std::string_view prev_utc;
+  double prev_t = -1.0;
+  int prev_prn = 0;
+  std::array<std::string_view, kColumns.size()> f;
+  while (nextLine(line)) {
+    if (line.empty()) {
+      if (pos >= text.size()) break;  // the final newline
+      throw InputError(file, line_no, "", "a data row", "got an empty line");
+    }
+    const LineParser lp{file, line_no};
+    std::size_t n = 0, start = 0;
+    for (std::size_t i = 0; i <= line.size(); ++i) {
+      if (i == line.size() || line[i] == ',') {
+        if (n == f.size())
+          throw InputError(file, line_no, "", std::to_string(kColumns.size()) + " comma-separated fields", "got more");
+        f[n++] = line.substr(start, i - start);
+        start = i + 1;
+      }
+    }
+    if (n != f.size())
+      throw InputError(file, line_no, "", std::to_string(kColumns.size()) + " comma-separated fields",
+                       "got " + std::to_string(n));
+    ScheduleRow r;
+    r.t_s = lp.number(1, f[1]);
+    if (r.t_s < 0.0) lp.fail(1, "t_s >= 0", f[1]);
+    {
+      const auto [p, ec] = std::from_chars(f[2].data(), f[2].data() + f[2].size(), r.prn);
+      if (f[2].empty() || ec != std::errc() || p != f[2].data() + f[2].size() || r.prn < 1 || r.prn > 32)
+        lp.fail(2, "a GPS PRN, an integer 1..32", f[2]);
+    }
+    bool block_ok = false;
+    for (std::size_t b = 0; b < std::size(kGpsBlocks); ++b)
+      if (f[3] == kGpsBlocks[b]) {
+        r.block = static_cast<std::uint8_t>(b);
+        block_ok = true;
+      }
+    if (!block_ok) lp.fail(3, "a GPS block: IIR, IIR-M, IIF or III", f[3]);
+    if (f[4] != "0" && f[4] != "1") lp.fail(4, "0 or 1", f[4]);
+    r.visible = f[4] == "1";
+    r.cn0_dbhz = lp.number(5, f[5]);
+    r.range_m = lp.number(6, f[6]);
+    if (r.range_m <= 0.0) lp.fail(6, "a range > 0", f[6]);
+    r.range_rate_mps = lp.number(7, f[7]);
+    r.off_boresight_deg = lp.number(8, f[8]);
+    if (r.off_boresight_deg < 0.0 || r.off_boresight_deg > 180.0) lp.fail(8, "an angle in [0, 180] deg", f[8]);
+    r.tx_azimuth_deg = lp.number(9, f[9]);
+    r.rx_off_boresight_deg = lp.number(10, f[10]);
+    if (r.rx_off_boresight_deg < 0.0 || r.rx_off_boresight_deg > 180.0) lp.fail(10, "an angle in [0, 180] deg", f[10]);
+    r.tx_gain_dbi = lp.number(11, f[11]);
+    r.rx_gain_dbi = lp.number(12, f[12]);
+
+    if (r.t_s < prev_t)
+      lp.fail(1, "rows sorted by t_s (previous row: t_s " + std::to_string(prev_t) + ")", f[1]);
+    if (r.t_s == prev_t && r.prn <= prev_prn)
+      lp.fail(2, "PRNs strictly increasing within an epoch (previous row: PRN " + std::to_string(prev_prn) + ")", f[2]);
+    // utc must be start + t_s: parse it once per epoch (rows of one epoch share the string).
+    if (f[0] != prev_utc || r.t_s != prev_t) {
+      Epoch e;
+      try {
+        e = Epoch::parse(f[0], TimeScale::UTC);
+      } catch (const InputError& err) {
+        lp.fail(0, "an ISO 8601 UTC epoch (" + err.expected() + ")", f[0]);
+      }
+      if (!s.start) {
+        s.start = e - Duration::seconds(r.t_s);
+      } else if (std::abs(((e - *s.start) - Duration::seconds(r.t_s)).toSeconds()) > 1.0005e-3) {
+        lp.fail(0, "utc = start + t_s to 1 ms (start " + s.start->toIso8601(TimeScale::UTC, 3) + ")", f[0]);
+      }
+      prev_utc = f[0];
+    }
+    prev_t = r.t_s;
+    prev_prn = r.prn;
+    s.rows.push_back(r);
+  }
+  return s;
+}
+
+Schedule readSchedule(const std::string& path) {
+  return parseSchedule(detail::readWholeFile(path, "a readable schedule file (lnss-schedule/1 CSV)"), path);
+}
+
+TrackingPlan trackingPlan(const Schedule& s, double step_s, double duration_s) {
+  TrackingPlan p;
+  p.step_s = step_s;
+  p.n_steps = static_cast<std::size_t>(std::floor(duration_s / step_s + 1e-9));
+  p.offsets.assign(p.n_steps + 2, 0);
+  // Rows are sorted by t_s, so one pass fills the compressed rows in order.
+  std::vector<std::size_t> count(p.n_steps + 1, 0);
+  std::vector<std::pair<std::size_t, double>> hits;
+  hits.reserve(s.rows.size());
+  for (const ScheduleRow& r : s.rows) {
+    if (!r.visible) continue;
+    const double kf = r.t_s / step_s;
+    const double kr = std::round(kf);
+    if (std::abs(kr * step_s - r.t_s) > 1e-6) {
+      ++p.rows_off_grid;
+      continue;
+    }
+    const auto k = static_cast<std::size_t>(kr);
+    if (k > p.n_steps) {
+      ++p.rows_after_span;
+      continue;
+    }
+    ++count[k];
+    hits.emplace_back(k, r.cn0_dbhz);
+  }
+  for (std::size_t k = 0; k <= p.n_steps; ++k) p.offsets[k + 1] = p.offsets[k] + count[k];
+  p.cn0_dbhz.resize(hits.size());
+  for (std::size_t i = 0; i < hits.size(); ++i) p.cn0_dbhz[i] = hits[i].second;  // already in k order
+  return p;
+}
+
+}  // namespace lnss::timing

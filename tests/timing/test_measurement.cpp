@@ -1,0 +1,72 @@
+// Measurement noise model: DLL / FLL jitter limits, settings validation, simulated residuals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+#include "lnss/timing/measurement.hpp"
+#include "lnss/timing/metrics.hpp"
+
+using namespace lnss::timing;
+
+TEST(DllJitter, TendsToTheCoherentFormulaAtHighCn0) {
+  // Oracle: at high C/N0 the squaring loss vanishes and the non-coherent early-late jitter
+  // tends to the coherent one, sigma^2 = B_L (1 - B_L T / 2) d / (2 C/N0) chip^2 (Kaplan &
+  // Hegarty ch. 8); at 60 dB-Hz the squaring-loss term is 2 / (0.02 1e6 1.5) = 6.7e-5.
+  MeasurementSettings s;
+  const double chip_m = lnss::units::kSpeedOfLight_mps / 1.023e6;
+  const double cn0 = 1e6;
+  const double coherent = chip_m * std::sqrt(s.dll_bandwidth_hz * (1 - 0.5 * s.dll_bandwidth_hz * s.dll_integration_s) *
+                                             s.dll_spacing_chips / (2 * cn0));
+  EXPECT_NEAR(dllJitter_m(s, 60.0) / coherent, 1.0, 1e-4);
+  // Thermal jitter grows as C/N0 falls, and by more than sqrt(2) per 3 dB near 15 dB-Hz
+  // (squaring loss).
+  EXPECT_GT(dllJitter_m(s, 15.0) / dllJitter_m(s, 18.0103), std::sqrt(2.0));
+  EXPECT_GT(fllJitter_mps(s, 15.0), fllJitter_mps(s, 25.0));
+}
+
+TEST(FllJitter, HighCn0LimitIsTheThermalFormula) {
+  // Oracle: sigma_f -> sqrt(4 F B_n / C/N0) / (2 pi T) Hz as 1 / (T C/N0) -> 0.
+  MeasurementSettings s;
+  const double lambda = lnss::units::kSpeedOfLight_mps / 1575.42e6;
+  const double expect = lambda * std::sqrt(4 * s.fll_f_factor * s.fll_bandwidth_hz / 1e6) / (2 * M_PI * s.fll_integration_s);
+  EXPECT_NEAR(fllJitter_mps(s, 60.0) / expect, 1.0, 1e-4);
+}
+
+TEST(MeasurementSettings, ValidateNamesEveryBadField) {
+  MeasurementSettings s;
+  s.dll_spacing_chips = 1.5;
+  s.eph_sigma_m = -1;
+  s.fll_bandwidth_hz = NAN;
+  try {
+    s.validate();
+    FAIL();
+  } catch (const lnss::InputError& e) {
+    const std::string w = e.what();
+    for (const char* f : {"dll_spacing_chips", "eph_sigma_m", "fll_bandwidth_hz"}) EXPECT_NE(w.find(f), std::string::npos) << w;
+  }
+  EXPECT_NO_THROW(MeasurementSettings{}.validate());
+}
+
+TEST(SimulatedMeasurement, NoiseVarianceIsTheModelledR) {
+  // Oracle: the sample variance of N residual errors, N s^2 / sigma^2 ~ chi2(N); accept within
+  // the two-sided 99.9 % interval.
+  MeasurementSettings s;
+  std::mt19937_64 rng(9);
+  const int N = 20000;
+  double spr = 0, srr = 0;
+  ClockMeasurement m;
+  for (int i = 0; i < N; ++i) {
+    m = simulateMeasurement(s, 18.0, 100.0, 0.01, rng);
+    spr += (m.pr_residual_m - 100.0) * (m.pr_residual_m - 100.0);
+    srr += (m.rate_residual_mps - 0.01) * (m.rate_residual_mps - 0.01);
+  }
+  const double lo = chiSquareQuantile(0.0005, N), hi = chiSquareQuantile(0.9995, N);
+  EXPECT_GT(spr / m.pr_variance_m2, lo);
+  EXPECT_LT(spr / m.pr_variance_m2, hi);
+  EXPECT_GT(srr / m.rate_variance_m2ps2, lo);
+  EXPECT_LT(srr / m.rate_variance_m2ps2, hi);
+  EXPECT_NEAR(m.pr_variance_m2, std::pow(pseudorangeSigma_m(s, 18.0), 2), 1e-12);
+  EXPECT_GT(std::sqrt(m.pr_variance_m2), 3.0);  // never below s_eph
+}

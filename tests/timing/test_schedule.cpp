@@ -1,0 +1,101 @@
+// The lnss-schedule/1 reader: accepts the documented format, refuses everything else with an
+// InputError that names the file, line and column.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "lnss/core/error.hpp"
+#include "lnss/timing/schedule.hpp"
+
+using namespace lnss::timing;
+
+namespace {
+
+const std::string kHeader = std::string(kScheduleHeader) + "\n";
+
+std::string row(const std::string& utc, const std::string& t, const std::string& prn, const std::string& vis = "1",
+                const std::string& cn0 = "17.5", const std::string& block = "IIF") {
+  return utc + "," + t + "," + prn + "," + block + "," + vis + "," + cn0 + ",3.8e8,-12.5,10.2,33,1.5,12.1,13.9\n";
+}
+
+const std::string kGood = kHeader + row("2025-11-09T00:00:00.000Z", "0", "3") + row("2025-11-09T00:00:00.000Z", "0", "7", "0") +
+                          row("2025-11-09T00:01:00.000Z", "60", "3") + row("2025-11-09T00:03:00.000Z", "180", "1", "1", "22");
+
+void expectRefused(const std::string& text, std::size_t line, const std::string& column, const std::string& what = "") {
+  try {
+    parseSchedule(text, "s.csv");
+    ADD_FAILURE() << "accepted:\n" << text;
+  } catch (const lnss::InputError& e) {
+    EXPECT_EQ(e.file(), "s.csv");
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), column) << e.what();
+    if (!what.empty()) EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(Schedule, ReadsTheDocumentedFormat) {
+  const Schedule s = parseSchedule(kGood, "s.csv");
+  ASSERT_EQ(s.rows.size(), 4u);
+  ASSERT_TRUE(s.start.has_value());
+  EXPECT_EQ(s.start->toIso8601(lnss::TimeScale::UTC, 3), "2025-11-09T00:00:00.000");
+  EXPECT_EQ(s.rows[1].prn, 7);
+  EXPECT_FALSE(s.rows[1].visible);
+  EXPECT_EQ(kGpsBlocks[s.rows[0].block], "IIF");
+  EXPECT_DOUBLE_EQ(s.rows[3].cn0_dbhz, 22.0);
+  EXPECT_DOUBLE_EQ(s.rows[0].range_rate_mps, -12.5);
+  // CRLF line ends and a header-only file are accepted.
+  std::string crlf;
+  for (char c : kGood) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_EQ(parseSchedule(crlf, "s.csv").rows.size(), 4u);
+  EXPECT_TRUE(parseSchedule(kHeader, "s.csv").rows.empty());
+}
+
+TEST(Schedule, TrackingPlanKeepsVisibleRowsOnTheGrid) {
+  const TrackingPlan p = trackingPlan(parseSchedule(kGood, "s.csv"), 60.0, 180.0);
+  ASSERT_EQ(p.n_steps, 3u);
+  EXPECT_EQ(p.visibleAt(0), 1u);  // PRN 7 is not visible
+  EXPECT_EQ(p.visibleAt(1), 1u);
+  EXPECT_EQ(p.visibleAt(2), 0u);
+  EXPECT_EQ(p.visibleAt(3), 1u);
+  EXPECT_DOUBLE_EQ(p.cn0_dbhz[p.offsets[3]], 22.0);
+  const TrackingPlan q = trackingPlan(parseSchedule(kGood, "s.csv"), 120.0, 120.0);
+  EXPECT_EQ(q.rows_off_grid, 2u);  // t = 60 s and 180 s are not on a 120 s grid
+  const TrackingPlan r = trackingPlan(parseSchedule(kGood, "s.csv"), 60.0, 60.0);
+  EXPECT_EQ(r.rows_after_span, 1u);  // t = 180 s
+  EXPECT_EQ(r.n_steps, 1u);
+}
+
+TEST(Schedule, RefusesWrongHeader) {
+  expectRefused("utc,t_s,prn\n", 1, "header", "lnss-schedule/1");
+  expectRefused("", 1, "header", "empty");
+  std::string swapped = kGood;
+  swapped.replace(swapped.find("cn0_dbhz"), 8, "cn0_dBHz");
+  expectRefused(swapped, 1, "header");
+}
+
+TEST(Schedule, RefusesUnsortedEpochsAndRepeatedPrns) {
+  expectRefused(kHeader + row("2025-11-09T00:01:00.000Z", "60", "3") + row("2025-11-09T00:00:00.000Z", "0", "4"), 3, "t_s", "sorted");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "5") + row("2025-11-09T00:00:00.000Z", "0", "5"), 3, "prn");
+}
+
+TEST(Schedule, RefusesNanInfAndMalformedNumbers) {
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3", "1", "nan"), 2, "cn0_dbhz", "finite");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3", "1", "inf"), 2, "cn0_dbhz");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "NaN", "3"), 2, "t_s");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3", "1", " 17"), 2, "cn0_dbhz");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3", "1", "17x"), 2, "cn0_dbhz");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "-60", "3"), 2, "t_s");
+}
+
+TEST(Schedule, RefusesBadPrnBlockVisibleUtcAndFieldCount) {
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "33"), 2, "prn", "1..32");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3.0"), 2, "prn");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3", "1", "17", "IIRM"), 2, "block", "IIR-M");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3", "yes"), 2, "visible");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3") + row("2025-11-09T00:02:00.000Z", "60", "3"), 3, "utc", "start + t_s");
+  expectRefused(kHeader + row("2025-13-09T00:00:00.000Z", "0", "3"), 2, "utc");
+  expectRefused(kHeader + "2025-11-09T00:00:00.000Z,0,3,IIF,1,17\n", 2, "", "13 comma-separated");
+  expectRefused(kHeader + "\n" + row("2025-11-09T00:00:00.000Z", "0", "3"), 2, "", "empty line");
+}
