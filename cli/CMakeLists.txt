@@ -1,4 +1,4 @@
-add_executable(lnss main.cpp commands.cpp output.cpp)
-target_link_libraries(lnss PRIVATE lnss::context CLI11::CLI11)
+add_executable(lnss main.cpp commands.cpp output.cpp filter.cpp)
+target_link_libraries(lnss PRIVATE lnss::context lnss::timing CLI11::CLI11)
 target_compile_definitions(lnss PRIVATE LNSS_VERSION="${PROJECT_VERSION}")
 target_compile_options(lnss PRIVATE ${LNSS_WARNINGS})

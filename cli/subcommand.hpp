@@ -22,4 +22,7 @@ class Subcommand {
 //! reader never sees a half-written file.
 void writeAtomically(const std::filesystem::path& path, const std::string& text);
 
+//! `lnss filter` (filter.cpp): the timing Kalman filter over a measurement schedule.
+std::unique_ptr<Subcommand> makeFilterCommand();
+
 }  // namespace lnss::cli
