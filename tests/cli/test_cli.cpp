@@ -12,23 +12,12 @@
 #include <sys/wait.h>
 
 #include "lnss/orbit/oem.hpp"
+#include "run_cli.hpp"
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(LNSS_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using lnss_test::Result;
+using lnss_test::run;
 
 const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml";
 

@@ -11,24 +11,14 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "run_cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(LNSS_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using lnss_test::Result;
+using lnss_test::run;
 
 const char* kHeader =
     "utc,t_s,prn,block,visible,cn0_dbhz,range_m,range_rate_mps,off_boresight_deg,tx_azimuth_deg,"
