@@ -13,3 +13,7 @@ target_compile_definitions(bench_orbit PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(bench_occlusion bench_occlusion.cpp)
 target_link_libraries(bench_occlusion PRIVATE lnss::shapes benchmark::benchmark)
 target_include_directories(bench_occlusion PRIVATE ${PROJECT_SOURCE_DIR}/tests/shapes/occlusion)
+
+# One 61-day timing-filter run (87,840 steps), synthetic 5-10 satellite pattern with outages.
+add_executable(bench_timing bench_timing.cpp)
+target_link_libraries(bench_timing PRIVATE lnss::timing benchmark::benchmark)

@@ -44,11 +44,25 @@ ClockState predict(const ClockState& s, const ClockModel& clock, Duration dt) {
 }
 
 ClockState update(const ClockState& s, std::span<const ClockMeasurement> z) {
-  ClockState out = s;
+  // Every pseudorange residual observes the bias alone (H = [1 0]) with independent noise, so
+  // together they are exactly one measurement: the information-weighted mean
+  // z = sum(z_i / r_i) / sum(1 / r_i) with variance r = 1 / sum(1 / r_i) (the sufficient
+  // statistic; the batch Kalman update with the stacked H gives the same P+ and x+). Likewise
+  // the rates for the drift. Two scalar Joseph updates then replace 2n.
+  double w_pr = 0.0, wz_pr = 0.0, w_rate = 0.0, wz_rate = 0.0;
   for (const ClockMeasurement& m : z) {
-    scalarUpdate(out.x, out.P, kBias, m.pr_residual_m, m.pr_variance_m2);
-    if (m.has_rate) scalarUpdate(out.x, out.P, kDrift, m.rate_residual_mps, m.rate_variance_m2ps2);
+    if (!(m.pr_variance_m2 > 0.0) || (m.has_rate && !(m.rate_variance_m2ps2 > 0.0)))
+      throw NumericalError("clock measurement with a variance that is not > 0");
+    w_pr += 1.0 / m.pr_variance_m2;
+    wz_pr += m.pr_residual_m / m.pr_variance_m2;
+    if (m.has_rate) {
+      w_rate += 1.0 / m.rate_variance_m2ps2;
+      wz_rate += m.rate_residual_mps / m.rate_variance_m2ps2;
+    }
   }
+  ClockState out = s;
+  if (w_pr > 0.0) scalarUpdate(out.x, out.P, kBias, wz_pr / w_pr, 1.0 / w_pr);
+  if (w_rate > 0.0) scalarUpdate(out.x, out.P, kDrift, wz_rate / w_rate, 1.0 / w_rate);
   return out;
 }
 

@@ -42,46 +42,78 @@ void MeasurementSettings::validate() const {
   if (!p.empty()) throw InputError::combine(p);
 }
 
-double cn0Linear_hz(double cn0_dbhz) { return std::pow(10.0, cn0_dbhz / 10.0); }
+// 10^(x/10) as one exp (cheaper than pow in the hot loop).
+double cn0Linear_hz(double cn0_dbhz) { return std::exp(cn0_dbhz * (std::numbers::ln10 / 10.0)); }
+
+namespace {
+
+double dllVariance_m2(const MeasurementSettings& s, double cn0) {
+  const double B = s.dll_bandwidth_hz, T = s.dll_integration_s, d = s.dll_spacing_chips;
+  return kChipLength_m * kChipLength_m * B * (1.0 - 0.5 * B * T) * d / (2.0 * cn0) *
+         (1.0 + 2.0 / (T * cn0 * (2.0 - d)));
+}
+
+double fllVariance_m2ps2(const MeasurementSettings& s, double cn0) {
+  const double T = s.fll_integration_s;
+  const double k = kL1Wavelength_m / (2.0 * std::numbers::pi * T);
+  return k * k * 4.0 * s.fll_f_factor * s.fll_bandwidth_hz / cn0 * (1.0 + 1.0 / (T * cn0));
+}
+
+}  // namespace
 
 double dllJitter_m(const MeasurementSettings& s, double cn0_dbhz) {
-  const double cn0 = cn0Linear_hz(cn0_dbhz);
-  const double B = s.dll_bandwidth_hz, T = s.dll_integration_s, d = s.dll_spacing_chips;
-  const double var_chip2 = B * (1.0 - 0.5 * B * T) * d / (2.0 * cn0) * (1.0 + 2.0 / (T * cn0 * (2.0 - d)));
-  return kChipLength_m * std::sqrt(var_chip2);
+  return std::sqrt(dllVariance_m2(s, cn0Linear_hz(cn0_dbhz)));
 }
 
 double fllJitter_mps(const MeasurementSettings& s, double cn0_dbhz) {
+  return std::sqrt(fllVariance_m2ps2(s, cn0Linear_hz(cn0_dbhz)));
+}
+
+ClockMeasurement measurementCovariance(const MeasurementSettings& s, double cn0_dbhz) {
   const double cn0 = cn0Linear_hz(cn0_dbhz);
-  const double T = s.fll_integration_s;
-  const double sigma_hz = 1.0 / (2.0 * std::numbers::pi * T) *
-                          std::sqrt(4.0 * s.fll_f_factor * s.fll_bandwidth_hz / cn0 * (1.0 + 1.0 / (T * cn0)));
-  return kL1Wavelength_m * sigma_hz;
+  ClockMeasurement m;
+  m.pr_variance_m2 = dllVariance_m2(s, cn0) + s.sis_range_sigma_m * s.sis_range_sigma_m + s.eph_sigma_m * s.eph_sigma_m;
+  if (s.use_range_rate) {
+    m.rate_variance_m2ps2 = fllVariance_m2ps2(s, cn0) + s.sis_rate_sigma_mps * s.sis_rate_sigma_mps +
+                            s.eph_velocity_sigma_mps * s.eph_velocity_sigma_mps;
+    m.has_rate = true;
+  }
+  return m;
 }
 
 double pseudorangeSigma_m(const MeasurementSettings& s, double cn0_dbhz) {
-  const double dll = dllJitter_m(s, cn0_dbhz);
-  return std::sqrt(dll * dll + s.sis_range_sigma_m * s.sis_range_sigma_m + s.eph_sigma_m * s.eph_sigma_m);
+  return std::sqrt(measurementCovariance(s, cn0_dbhz).pr_variance_m2);
 }
 
 double rangeRateSigma_mps(const MeasurementSettings& s, double cn0_dbhz) {
-  const double fll = fllJitter_mps(s, cn0_dbhz);
-  return std::sqrt(fll * fll + s.sis_rate_sigma_mps * s.sis_rate_sigma_mps +
-                   s.eph_velocity_sigma_mps * s.eph_velocity_sigma_mps);
+  MeasurementSettings with_rate = s;
+  with_rate.use_range_rate = true;
+  return std::sqrt(measurementCovariance(with_rate, cn0_dbhz).rate_variance_m2ps2);
 }
 
-ClockMeasurement simulateMeasurement(const MeasurementSettings& s, double cn0_dbhz, double true_bias_m,
-                                     double true_drift_mps, std::mt19937_64& rng) {
-  std::normal_distribution<double> gauss(0.0, 1.0);
+ClockMeasurement ResidualSimulator::simulate(double cn0_dbhz, double true_bias_m, double true_drift_mps) {
+  ClockMeasurement m = measurementCovariance(s_, cn0_dbhz);
+  m.pr_residual_m = true_bias_m + std::sqrt(m.pr_variance_m2) * unit_(rng_);
+  if (m.has_rate) m.rate_residual_mps = true_drift_mps + std::sqrt(m.rate_variance_m2ps2) * unit_(rng_);
+  return m;
+}
+
+ClockMeasurement ResidualSimulator::simulateEpoch(std::span<const double> cn0_dbhz, double true_bias_m,
+                                                  double true_drift_mps) {
+  double w_pr = 0.0, w_rate = 0.0;
+  for (double c : cn0_dbhz) {
+    const ClockMeasurement r = measurementCovariance(s_, c);
+    w_pr += 1.0 / r.pr_variance_m2;
+    if (r.has_rate) w_rate += 1.0 / r.rate_variance_m2ps2;
+  }
   ClockMeasurement m;
-  const double sr = pseudorangeSigma_m(s, cn0_dbhz);
-  m.pr_variance_m2 = sr * sr;
-  m.pr_residual_m = true_bias_m + sr * gauss(rng);
-  if (s.use_range_rate) {
-    const double sv = rangeRateSigma_mps(s, cn0_dbhz);
-    m.rate_variance_m2ps2 = sv * sv;
-    m.rate_residual_mps = true_drift_mps + sv * gauss(rng);
+  if (cn0_dbhz.empty()) return m;
+  m.pr_variance_m2 = 1.0 / w_pr;
+  m.pr_residual_m = true_bias_m + std::sqrt(m.pr_variance_m2) * unit_(rng_);
+  if (s_.use_range_rate) {
     m.has_rate = true;
+    m.rate_variance_m2ps2 = 1.0 / w_rate;
+    m.rate_residual_mps = true_drift_mps + std::sqrt(m.rate_variance_m2ps2) * unit_(rng_);
   }
   return m;
 }

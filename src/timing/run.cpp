@@ -58,7 +58,7 @@ RunResult runImpl(const TrackingPlan& plan, const ClockModel& clock, const Measu
   } else {
     truth = stochasticTruth(clock, plan.step_s, n, seed * 2654435761ULL + 3, x0_truth, add_drift);
   }
-  std::mt19937_64 meas_rng = streamRng(seed, 2);
+  ResidualSimulator sim(ms, streamRng(seed, 2));
 
   RunResult r;
   r.seed = seed;
@@ -71,7 +71,6 @@ RunResult runImpl(const TrackingPlan& plan, const ClockModel& clock, const Measu
   const Duration dt = Duration::seconds(plan.step_s);
   const auto m = static_cast<std::size_t>(fs.m);
   ClockState s{Epoch(), Eigen::Vector2d::Zero(), P0};
-  std::vector<ClockMeasurement> z;
   double sum_b2 = 0.0, sum_d2 = 0.0, sum_nees = 0.0;
   for (std::size_t k = 0; k <= n; ++k) {
     if (k > 0) {
@@ -80,14 +79,13 @@ RunResult runImpl(const TrackingPlan& plan, const ClockModel& clock, const Measu
     }
     int used = 0;
     if (k % m == 0 && plan.visibleAt(k) > 0) {
-      z.clear();
-      for (std::size_t i = plan.offsets[k]; i < plan.offsets[k + 1]; ++i)
-        z.push_back(simulateMeasurement(ms, plan.cn0_dbhz[i], truth.bias_m[k], truth.drift_mps[k], meas_rng));
-      s = update(s, z);
+      const std::span<const double> cn0(plan.cn0_dbhz.data() + plan.offsets[k], plan.visibleAt(k));
+      const ClockMeasurement z = sim.simulateEpoch(cn0, truth.bias_m[k], truth.drift_mps[k]);
+      s = update(s, std::span<const ClockMeasurement>(&z, 1));
       checkCovariance(s.P, "a measurement update");
-      used = static_cast<int>(z.size());
+      used = static_cast<int>(cn0.size());
       ++r.updates;
-      r.measurements += z.size();
+      r.measurements += cn0.size();
     }
     const Eigen::Vector2d e(s.x(kBias) - truth.bias_m[k], s.x(kDrift) - truth.drift_mps[k]);
     // e^T P^-1 e for a 2x2 P, in closed form.

@@ -53,12 +53,12 @@ TEST(SimulatedMeasurement, NoiseVarianceIsTheModelledR) {
   // Oracle: the sample variance of N residual errors, N s^2 / sigma^2 ~ chi2(N); accept within
   // the two-sided 99.9 % interval.
   MeasurementSettings s;
-  std::mt19937_64 rng(9);
+  ResidualSimulator sim(s, std::mt19937_64(9));
   const int N = 20000;
   double spr = 0, srr = 0;
   ClockMeasurement m;
   for (int i = 0; i < N; ++i) {
-    m = simulateMeasurement(s, 18.0, 100.0, 0.01, rng);
+    m = sim.simulate(18.0, 100.0, 0.01);
     spr += (m.pr_residual_m - 100.0) * (m.pr_residual_m - 100.0);
     srr += (m.rate_residual_mps - 0.01) * (m.rate_residual_mps - 0.01);
   }
@@ -69,4 +69,30 @@ TEST(SimulatedMeasurement, NoiseVarianceIsTheModelledR) {
   EXPECT_LT(srr / m.rate_variance_m2ps2, hi);
   EXPECT_NEAR(m.pr_variance_m2, std::pow(pseudorangeSigma_m(s, 18.0), 2), 1e-12);
   EXPECT_GT(std::sqrt(m.pr_variance_m2), 3.0);  // never below s_eph
+}
+
+TEST(SimulatedMeasurement, EpochCombinationIsTheInformationWeightedMean) {
+  // Oracle: for n independent measurements of one quantity, the information-weighted mean has
+  // variance 1 / sum(1 / r_i) (Gauss-Markov theorem); simulateEpoch must report that variance
+  // and draw with it (sample variance within the 99.9 % chi-square band over N epochs).
+  MeasurementSettings s;
+  const std::vector<double> cn0{15.0, 18.0, 21.0, 24.0};
+  double w = 0, wr = 0;
+  for (double c : cn0) {
+    w += 1 / std::pow(pseudorangeSigma_m(s, c), 2);
+    wr += 1 / std::pow(rangeRateSigma_mps(s, c), 2);
+  }
+  ResidualSimulator sim(s, std::mt19937_64(4));
+  const int N = 20000;
+  double ss = 0;
+  ClockMeasurement m;
+  for (int i = 0; i < N; ++i) {
+    m = sim.simulateEpoch(cn0, 5.0, 0.0);
+    ss += (m.pr_residual_m - 5.0) * (m.pr_residual_m - 5.0);
+  }
+  EXPECT_NEAR(m.pr_variance_m2, 1 / w, 1e-12 / w);
+  EXPECT_NEAR(m.rate_variance_m2ps2, 1 / wr, 1e-12 / wr);
+  EXPECT_GT(ss / m.pr_variance_m2, chiSquareQuantile(0.0005, N));
+  EXPECT_LT(ss / m.pr_variance_m2, chiSquareQuantile(0.9995, N));
+  EXPECT_FALSE(sim.simulateEpoch({}, 0, 0).has_rate);
 }

@@ -5,9 +5,11 @@
 // return new states and keep nothing between calls.
 //  * predict: x' = Phi x, P' = Phi P Phi^T + Q(dt), Phi = [1 dt; 0 1], Q from
 //    process_noise.hpp (h0, h_-1, h_-2, scaled by c^2).
-//  * update: the residuals of each visible satellite (pseudorange -> bias, pseudorange rate ->
-//    drift, diagonal R) are processed one scalar at a time (exact for a diagonal R) in Joseph
-//    form P+ = (I - K H) P (I - K H)^T + K R K^T, which stays symmetric positive definite in
+//  * update: the residuals of the visible satellites (pseudorange -> bias, pseudorange rate ->
+//    drift, diagonal R). With a diagonal R the pseudoranges together are exactly one scalar
+//    measurement of the bias (their information-weighted mean, variance 1 / sum 1/r_i), the
+//    rates one of the drift; these two are processed in Joseph form
+//    P+ = (I - K H) P (I - K H)^T + K R K^T, which stays symmetric positive definite in
 //    floating point where the short form (I - K H) P does not (Bucy & Joseph 1968).
 // After every step the covariance is checked (checkCovariance): symmetric to 1e-9 relative and
 // positive definite, else NumericalError. Index enum instead of magic numbers: kBias, kDrift.

@@ -27,6 +27,7 @@
 #pragma once
 
 #include <random>
+#include <span>
 
 namespace lnss::timing {
 
@@ -75,8 +76,27 @@ struct ClockMeasurement {
   bool has_rate = false;
 };
 
-//! Simulates the residuals of one satellite at cn0_dbhz for the true clock (bias_m, drift_mps).
-ClockMeasurement simulateMeasurement(const MeasurementSettings& s, double cn0_dbhz, double true_bias_m,
-                                     double true_drift_mps, std::mt19937_64& rng);
+//! R of one satellite at cn0_dbhz (variances only; residuals zero).
+ClockMeasurement measurementCovariance(const MeasurementSettings& s, double cn0_dbhz);
+
+/*! Draws residuals: truth + N(0, R(cn0)). Holds its own generator (std::mt19937_64 seeded by
+ *  the caller) and one std::normal_distribution, so consecutive draws are reproducible. */
+class ResidualSimulator {
+ public:
+  ResidualSimulator(const MeasurementSettings& s, std::mt19937_64 rng) : s_(s), rng_(std::move(rng)) {}
+  //! One satellite's residuals at cn0_dbhz for the true clock (bias_m, drift_mps).
+  ClockMeasurement simulate(double cn0_dbhz, double true_bias_m, double true_drift_mps);
+  /*! The residuals of all satellites of one epoch, already combined into the one equivalent
+   *  measurement per component that the filter's update forms (information-weighted mean,
+   *  variance 1 / sum 1/r_i): truth + N(0, 1 / sum 1/r_i). Equal in distribution to
+   *  simulate() per satellite followed by that combination, with 2 normal draws instead of
+   *  2n (the run's hot loop: 60 % of its time went to per-satellite draws). */
+  ClockMeasurement simulateEpoch(std::span<const double> cn0_dbhz, double true_bias_m, double true_drift_mps);
+
+ private:
+  MeasurementSettings s_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
+};
 
 }  // namespace lnss::timing

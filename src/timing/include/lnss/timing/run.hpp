@@ -4,7 +4,9 @@
 // (T_pred = step_s, 60 s by default), k = 0..n. At every step: predict (time update). At steps
 // with k % m == 0 (t_k a multiple of T_meas = m T_pred, the first at t = 0) the filter updates
 // with every satellite visible at that epoch (visible = 1 rows at t_k); satellites visible
-// only between those epochs are not used, and an epoch with none is a prediction only.
+// only between those epochs are not used, and an epoch with none is a prediction only. The
+// residuals of one epoch are drawn already combined (ResidualSimulator::simulateEpoch, equal
+// in distribution to per-satellite draws followed by the update's exact combination).
 // Initial state: estimate x0 = (0, 0); P0 = diag(initial_bias_sigma_m^2,
 // initial_drift_sigma_mps^2) (defaults: 1 us and 1e-10 fractional frequency, i.e. a clock set
 // to 1 us and syntonised to 1e-10 before the run; both cover the paper's truth, which starts at
