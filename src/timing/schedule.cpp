@@ -77,7 +77,7 @@ Schedule parseSchedule(std::string_view text, const std::string& file) {
                        "got " + std::to_string(n));
     ScheduleRow r;
     r.t_s = lp.number(1, f[1]);
-    if (r.t_s < 0.0) lp.fail(1, "t_s >= 0", f[1]);
+    if (r.t_s < 0.0 || r.t_s > 1e10) lp.fail(1, "0 <= t_s <= 1e10 s (317 years)", f[1]);
     {
       const auto [p, ec] = std::from_chars(f[2].data(), f[2].data() + f[2].size(), r.prn);
       if (f[2].empty() || ec != std::errc() || p != f[2].data() + f[2].size() || r.prn < 1 || r.prn > 32)
@@ -93,6 +93,7 @@ Schedule parseSchedule(std::string_view text, const std::string& file) {
     if (f[4] != "0" && f[4] != "1") lp.fail(4, "0 or 1", f[4]);
     r.visible = f[4] == "1";
     r.cn0_dbhz = lp.number(5, f[5]);
+    if (r.cn0_dbhz < -100.0 || r.cn0_dbhz > 100.0) lp.fail(5, "a C/N0 in [-100, 100] dB-Hz", f[5]);
     r.range_m = lp.number(6, f[6]);
     if (r.range_m <= 0.0) lp.fail(6, "a range > 0", f[6]);
     r.range_rate_mps = lp.number(7, f[7]);
@@ -135,9 +136,15 @@ Schedule readSchedule(const std::string& path) {
 }
 
 TrackingPlan trackingPlan(const Schedule& s, double step_s, double duration_s) {
+  if (!(step_s > 0.0) || !std::isfinite(step_s))
+    throw InputError(s.file, 0, "step_s", "a finite step > 0 s", "got " + std::to_string(step_s));
+  const double steps = duration_s / step_s;
+  if (!(steps >= 0.0) || steps > kMaxPlanSteps)
+    throw InputError(s.file, 0, "t_s", "a span of 0 to " + std::to_string(static_cast<long long>(kMaxPlanSteps)) +
+                     " steps of " + std::to_string(step_s) + " s", "got " + std::to_string(duration_s) + " s");
   TrackingPlan p;
   p.step_s = step_s;
-  p.n_steps = static_cast<std::size_t>(std::floor(duration_s / step_s + 1e-9));
+  p.n_steps = static_cast<std::size_t>(std::floor(steps + 1e-9));
   p.offsets.assign(p.n_steps + 2, 0);
   // Rows are sorted by t_s, so one pass fills the compressed rows in order.
   std::vector<std::size_t> count(p.n_steps + 1, 0);

@@ -87,6 +87,7 @@ TEST(Schedule, RefusesNanInfAndMalformedNumbers) {
   expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3", "1", " 17"), 2, "cn0_dbhz");
   expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3", "1", "17x"), 2, "cn0_dbhz");
   expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "-60", "3"), 2, "t_s");
+  expectRefused(kHeader + row("2025-11-09T00:00:00.000Z", "0", "3", "1", "-1e4"), 2, "cn0_dbhz", "[-100, 100]");
 }
 
 TEST(Schedule, RefusesBadPrnBlockVisibleUtcAndFieldCount) {

@@ -5,7 +5,8 @@
 // measurements. The reader is strict: the header must be exactly the 13 columns of
 // lnss-schedule/1 in order; every field must parse completely (no NaN/inf, no spaces); t_s >= 0
 // and non-decreasing, PRN 1..32 strictly increasing within an epoch, block in {IIR, IIR-M, IIF,
-// III}, visible 0 or 1, utc consistent with t_s (one start epoch, to 1 ms). Any violation is an
+// III}, visible 0 or 1, C/N0 in [-100, 100] dB-Hz, range > 0, off-boresight angles in [0, 180]
+// deg, utc consistent with t_s (one start epoch, to 1 ms). Any violation is an
 // InputError naming file, line, column and what was expected. CRLF line ends are accepted.
 //
 //   Schedule s = readSchedule("out/elfo/schedule.csv");
@@ -68,7 +69,11 @@ struct TrackingPlan {
   std::size_t visibleAt(std::size_t k) const { return offsets[k + 1] - offsets[k]; }
 };
 
-//! Builds the plan over [0, duration_s] (n_steps = floor(duration_s / step_s)).
+//! Largest plan: 1e8 steps (190 years at 60 s); longer spans are refused before allocating.
+inline constexpr double kMaxPlanSteps = 1e8;
+
+//! Builds the plan over [0, duration_s] (n_steps = floor(duration_s / step_s)); InputError
+//! (naming the schedule file) for step_s <= 0 or a span outside [0, kMaxPlanSteps] steps.
 TrackingPlan trackingPlan(const Schedule& s, double step_s, double duration_s);
 
 }  // namespace lnss::timing
