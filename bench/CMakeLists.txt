@@ -18,3 +18,7 @@ target_include_directories(bench_occlusion PRIVATE ${PROJECT_SOURCE_DIR}/tests/s
 add_executable(bench_visibility bench_visibility.cpp)
 target_link_libraries(bench_visibility PRIVATE lnss::visibility benchmark::benchmark)
 target_compile_definitions(bench_visibility PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One 61-day timing-filter run (87,840 steps), synthetic 5-10 satellite pattern with outages.
+add_executable(bench_timing bench_timing.cpp)
+target_link_libraries(bench_timing PRIVATE lnss::timing benchmark::benchmark)

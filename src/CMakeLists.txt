@@ -1,5 +1,6 @@
 # Modules, lowest first; each links only downward:
-#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss <- link; all <- context <- cli
+#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss <- link; time <- timing;
+#   all <- context <- visibility <- cli
 add_subdirectory(core)
 add_subdirectory(time)
 add_subdirectory(frames)
@@ -8,5 +9,6 @@ add_subdirectory(gnss)
 add_subdirectory(link)
 add_subdirectory(orbit)
 add_subdirectory(scene)
+add_subdirectory(timing)
 add_subdirectory(context)
 add_subdirectory(visibility)

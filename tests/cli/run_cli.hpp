@@ -1,4 +1,4 @@
-// Runs the built `lnss` binary (LNSS_CLI) with arguments; stdout and stderr together.
+// Runs the built `lnss` binary (LNSS_CLI) with arguments; shared by the CLI test suites.
 #pragma once
 
 #include <array>
@@ -6,14 +6,14 @@
 #include <string>
 #include <sys/wait.h>
 
-namespace lnss::test {
+namespace lnss_test {
 
-struct CliResult {
+struct Result {
   int code;
-  std::string out;
+  std::string out;  // stdout and stderr together
 };
 
-inline CliResult runCli(const std::string& args) {
+inline Result run(const std::string& args) {
   const std::string cmd = std::string(LNSS_CLI) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
@@ -23,4 +23,4 @@ inline CliResult runCli(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-}  // namespace lnss::test
+}  // namespace lnss_test

@@ -2,8 +2,6 @@
 // 2 usage or input errors) and messages that name what was wrong.
 #include <gtest/gtest.h>
 
-#include "run_cli.hpp"
-
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -14,11 +12,12 @@
 #include <sys/wait.h>
 
 #include "lnss/orbit/oem.hpp"
+#include "run_cli.hpp"
 
 namespace {
 
-using Result = lnss::test::CliResult;
-Result run(const std::string& args) { return lnss::test::runCli(args); }
+using lnss_test::Result;
+using lnss_test::run;
 
 const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml";
 

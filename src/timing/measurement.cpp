@@ -1,0 +1,121 @@
+#include "lnss/timing/measurement.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+
+namespace lnss::timing {
+namespace {
+constexpr double kL1CaChipRate_hz = 1.023e6;   // IS-GPS-200
+constexpr double kL1Frequency_hz = 1575.42e6;  // IS-GPS-200
+constexpr double kChipLength_m = units::kSpeedOfLight_mps / kL1CaChipRate_hz;
+constexpr double kL1Wavelength_m = units::kSpeedOfLight_mps / kL1Frequency_hz;
+}  // namespace
+
+void MeasurementSettings::validate() const {
+  std::vector<InputError> p;
+  const std::string f = "measurement settings";
+  auto positive = [&](const char* name, double v) {
+    if (!std::isfinite(v) || v <= 0.0) p.emplace_back(f, 0, name, "a finite number > 0", "got " + std::to_string(v));
+  };
+  auto nonneg = [&](const char* name, double v) {
+    if (!std::isfinite(v) || v < 0.0) p.emplace_back(f, 0, name, "a finite number >= 0", "got " + std::to_string(v));
+  };
+  positive("dll_bandwidth_hz", dll_bandwidth_hz);
+  positive("dll_integration_s", dll_integration_s);
+  positive("fll_bandwidth_hz", fll_bandwidth_hz);
+  positive("fll_integration_s", fll_integration_s);
+  if (!(dll_spacing_chips > 0.0 && dll_spacing_chips <= 1.0))
+    p.emplace_back(f, 0, "dll_spacing_chips", "a spacing in (0, 1] chip", "got " + std::to_string(dll_spacing_chips));
+  if (!(fll_f_factor >= 1.0 && fll_f_factor <= 2.0))
+    p.emplace_back(f, 0, "fll_f_factor", "F in [1, 2]", "got " + std::to_string(fll_f_factor));
+  if (dll_bandwidth_hz * dll_integration_s >= 2.0)
+    p.emplace_back(f, 0, "dll_bandwidth_hz", "B_L * T < 2 (the jitter formula's loop-stability range)");
+  nonneg("sis_range_sigma_m", sis_range_sigma_m);
+  nonneg("sis_rate_sigma_mps", sis_rate_sigma_mps);
+  nonneg("eph_sigma_m", eph_sigma_m);
+  nonneg("eph_velocity_sigma_mps", eph_velocity_sigma_mps);
+  if (!p.empty()) throw InputError::combine(p);
+}
+
+// 10^(x/10) as one exp (cheaper than pow in the hot loop).
+double cn0Linear_hz(double cn0_dbhz) { return std::exp(cn0_dbhz * (std::numbers::ln10 / 10.0)); }
+
+namespace {
+
+double dllVariance_m2(const MeasurementSettings& s, double cn0) {
+  const double B = s.dll_bandwidth_hz, T = s.dll_integration_s, d = s.dll_spacing_chips;
+  return kChipLength_m * kChipLength_m * B * (1.0 - 0.5 * B * T) * d / (2.0 * cn0) *
+         (1.0 + 2.0 / (T * cn0 * (2.0 - d)));
+}
+
+double fllVariance_m2ps2(const MeasurementSettings& s, double cn0) {
+  const double T = s.fll_integration_s;
+  const double k = kL1Wavelength_m / (2.0 * std::numbers::pi * T);
+  return k * k * 4.0 * s.fll_f_factor * s.fll_bandwidth_hz / cn0 * (1.0 + 1.0 / (T * cn0));
+}
+
+}  // namespace
+
+double dllJitter_m(const MeasurementSettings& s, double cn0_dbhz) {
+  return std::sqrt(dllVariance_m2(s, cn0Linear_hz(cn0_dbhz)));
+}
+
+double fllJitter_mps(const MeasurementSettings& s, double cn0_dbhz) {
+  return std::sqrt(fllVariance_m2ps2(s, cn0Linear_hz(cn0_dbhz)));
+}
+
+ClockMeasurement measurementCovariance(const MeasurementSettings& s, double cn0_dbhz) {
+  const double cn0 = cn0Linear_hz(cn0_dbhz);
+  ClockMeasurement m;
+  m.pr_variance_m2 = dllVariance_m2(s, cn0) + s.sis_range_sigma_m * s.sis_range_sigma_m + s.eph_sigma_m * s.eph_sigma_m;
+  if (s.use_range_rate) {
+    m.rate_variance_m2ps2 = fllVariance_m2ps2(s, cn0) + s.sis_rate_sigma_mps * s.sis_rate_sigma_mps +
+                            s.eph_velocity_sigma_mps * s.eph_velocity_sigma_mps;
+    m.has_rate = true;
+  }
+  return m;
+}
+
+double pseudorangeSigma_m(const MeasurementSettings& s, double cn0_dbhz) {
+  return std::sqrt(measurementCovariance(s, cn0_dbhz).pr_variance_m2);
+}
+
+double rangeRateSigma_mps(const MeasurementSettings& s, double cn0_dbhz) {
+  MeasurementSettings with_rate = s;
+  with_rate.use_range_rate = true;
+  return std::sqrt(measurementCovariance(with_rate, cn0_dbhz).rate_variance_m2ps2);
+}
+
+ClockMeasurement ResidualSimulator::simulate(double cn0_dbhz, double true_bias_m, double true_drift_mps) {
+  ClockMeasurement m = measurementCovariance(s_, cn0_dbhz);
+  m.pr_residual_m = true_bias_m + std::sqrt(m.pr_variance_m2) * unit_(rng_);
+  if (m.has_rate) m.rate_residual_mps = true_drift_mps + std::sqrt(m.rate_variance_m2ps2) * unit_(rng_);
+  return m;
+}
+
+ClockMeasurement ResidualSimulator::simulateEpoch(std::span<const double> cn0_dbhz, double true_bias_m,
+                                                  double true_drift_mps) {
+  double w_pr = 0.0, w_rate = 0.0;
+  for (double c : cn0_dbhz) {
+    const ClockMeasurement r = measurementCovariance(s_, c);
+    w_pr += 1.0 / r.pr_variance_m2;
+    if (r.has_rate) w_rate += 1.0 / r.rate_variance_m2ps2;
+  }
+  ClockMeasurement m;
+  if (cn0_dbhz.empty()) return m;
+  m.pr_variance_m2 = 1.0 / w_pr;
+  m.pr_residual_m = true_bias_m + std::sqrt(m.pr_variance_m2) * unit_(rng_);
+  if (s_.use_range_rate) {
+    m.has_rate = true;
+    m.rate_variance_m2ps2 = 1.0 / w_rate;
+    m.rate_residual_mps = true_drift_mps + std::sqrt(m.rate_variance_m2ps2) * unit_(rng_);
+  }
+  return m;
+}
+
+}  // namespace lnss::timing
