@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 // The subcommands that live in their own files (see subcommand.hpp).
 std::vector<std::unique_ptr<Subcommand> (*)()> subcommandFactories() {
-  return {&makeVisibilityCommand, &makeFilterCommand};
+  return {&makeVisibilityCommand, &makeFilterCommand, &makeStudyCommand};
 }
 using nlohmann::json;
 

@@ -19,6 +19,7 @@ class Subcommand {
 };
 
 std::unique_ptr<Subcommand> makeVisibilityCommand();
+std::unique_ptr<Subcommand> makeStudyCommand();
 
 //! Writes `text` to `path` through a temporary file in the same folder and a rename, so a
 //! reader never sees a half-written file.

@@ -1,6 +1,6 @@
 # Modules, lowest first; each links only downward:
 #   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss <- link; time <- timing;
-#   all <- context <- visibility <- cli
+#   all <- context <- visibility <- study <- cli
 add_subdirectory(core)
 add_subdirectory(time)
 add_subdirectory(frames)
@@ -12,3 +12,4 @@ add_subdirectory(scene)
 add_subdirectory(timing)
 add_subdirectory(context)
 add_subdirectory(visibility)
+add_subdirectory(study)

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "lnss/core/atomic_file.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 
@@ -737,26 +738,7 @@ std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
 }
 
 void writeOem(const std::string& path, const OemFile& file, const OemWriteOptions& options) {
-  const std::string text = formatOem(file, options);
-  const std::string tmp = path + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, "file", "a writable path", "cannot create " + tmp);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path, 0, "file", "a writable path", "write to " + tmp + " failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw InputError(path, 0, "file", "a writable path", "rename failed: " + ec.message());
-  }
+  writeFileAtomically(path, formatOem(file, options));
 }
 
 // ---- building from a Trajectory ----------------------------------------------------------

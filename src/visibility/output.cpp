@@ -3,6 +3,7 @@
 #include <fstream>
 #include <tbb/parallel_for.h>
 
+#include "lnss/core/atomic_file.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/visibility/visibility.hpp"
@@ -36,17 +37,6 @@ std::vector<std::string> utcStrings(const Timeline& tl) {
 
 std::string utcAt(const Timeline& tl, double t_s) {
   return (tl.start + Duration::seconds(t_s)).toIso8601(TimeScale::UTC, 3) + "Z";
-}
-
-void writeFile(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(tmp.string(), 0, "", "a writable output path", "cannot create it");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out.flush()) throw Error("write failed: " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace
@@ -189,7 +179,7 @@ nlohmann::json summaryJson(const Timeline& tl) {
 }
 
 void writeSummary(const nlohmann::json& summary, const std::filesystem::path& dir) {
-  writeFile(dir / "summary.json", summary.dump(2) + "\n");
+  writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
 }
 
 nlohmann::json writeOutputs(const Timeline& tl, const std::filesystem::path& dir, const nlohmann::json& provenance) {
@@ -198,10 +188,10 @@ nlohmann::json writeOutputs(const Timeline& tl, const std::filesystem::path& dir
   if (ec) throw InputError(dir.string(), 0, "--out", "a folder that can be created", ec.message());
   nlohmann::json j = summaryJson(tl);
   j["provenance"] = provenance;
-  writeFile(dir / "schedule.csv", scheduleCsv(tl));
-  writeFile(dir / "intervals.csv", intervalsCsv(tl));
-  writeFile(dir / "timeline.csv", timelineCsv(tl));
-  writeFile(dir / "summary.json", j.dump(2) + "\n");
+  writeFileAtomically(dir / "schedule.csv", scheduleCsv(tl));
+  writeFileAtomically(dir / "intervals.csv", intervalsCsv(tl));
+  writeFileAtomically(dir / "timeline.csv", timelineCsv(tl));
+  writeFileAtomically(dir / "summary.json", j.dump(2) + "\n");
   return j;
 }
 

@@ -99,7 +99,7 @@ TEST(Cli, StatesWritesEveryOutputAndNoTemporaries) {
   for (const char* f : {"bodies.csv", "gps.csv", "lnss.csv", "summary.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   std::ifstream in(dir / "summary.json");
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["gps_satellites"], 31);

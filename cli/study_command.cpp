@@ -1,0 +1,181 @@
+// `lnss study`: the paper's whole case study (orbits x clocks x update rates x seeds) into one
+// folder, on local cores and, under mpirun, across ranks (each rank takes whole orbits, so
+// geometry is still computed once per orbit; rank 0 merges).
+#include <mpi.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+
+#include "lnss/core/error.hpp"
+#include "lnss/scene/scene.hpp"
+#include "lnss/study/study.hpp"
+#include "subcommand.hpp"
+
+namespace lnss::cli {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Cases done / total, rate and time left: a bar on a terminal, plain lines otherwise.
+class Progress {
+ public:
+  Progress(bool quiet, bool tty) : quiet_(quiet), tty_(tty), t0_(std::chrono::steady_clock::now()) {}
+  void operator()(std::size_t done, std::size_t total, const std::string& what) {
+    if (quiet_) return;
+    std::lock_guard<std::mutex> g(m_);
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const double rate = el > 0 ? static_cast<double>(done) / el : 0.0;
+    const double left = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
+    if (tty_) {
+      const int w = 30, fill = total ? static_cast<int>(w * done / total) : w;
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu cases  %.1f/s  %.0f s left  ", std::string(fill, '#').c_str(),
+                   std::string(w - fill, '-').c_str(), done, total, rate, left);
+      if (done == total) std::fprintf(stderr, "\n");
+    } else if (done == total || done % std::max<std::size_t>(1, total / 20) == 0 || what.find("FAILED") != std::string::npos) {
+      std::fprintf(stderr, "lnss study: %zu/%zu cases, last %s (%.1f s)\n", done, total, what.c_str(), el);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point t0_;
+  std::mutex m_;
+};
+
+fs::path defaultScene() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  for (const fs::path& p : {fs::path("scenes/paper.toml"), exe.parent_path() / "../../scenes/paper.toml",
+                            fs::path(LNSS_SOURCE_DIR) / "scenes/paper.toml"})
+    if (fs::exists(p)) return fs::weakly_canonical(p);
+  throw UsageError("no --scene given and scenes/paper.toml not found (run from the repository or give --scene)");
+}
+
+// MPI only when launched by mpirun (OpenMPI sets OMPI_COMM_WORLD_SIZE): a plain run needs no
+// MPI runtime at all.
+struct Mpi {
+  int rank = 0, size = 1;
+  bool on = false;
+  Mpi() {
+    if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_SIZE") && !std::getenv("PMIX_RANK")) return;
+    MPI_Init(nullptr, nullptr);
+    on = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
+  ~Mpi() {
+    if (on) MPI_Finalize();
+  }
+  // Every rank's text to rank 0, in rank order.
+  std::vector<std::string> gather(const std::string& mine) const {
+    if (!on) return {mine};
+    const int n = static_cast<int>(mine.size());
+    std::vector<int> sizes(static_cast<std::size_t>(size)), displs(static_cast<std::size_t>(size));
+    MPI_Gather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::vector<char> all;
+    if (rank == 0) {
+      int off = 0;
+      for (int i = 0; i < size; ++i) {
+        displs[i] = off;
+        off += sizes[i];
+      }
+      all.resize(static_cast<std::size_t>(off));
+    }
+    MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), sizes.data(), displs.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+    std::vector<std::string> out;
+    if (rank == 0)
+      for (int i = 0; i < size; ++i) out.emplace_back(all.data() + displs[i], static_cast<std::size_t>(sizes[i]));
+    return out;
+  }
+};
+
+class StudyCommand final : public Subcommand {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    CLI::App* c = app.add_subcommand(
+        "study",
+        "Run the case study: for every LNSS orbit x clock x update rate m x seed, propagate, build the "
+        "visibility timeline (once per orbit), run the timing filter; write DIR/results.json, tables.md, "
+        "plots/, report.html, cases/ and visibility/. Under mpirun the orbits are split over the ranks.");
+    c->add_option("--scene", scene_, "scene file (default: scenes/paper.toml)");
+    c->add_option("--out", out_, "output folder (created)")->required();
+    c->add_option("--jobs", jobs_, "worker threads per process (default: all cores)")->check(CLI::NonNegativeNumber);
+    c->add_flag("--quiet", quiet_, "no progress output");
+    c->add_flag("--resume", resume_, "skip the cases already finished in DIR (same scene and settings)");
+    c->add_option("--orbits", orbits_, "LNSS satellites to run (default: all of the scene)");
+    c->add_option("--clocks", clocks_, "clocks (default: CSAC MAC PRS-10 RAFS DSAC)");
+    c->add_option("--m", m_, "update-rate multiples (default: 1 5 30 60)");
+    c->add_option("--seeds", seeds_, "Monte Carlo runs per case (default 1)")->check(CLI::PositiveNumber);
+    c->add_option("--seed", seed_, "first seed (default 1)");
+    c->add_option("--truth", truth_, "true clock: paper (constant drift, default) or stochastic")
+        ->check(CLI::IsMember({"paper", "stochastic"}));
+    c->add_option("--duration-days", duration_days_, "span [days] (default: the scene's)")->check(CLI::PositiveNumber);
+    c->add_flag("--schedules", schedules_, "also write visibility/<orbit>/schedule.csv (~160 MB per orbit)");
+    c->add_flag("--no-plots", no_plots_, "skip the figures and the report");
+    c->add_option("--data-dir", data_dirs_, "extra folders to resolve the scene's relative paths");
+    return c;
+  }
+
+  int run() override {
+    const auto t0 = std::chrono::steady_clock::now();
+    Mpi mpi;
+    scene::SceneSettings s = scene::loadScene(scene_.empty() ? defaultScene() : fs::path(scene_),
+                                              {data_dirs_.begin(), data_dirs_.end()});
+    if (duration_days_ > 0) s.scenario.duration = Duration::days(duration_days_);
+    study::StudySettings st;
+    st.out = out_;
+    st.orbits = orbits_;
+    st.clocks = clocks_;
+    if (!m_.empty()) st.m = m_;
+    st.seeds = seeds_;
+    st.seed = seed_;
+    st.truth = truth_ == "stochastic" ? timing::TruthModel::Stochastic : timing::TruthModel::Paper;
+    st.jobs = jobs_;
+    st.resume = resume_;
+    st.write_schedules = schedules_;
+    st.plots = !no_plots_;
+    Progress progress(quiet_ || mpi.rank != 0, isatty(STDERR_FILENO) != 0);
+    study::StudyRunner runner(s, st, [&](std::size_t d, std::size_t n, const std::string& w) { progress(d, n, w); });
+    std::vector<std::string> mine;
+    for (std::size_t i = 0; i < runner.orbitNames().size(); ++i)
+      if (static_cast<int>(i % static_cast<std::size_t>(mpi.size)) == mpi.rank) mine.push_back(runner.orbitNames()[i]);
+    const std::vector<json> records = runner.runOrbits(mine);
+    const std::vector<std::string> parts = mpi.gather(json(records).dump());
+    if (mpi.rank != 0) return 0;
+    std::vector<json> all;
+    for (const std::string& p : parts)
+      for (const json& r : json::parse(p)) all.push_back(r);
+    const auto tf = std::chrono::steady_clock::now();
+    const json results = runner.finish(all);
+    const double report_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+    json log = {{"ranks", mpi.size}, {"stage_times_rank0_s", runner.stageTimes()}, {"report_s", report_s},
+                {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+    writeAtomically(fs::path(out_) / "study_log.json", log.dump(2) + "\n");
+    if (!quiet_)
+      std::cout << json{{"out", out_}, {"cases", results["cases"].size()}, {"failures", results["failures"].size()},
+                        {"wall_s", log["wall_s"]}}.dump(2)
+                << "\n";
+    return results["failures"].empty() ? 0 : 1;
+  }
+
+ private:
+  std::string scene_, out_, truth_ = "paper";
+  int jobs_ = 0, seeds_ = 1;
+  std::uint64_t seed_ = 1;
+  bool quiet_ = false, resume_ = false, schedules_ = false, no_plots_ = false;
+  double duration_days_ = 0.0;
+  std::vector<std::string> orbits_, clocks_, data_dirs_;
+  std::vector<int> m_;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> makeStudyCommand() { return std::make_unique<StudyCommand>(); }
+
+}  // namespace lnss::cli

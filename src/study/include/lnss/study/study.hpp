@@ -1,0 +1,81 @@
+// lnss/study/study.hpp — the paper's case study: every orbit x clock x update rate x seed.
+//
+// Stages (DESIGN.md): per orbit, once — propagate the LNSS orbit, build the visibility timeline
+// (geometry is shared by every clock and rate of that orbit); per case — the timing filter on
+// that orbit's measurement plan. Each finished case is written to DIR/cases/<case>.json at once
+// (temporary name + rename), so an interrupted study resumes (`resume`) by skipping the cases on
+// disk whose fingerprint (scene file SHA-256, settings, version) matches; a failing case is
+// recorded with its parameters and the others go on. results.json holds only deterministic
+// content (no timings, sorted by orbit, clock, m, seed), so a run split over MPI ranks gives the
+// same file as a serial one; timings go to DIR/study_log.json.
+//
+//   StudySettings st;  st.out = "out/study";
+//   StudyRunner runner(scene, st);
+//   runner.runOrbits(runner.orbitNames());     // or a subset (one MPI rank's share)
+//   runner.finish();                           // results.json, tables.md, plots/, report.html
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "lnss/scene/scene.hpp"
+#include "lnss/timing/clock.hpp"
+#include "lnss/timing/run.hpp"
+
+namespace lnss::study {
+
+struct StudySettings {
+  std::filesystem::path out;                  //!< output folder
+  std::vector<std::string> orbits;            //!< LNSS names (empty: all of the scene)
+  std::vector<std::string> clocks;            //!< clock names (empty: the paper's five)
+  std::vector<int> m = {1, 5, 30, 60};        //!< T_meas = m T_pred
+  int seeds = 1;                              //!< Monte Carlo runs per case (seed, seed+1, ...)
+  std::uint64_t seed = 1;                     //!< first seed
+  timing::TruthModel truth = timing::TruthModel::Paper;
+  int jobs = 0;                               //!< worker threads (0: all cores)
+  bool resume = false;
+  bool write_schedules = false;               //!< DIR/visibility/<orbit>/schedule.csv (~160 MB each)
+  bool plots = true;                          //!< gnuplot figures and the report
+  //! Throws InputError naming the field (unknown orbit or clock, m < 1, seeds < 1, no out).
+  void validate(const scene::SceneSettings& scene) const;
+};
+
+//! One case's identity.
+struct CaseKey {
+  std::string orbit, clock;
+  int m = 1;
+  std::uint64_t seed = 1;
+  std::string id() const;  //!< "ELFO_CSAC_m5_s1"
+};
+
+//! Progress callback: cases done, cases total, a line of text for logs.
+using ProgressFn = std::function<void(std::size_t done, std::size_t total, const std::string& what)>;
+
+class StudyRunner {
+ public:
+  StudyRunner(const scene::SceneSettings& scene, StudySettings settings, ProgressFn progress = {});
+  ~StudyRunner();
+  const std::vector<std::string>& orbitNames() const { return orbits_; }
+  const std::vector<CaseKey>& cases() const { return cases_; }
+  //! Runs every case of these orbits (resume: skips finished ones); writes cases/ and
+  //! visibility/<orbit>/. Returns the case records it has (run now or read back).
+  std::vector<nlohmann::json> runOrbits(const std::vector<std::string>& orbits);
+  /*! Merges the records of every case (`records`: all of them, e.g. gathered from MPI ranks)
+   *  into results.json and writes tables.md, plots/ and report.html. Returns results.json. */
+  nlohmann::json finish(const std::vector<nlohmann::json>& records);
+  //! Per-stage wall times of this process so far [s] (for study_log.json).
+  nlohmann::json stageTimes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::string> orbits_;
+  std::vector<CaseKey> cases_;
+};
+
+}  // namespace lnss::study

@@ -1,0 +1,333 @@
+#include "lnss/study/report.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "lnss/core/atomic_file.hpp"
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+
+namespace lnss::study {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string num(double v, int prec) {
+  std::ostringstream o;
+  if (v != 0 && (std::abs(v) < 1e-3 || std::abs(v) >= 1e6)) o << std::scientific << std::setprecision(prec - 1) << v;
+  else o << std::fixed << std::setprecision(prec) << v;
+  return o.str();
+}
+
+const PaperVisibility* paperVis(const std::string& orbit) {
+  for (const auto& p : kPaperVisibility)
+    if (orbit == p.orbit) return &p;
+  return nullptr;
+}
+
+int paperOrbitIndex(const std::string& orbit) {
+  for (int i = 0; i < 4; ++i)
+    if (orbit == kPaperOrbits[i]) return i;
+  return -1;
+}
+
+const PaperTiming* paperTiming(const std::string& clock) {
+  for (const auto& p : kPaperTiming)
+    if (clock == p.clock) return &p;
+  return nullptr;
+}
+
+// A tiny table model rendered both as Markdown and HTML.
+struct Table {
+  std::string title, note;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+std::vector<Table> buildTables(const json& results) {
+  std::vector<Table> t;
+  const json& s = results.at("settings");
+  const std::vector<std::string> orbits = s.at("orbits");
+  const std::vector<std::string> clocks = s.at("clocks");
+  const std::vector<int> ms = s.at("m");
+  std::map<std::string, json> vis;  // per orbit, from the first case
+  for (const json& c : results.at("cases")) vis.emplace(c.at("orbit"), c);
+  const json& agg = results.at("aggregates");
+  auto find = [&](const std::string& o, const std::string& c, int m) -> const json* {
+    for (const json& a : agg)
+      if (a.at("orbit") == o && a.at("clock") == c && a.at("m") == m) return &a;
+    return nullptr;
+  };
+
+  Table v{"Table 3 — visibility and maximum ECOP (60 s grid)",
+          "paper: STK + MATLAB (Bhamidipati, Mina & Gao, Table 3); ours: lnss, same grid and tracking rule",
+          {"orbit", "max ECOP [s] paper", "max ECOP [s] ours", "≥1 visible [%] paper", "≥1 visible [%] ours",
+           "≥4 visible [%] paper", "≥4 visible [%] ours"},
+          {}};
+  for (const std::string& o : orbits) {
+    const PaperVisibility* p = paperVis(o);
+    auto it = vis.find(o);
+    if (it == vis.end()) continue;
+    const json& c = it->second;
+    v.rows.push_back({o, p ? num(p->max_ecop_s, 0) : "–", num(c.at("max_ecop_s"), 0), p ? num(p->ge1_percent, 1) : "–",
+                      num(c.at("visible_ge1_percent"), 2), p ? num(p->ge4_percent, 1) : "–", num(c.at("visible_ge4_percent"), 2)});
+  }
+  t.push_back(v);
+
+  Table r{"Table 4 — RMS timing error at m = 5 (T_meas = 5 min)",
+          "paper / ours; bias in µs, drift in ns/s; ours: mean over seeds",
+          {"clock", "error"},
+          {}};
+  for (const std::string& o : orbits) r.header.push_back(o + " paper / ours");
+  const bool has5 = std::find(ms.begin(), ms.end(), 5) != ms.end();
+  if (has5)
+    for (const std::string& c : clocks) {
+      const PaperTiming* p = paperTiming(c);
+      for (int which = 0; which < 2; ++which) {
+        std::vector<std::string> row = {c, which == 0 ? "bias [µs]" : "drift [ns/s]"};
+        for (const std::string& o : orbits) {
+          const int oi = paperOrbitIndex(o);
+          const json* a = find(o, c, 5);
+          const std::string theirs = p && oi >= 0 ? num(which == 0 ? p->bias_us[oi] : p->drift_ns_per_s[oi], 4) : "–";
+          const std::string ours = a ? num(a->at(which == 0 ? "rms_bias_us" : "rms_drift_ns_per_s").at("mean"), 4) : "–";
+          row.push_back(theirs + " / " + ours);
+        }
+        r.rows.push_back(row);
+      }
+    }
+  t.push_back(r);
+
+  Table u{"Lunar UERE [m] by measurement update rate", "sqrt(s_clk² + 0.15² + 3² + 0.1²), s_clk the RMS bias error; mean over seeds",
+          {"orbit", "clock"}, {}};
+  for (int m : ms) u.header.push_back("m = " + std::to_string(m));
+  for (const std::string& o : orbits)
+    for (const std::string& c : clocks) {
+      std::vector<std::string> row = {o, c};
+      for (int m : ms) {
+        const json* a = find(o, c, m);
+        row.push_back(a ? num(a->at("lunar_uere_m").at("mean"), 2) : "–");
+      }
+      u.rows.push_back(row);
+    }
+  t.push_back(u);
+  return t;
+}
+
+std::string markdown(const Table& t) {
+  std::ostringstream o;
+  o << "## " << t.title << "\n\n" << t.note << "\n\n|";
+  for (const auto& h : t.header) o << ' ' << h << " |";
+  o << "\n|";
+  for (std::size_t i = 0; i < t.header.size(); ++i) o << "---|";
+  o << '\n';
+  for (const auto& r : t.rows) {
+    o << '|';
+    for (const auto& c : r) o << ' ' << c << " |";
+    o << '\n';
+  }
+  o << '\n';
+  return o.str();
+}
+
+std::string escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else o += c;
+  }
+  return o;
+}
+
+std::string html(const Table& t) {
+  std::ostringstream o;
+  o << "<h2>" << escape(t.title) << "</h2>\n<p class=\"note\">" << escape(t.note) << "</p>\n<table>\n<tr>";
+  for (const auto& h : t.header) o << "<th>" << escape(h) << "</th>";
+  o << "</tr>\n";
+  for (const auto& r : t.rows) {
+    o << "<tr>";
+    for (const auto& c : r) o << "<td>" << escape(c) << "</td>";
+    o << "</tr>\n";
+  }
+  o << "</table>\n";
+  return o.str();
+}
+
+}  // namespace
+
+void writeVisibilityPlotData(const fs::path& path, const visibility::Timeline& tl) {
+  std::string o = "# t_days visible_count empty\n";
+  o.reserve(static_cast<std::size_t>(tl.epochs) * 16);
+  char buf[64];
+  for (int i = 0; i < tl.epochs; ++i) {
+    const int n = std::snprintf(buf, sizeof buf, "%.6f %d %d\n", i * tl.step_s / units::kDay, tl.visible_count[i],
+                                tl.visible_count[i] == 0 ? 1 : 0);
+    o.append(buf, static_cast<std::size_t>(n));
+  }
+  writeFileAtomically(path, o);
+}
+
+json aggregate(const json& cases) {
+  std::map<std::tuple<std::string, std::string, int>, std::vector<const json*>> groups;
+  std::vector<std::tuple<std::string, std::string, int>> order;
+  for (const json& c : cases) {
+    auto key = std::make_tuple(c.at("orbit").get<std::string>(), c.at("clock").get<std::string>(), c.at("m").get<int>());
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].push_back(&c);
+  }
+  json out = json::array();
+  for (const auto& key : order) {
+    const auto& g = groups[key];
+    json a = {{"orbit", std::get<0>(key)}, {"clock", std::get<1>(key)}, {"m", std::get<2>(key)}, {"seeds", g.size()}};
+    for (const char* metric : {"rms_bias_us", "rms_drift_ns_per_s", "lunar_uere_m"}) {
+      double sum = 0, sum2 = 0, lo = INFINITY, hi = -INFINITY;
+      for (const json* c : g) {
+        const double v = c->at(metric);
+        sum += v;
+        sum2 += v * v;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      const double n = static_cast<double>(g.size()), mean = sum / n;
+      const double var = n > 1 ? std::max(0.0, (sum2 - n * mean * mean) / (n - 1)) : 0.0;
+      a[metric] = {{"mean", mean}, {"std", std::sqrt(var)}, {"min", lo}, {"max", hi}};
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
+std::string tablesMarkdown(const json& results) {
+  std::ostringstream o;
+  o << "# lnss case study — tables\n\nScene `" << results.at("scene").get<std::string>() << "` (SHA-256 "
+    << results.at("scene_sha256").get<std::string>().substr(0, 16) << "…), lnss " << results.at("lnss_version").get<std::string>()
+    << ", " << results.at("cases").size() << " cases, " << results.at("failures").size() << " failed.\n\n";
+  for (const Table& t : buildTables(results)) o << markdown(t);
+  return o.str();
+}
+
+std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
+  const fs::path pd = dir / "plots";
+  fs::create_directories(pd);
+  const json& s = results.at("settings");
+  const std::vector<std::string> orbits = s.at("orbits"), clocks = s.at("clocks");
+  const std::vector<int> ms = s.at("m");
+  std::vector<std::string> pngs;
+  std::ostringstream gp;
+  gp << "set terminal pngcairo noenhanced size 1200,500 font 'DejaVu Sans,11'\nset grid\nset key top right\n";
+  for (const std::string& o : orbits) {
+    const std::string data = "data/visible_" + o + ".dat";
+    if (!fs::exists(pd / data)) continue;
+    for (int zoom = 0; zoom < 2; ++zoom) {
+      const std::string png = std::string(zoom ? "visibility_zoom_" : "visibility_") + o + ".png";
+      gp << "set output '" << png << "'\nset title '" << o << ": visible GPS satellites" << (zoom ? " (first 2 days)" : "")
+         << "; red: ECOP (none visible)'\nset xlabel 'time since start [days]'\nset ylabel 'visible satellites'\n"
+         << "set yrange [0:*]\n" << (zoom ? "set xrange [0:2]\n" : "set xrange [*:*]\n")
+         << "set style fill solid 0.35 noborder\nset boxwidth " << 60.0 / units::kDay << "\n"
+         << "plot '" << data << "' using 1:($3*14) with boxes lc rgb '#d62728' title 'ECOP', '' using 1:2 with points pt 7 ps "
+         << (zoom ? "0.5" : "0.15") << " lc rgb '#1f77b4' title 'visible'\n";
+      pngs.push_back("plots/" + png);
+    }
+    for (const std::string& c : clocks) {
+      const std::string data = "data/filter_" + o + "_" + c + "_m5.dat";
+      if (!fs::exists(pd / data)) continue;
+      const std::string png = "filter_" + o + "_" + c + ".png";
+      gp << "set output '" << png << "'\nset xrange [*:*]\nset yrange [*:*]\nset multiplot layout 1,2 title '" << o << ", " << c
+         << ", m = 5: estimation error and 3-sigma'\nset title 'clock bias'\nset xlabel 'days'\nset ylabel 'm'\n"
+         << "plot '" << data << "' u 1:2 w l lc rgb '#1f77b4' t 'error', '' u 1:3 w l lc rgb '#7f7f7f' t '+3 sigma', '' u 1:(-$3) w l lc rgb '#7f7f7f' t '-3 sigma'\n"
+         << "set title 'clock drift (after the first 6 h of convergence)'\nset ylabel 'm/s'\n"
+         << "plot '" << data << "' u ($1>0.25?$1:1/0):4 w l lc rgb '#ff7f0e' t 'error', '' u ($1>0.25?$1:1/0):5 w l lc rgb '#7f7f7f' t '+3 sigma', '' u ($1>0.25?$1:1/0):(-$5) w l lc rgb '#7f7f7f' t '-3 sigma'\n"
+         << "unset multiplot\n";
+      pngs.push_back("plots/" + png);
+    }
+  }
+  // UERE: bars per orbit x clock for each m, and UERE against m.
+  std::ostringstream bars;
+  bars << "# orbit";
+  for (const std::string& c : clocks) bars << ' ' << c;
+  bars << '\n';
+  std::map<std::tuple<std::string, std::string, int>, double> uere;
+  for (const json& a : results.at("aggregates")) uere[{a.at("orbit"), a.at("clock"), a.at("m")}] = a.at("lunar_uere_m").at("mean");
+  for (int m : ms) {
+    std::ostringstream d;
+    d << "orbit";
+    for (const std::string& c : clocks) d << ' ' << c;
+    d << '\n';
+    for (const std::string& o : orbits) {
+      d << o;
+      for (const std::string& c : clocks) d << ' ' << (uere.count({o, c, m}) ? uere[{o, c, m}] : NAN);
+      d << '\n';
+    }
+    writeFileAtomically(pd / "data" / ("uere_m" + std::to_string(m) + ".dat"), d.str());
+    const std::string png = "uere_m" + std::to_string(m) + ".png";
+    gp << "set output '" << png << "'\nset title 'lunar UERE, m = " << m << " (T_meas = " << m
+       << " min)'\nset xlabel ''\nset ylabel 'lunar UERE [m]'\nset xrange [*:*]\nset yrange [0:*]\nset style data histograms\n"
+       << "set style histogram clustered gap 1\nset style fill solid 0.8 border -1\nset boxwidth 0.9 relative\nset key autotitle columnhead\nplot ";
+    for (std::size_t i = 0; i < clocks.size(); ++i)
+      gp << (i ? ", " : "") << "'data/uere_m" << m << ".dat' using " << i + 2 << (i == 0 ? ":xtic(1)" : "");
+    gp << "\nset style data lines\nset key noautotitle\n";
+    pngs.push_back("plots/" + png);
+  }
+  {
+    std::ostringstream d;
+    for (const std::string& o : orbits)
+      for (const std::string& c : clocks) {
+        d << "# " << o << ' ' << c << '\n';
+        for (int m : ms) d << m << ' ' << (uere.count({o, c, m}) ? uere[{o, c, m}] : NAN) << '\n';
+        d << "\n\n";
+      }
+    writeFileAtomically(pd / "data" / "uere_vs_m.dat", d.str());
+    gp << "set output 'uere_vs_m.png'\nset title 'lunar UERE against the update-rate multiple m'\nset xlabel 'm (T_meas = m x 60 s)'\n"
+       << "set ylabel 'lunar UERE [m]'\nset logscale x\nset xrange [0.8:80]\nset yrange [0:*]\nset key outside right\nplot ";
+    int idx = 0;
+    for (const std::string& o : orbits)
+      for (const std::string& c : clocks)
+        gp << (idx ? ", " : "") << "'data/uere_vs_m.dat' index " << idx++ << " with linespoints title '" << o << " " << c << "'";
+    gp << "\nunset logscale x\n";
+    pngs.push_back("plots/uere_vs_m.png");
+  }
+  writeFileAtomically(pd / "plots.gp", gp.str());
+  const std::string cmd = "cd '" + pd.string() + "' && gnuplot plots.gp > gnuplot.log 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    throw Error("gnuplot failed or is missing (Debian: gnuplot-nox); see " + (pd / "gnuplot.log").string());
+  return pngs;
+}
+
+std::string reportHtml(const fs::path& dir, const json& results, const json& provenance, const std::vector<std::string>& plots) {
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>lnss case study</title>\n<style>\n"
+       "body{font-family:'DejaVu Sans',sans-serif;margin:2em;max-width:1300px;color:#222}table{border-collapse:collapse;"
+       "margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
+       "td:first-child,th:first-child{text-align:left}img{max-width:100%;border:1px solid #ddd;margin:4px 0}"
+       ".note{color:#555;font-size:90%}pre{background:#f6f6f6;padding:8px;font-size:85%;overflow-x:auto}\n"
+       "</style></head><body>\n<h1>lnss — time transfer from Earth-GPS to lunar orbits: case study</h1>\n";
+  const json& s = results.at("settings");
+  o << "<p>Scene <code>" << escape(results.at("scene")) << "</code>, start " << escape(s.at("start_utc")) << " UTC, "
+    << s.at("duration_s").get<double>() / units::kDay << " days, step " << s.at("step_s").get<double>() << " s; "
+    << results.at("cases").size() << " cases (" << results.at("failures").size() << " failed); lnss "
+    << escape(results.at("lnss_version")) << ".</p>\n";
+  for (const Table& t : buildTables(results)) o << html(t);
+  o << "<h2>Figures</h2>\n";
+  for (const std::string& p : plots) o << "<div><img src=\"" << escape(p) << "\" alt=\"" << escape(p) << "\"></div>\n";
+  if (fs::exists(dir / "renders")) {
+    o << "<h2>Renders</h2>\n";
+    std::vector<std::string> r;
+    for (const auto& e : fs::directory_iterator(dir / "renders"))
+      if (e.path().extension() == ".png") r.push_back("renders/" + e.path().filename().string());
+    std::sort(r.begin(), r.end());
+    for (const std::string& p : r) o << "<div><img src=\"" << escape(p) << "\" alt=\"" << escape(p) << "\"></div>\n";
+  }
+  o << "<h2>Scene parameters and provenance</h2>\n<pre>" << escape(provenance.dump(2)) << "</pre>\n";
+  if (!results.at("failures").empty())
+    o << "<h2>Failed cases</h2>\n<pre>" << escape(results.at("failures").dump(2)) << "</pre>\n";
+  o << "</body></html>\n";
+  return o.str();
+}
+
+}  // namespace lnss::study

@@ -1,0 +1,312 @@
+#include "lnss/study/study.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "lnss/context/context.hpp"
+#include "lnss/core/atomic_file.hpp"
+#include "lnss/core/error.hpp"
+#include "lnss/core/units.hpp"
+#include "lnss/study/report.hpp"
+#include "lnss/timing/schedule.hpp"
+#include "lnss/visibility/visibility.hpp"
+
+namespace lnss::study {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The filter's measurement plan straight from the timeline: the visible rows, with C/N0 at
+// the schedule file's resolution, through timing::trackingPlan (so a study case and
+// `lnss filter` on the written schedule.csv see the same numbers).
+timing::TrackingPlan planOf(const visibility::Timeline& tl) {
+  timing::Schedule s;
+  s.file = "timeline";
+  s.start = tl.start;
+  for (const visibility::Timeline::Row& r : tl.rows) {
+    if (!r.visible) continue;
+    timing::ScheduleRow row;
+    row.t_s = r.epoch * tl.step_s;
+    row.prn = tl.sats[r.sat].prn;
+    row.visible = true;
+    row.cn0_dbhz = visibility::quantize(r.los.link.cn0_dbhz, 4);
+    s.rows.push_back(row);
+  }
+  return timing::trackingPlan(s, tl.step_s, tl.duration_s);
+}
+
+}  // namespace
+
+std::string CaseKey::id() const { return orbit + "_" + clock + "_m" + std::to_string(m) + "_s" + std::to_string(seed); }
+
+void StudySettings::validate(const scene::SceneSettings& scene) const {
+  std::vector<InputError> e;
+  const std::string f = "study settings";
+  if (out.empty()) e.emplace_back(f, 0, "--out", "an output folder");
+  for (const std::string& o : orbits)
+    if (!scene.findLnss(o)) e.emplace_back(f, 0, "--orbits", "LNSS satellites of " + scene.file.string(), "'" + o + "' is not one");
+  for (const std::string& c : clocks) {
+    try {
+      (void)timing::builtinClock(c);
+    } catch (const InputError&) {
+      e.emplace_back(f, 0, "--clocks", "clock names CSAC, MAC, PRS-10, RAFS, DSAC", "'" + c + "' is unknown");
+    }
+  }
+  if (m.empty()) e.emplace_back(f, 0, "--m", "at least one update-rate multiple");
+  for (int k : m)
+    if (k < 1) e.emplace_back(f, 0, "--m", "multiples m >= 1", "got " + std::to_string(k));
+  if (seeds < 1) e.emplace_back(f, 0, "--seeds", "at least one seed");
+  if (jobs < 0) e.emplace_back(f, 0, "--jobs", "a thread count >= 0");
+  if (scene.lnss.empty()) e.emplace_back(scene.file.string(), 0, "lnss", "at least one [[lnss]] satellite", "none");
+  if (!e.empty()) throw InputError::combine(e);
+}
+
+struct StudyRunner::Impl {
+  scene::SceneSettings scene;
+  StudySettings st;
+  ProgressFn progress;
+  std::unique_ptr<Context> ctx;
+  std::vector<timing::ClockModel> clocks;
+  json fingerprint;
+  std::atomic<std::size_t> done{0};
+  std::mutex mutex;
+  double propagation_s = 0, visibility_s = 0, filter_s = 0, output_s = 0;
+
+  fs::path casePath(const CaseKey& k) const { return st.out / "cases" / (k.id() + ".json"); }
+
+  void tick(const std::string& what) {
+    const std::size_t d = ++done;
+    if (progress) progress(d, total, what);
+  }
+  std::size_t total = 0;
+
+  // Reads a finished case back if its fingerprint matches (resume).
+  bool finished(const CaseKey& k, json& record) const {
+    const fs::path p = casePath(k);
+    if (!st.resume || !fs::exists(p)) return false;
+    try {
+      record = json::parse(readText(p));
+    } catch (const json::exception&) {
+      return false;
+    }
+    return record.value("fingerprint", json()) == fingerprint && !record.contains("error");
+  }
+
+  json runCase(const CaseKey& k, const timing::TrackingPlan& plan, const json& vis, const fs::path& plot_dir) {
+    json r = {{"orbit", k.orbit}, {"clock", k.clock}, {"m", k.m}, {"seed", k.seed}, {"fingerprint", fingerprint}};
+    try {
+      const timing::ClockModel clock = timing::findClock(clocks, k.clock);
+      timing::FilterSettings fs;
+      fs.m = k.m;
+      fs.truth = st.truth;
+      const bool series = st.plots && k.m == 5 && k.seed == st.seed;
+      fs.record_timeseries = series;
+      fs.validate();
+      const timing::RunResult res = timing::runFilter(plan, clock, timing::MeasurementSettings{}, fs, k.seed);
+      r["rms_bias_us"] = res.rms_bias_m / units::kSpeedOfLight_mps / units::kMicrosecond;
+      r["rms_drift_ns_per_s"] = res.rms_drift_mps / units::kSpeedOfLight_mps / units::kNanosecond;
+      r["lunar_uere_m"] = res.lunar_uere_m;
+      r["rms_bias_m"] = res.rms_bias_m;
+      r["max_abs_bias_us"] = res.max_abs_bias_m / units::kSpeedOfLight_mps / units::kMicrosecond;
+      r["mean_nees"] = res.mean_nees;
+      r["updates"] = res.updates;
+      r["measurements"] = res.measurements;
+      for (const char* key : {"visible_ge1_percent", "visible_ge4_percent", "max_ecop_s"}) r[key] = vis.at(key);
+      if (series) writeSeries(plot_dir / ("filter_" + k.orbit + "_" + k.clock + "_m5.dat"), res.series);
+    } catch (const Error& e) {
+      r["error"] = e.what();
+    } catch (const std::exception& e) {
+      r["error"] = std::string("internal: ") + e.what();
+    }
+    writeFileAtomically(casePath(k), r.dump(2) + "\n");
+    return r;
+  }
+
+  // Every 10th step (10 min) is plenty for a 61-day figure.
+  static void writeSeries(const fs::path& p, const timing::TimeSeries& s) {
+    std::ostringstream o;
+    o << "# t_days bias_error_m bias_3sigma_m drift_error_mps drift_3sigma_mps\n";
+    for (std::size_t i = 0; i < s.t_s.size(); i += 10)
+      o << s.t_s[i] / units::kDay << ' ' << s.bias_error_m[i] << ' ' << s.bias_3sigma_m[i] << ' ' << s.drift_error_mps[i]
+        << ' ' << s.drift_3sigma_mps[i] << '\n';
+    writeFileAtomically(p, o.str());
+  }
+};
+
+StudyRunner::StudyRunner(const scene::SceneSettings& scene, StudySettings settings, ProgressFn progress)
+    : impl_(std::make_unique<Impl>()) {
+  settings.validate(scene);
+  impl_->scene = scene;
+  impl_->st = std::move(settings);
+  impl_->progress = std::move(progress);
+  impl_->ctx = std::make_unique<Context>(scene);
+  for (const auto& o : scene.lnss)
+    if (impl_->st.orbits.empty() || std::find(impl_->st.orbits.begin(), impl_->st.orbits.end(), o.name) != impl_->st.orbits.end())
+      orbits_.push_back(o.name);
+  std::vector<std::string> clock_names = impl_->st.clocks;
+  if (clock_names.empty())
+    for (const timing::ClockModel& c : timing::builtinClocks()) clock_names.push_back(c.name);
+  for (const std::string& c : clock_names) impl_->clocks.push_back(timing::builtinClock(c));
+  for (const std::string& o : orbits_)
+    for (const std::string& c : clock_names)
+      for (int m : impl_->st.m)
+        for (int s = 0; s < impl_->st.seeds; ++s) cases_.push_back({o, c, m, impl_->st.seed + static_cast<std::uint64_t>(s)});
+  impl_->total = cases_.size();
+  impl_->fingerprint = {{"lnss_version", LNSS_VERSION},
+                        {"scene_sha256", scene.file.empty() ? std::string() : sha256File(scene.file.string())},
+                        {"start_utc", scene.scenario.start.toIso8601(TimeScale::UTC, 3)},
+                        {"duration_s", scene.scenario.duration.toSeconds()},
+                        {"step_s", scene.scenario.step.toSeconds()},
+                        {"truth", impl_->st.truth == timing::TruthModel::Paper ? "paper" : "stochastic"}};
+}
+
+StudyRunner::~StudyRunner() = default;
+
+std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits) {
+  Impl& I = *impl_;
+  std::vector<json> records;
+  std::mutex rec_mutex;
+  const fs::path plot_dir = I.st.out / "plots" / "data";
+  // Swiss Ephemeris keeps global state: one orbit at a time then.
+  const bool parallel_orbits = I.scene.ephemeris.backend != scene::EphemerisChoice::Backend::SwissEph;
+  tbb::task_arena arena(I.st.jobs > 0 ? I.st.jobs : tbb::task_arena::automatic);
+  auto one = [&](std::size_t oi) {
+    const std::string& name = orbits[oi];
+    std::vector<CaseKey> pending;
+    for (const CaseKey& k : cases_) {
+      if (k.orbit != name) continue;
+      json r;
+      if (I.finished(k, r)) {
+        std::lock_guard<std::mutex> g(rec_mutex);
+        records.push_back(std::move(r));
+        I.tick(k.id() + " (done before)");
+      } else {
+        pending.push_back(k);
+      }
+    }
+    if (pending.empty()) return;
+    json vis;
+    timing::TrackingPlan plan;
+    try {
+      const scene::LnssOrbitSettings& orbit = *I.scene.findLnss(name);
+      const Epoch start = I.scene.scenario.start, stop = start + I.scene.scenario.duration;
+      auto t0 = std::chrono::steady_clock::now();
+      const orbit::Trajectory traj = I.ctx->lnssTrajectory(orbit, start, stop, I.scene.propagation.output_step);
+      const double prop = since(t0);
+      t0 = std::chrono::steady_clock::now();
+      auto occ = I.ctx->makeOccluder(Context::OcclusionEngine::Embree);
+      const visibility::VisibilityModel model(*I.ctx, traj, I.ctx->linkBudget(), start, stop);
+      const visibility::Timeline tl = visibility::computeTimeline(model, *occ, I.scene.scenario.step.toSeconds(),
+                                                                  I.scene.scenario.duration.toSeconds());
+      const double visd = since(t0);
+      t0 = std::chrono::steady_clock::now();
+      const fs::path vdir = I.st.out / "visibility" / name;
+      fs::create_directories(vdir);
+      vis = visibility::summaryJson(tl);
+      vis.erase("stage_times_s");
+      vis["satellite"] = name;
+      writeFileAtomically(vdir / "intervals.csv", visibility::intervalsCsv(tl));
+      writeFileAtomically(vdir / "timeline.csv", visibility::timelineCsv(tl));
+      if (I.st.write_schedules) writeFileAtomically(vdir / "schedule.csv", visibility::scheduleCsv(tl));
+      writeFileAtomically(vdir / "summary.json", vis.dump(2) + "\n");
+      if (I.st.plots) writeVisibilityPlotData(plot_dir / ("visible_" + name + ".dat"), tl);
+      plan = planOf(tl);
+      const double outd = since(t0);
+      std::lock_guard<std::mutex> g(I.mutex);
+      I.propagation_s += prop;
+      I.visibility_s += visd;
+      I.output_s += outd;
+    } catch (const std::exception& e) {
+      // The orbit failed: every pending case of it is reported, the other orbits go on.
+      for (const CaseKey& k : pending) {
+        json r = {{"orbit", k.orbit}, {"clock", k.clock}, {"m", k.m}, {"seed", k.seed},
+                  {"fingerprint", I.fingerprint}, {"error", std::string("orbit stage: ") + e.what()}};
+        writeFileAtomically(I.casePath(k), r.dump(2) + "\n");
+        std::lock_guard<std::mutex> g(rec_mutex);
+        records.push_back(std::move(r));
+        I.tick(k.id() + " FAILED");
+      }
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<json> out(pending.size());
+    tbb::parallel_for(std::size_t{0}, pending.size(), [&](std::size_t i) {
+      out[i] = I.runCase(pending[i], plan, vis, plot_dir);
+      I.tick(pending[i].id() + (out[i].contains("error") ? " FAILED" : ""));
+    });
+    {
+      std::lock_guard<std::mutex> g(I.mutex);
+      I.filter_s += since(t0);
+    }
+    std::lock_guard<std::mutex> g(rec_mutex);
+    for (json& r : out) records.push_back(std::move(r));
+  };
+  arena.execute([&] {
+    if (parallel_orbits) tbb::parallel_for(std::size_t{0}, orbits.size(), one);
+    else for (std::size_t i = 0; i < orbits.size(); ++i) one(i);
+  });
+  return records;
+}
+
+json StudyRunner::stageTimes() const {
+  return {{"propagation_s", impl_->propagation_s}, {"visibility_s", impl_->visibility_s},
+          {"filter_s", impl_->filter_s}, {"outputs_s", impl_->output_s}};
+}
+
+json StudyRunner::finish(const std::vector<json>& records_in) {
+  Impl& I = *impl_;
+  std::vector<json> records = records_in;
+  auto rank = [&](const json& r) {
+    const auto oi = std::find(orbits_.begin(), orbits_.end(), r.at("orbit").get<std::string>()) - orbits_.begin();
+    std::size_t ci = 0;
+    for (; ci < I.clocks.size(); ++ci)
+      if (I.clocks[ci].name == r.at("clock").get<std::string>()) break;
+    return std::make_tuple(oi, ci, r.at("m").get<int>(), r.at("seed").get<std::uint64_t>());
+  };
+  std::sort(records.begin(), records.end(), [&](const json& a, const json& b) { return rank(a) < rank(b); });
+  json cases = json::array(), failures = json::array();
+  for (json r : records) {
+    r.erase("fingerprint");
+    if (r.contains("error")) failures.push_back(r);
+    else cases.push_back(r);
+  }
+  json results = {{"lnss_version", LNSS_VERSION},
+                  {"scene", I.scene.file.string()},
+                  {"scene_sha256", I.fingerprint["scene_sha256"]},
+                  {"settings", {{"orbits", orbits_},
+                                {"clocks", [&] { json c = json::array(); for (auto& k : I.clocks) c.push_back(k.name); return c; }()},
+                                {"m", I.st.m}, {"seeds", I.st.seeds}, {"first_seed", I.st.seed},
+                                {"truth", I.fingerprint["truth"]}, {"step_s", I.fingerprint["step_s"]},
+                                {"duration_s", I.fingerprint["duration_s"]}, {"start_utc", I.fingerprint["start_utc"]}}},
+                  {"cases", cases},
+                  {"aggregates", aggregate(cases)},
+                  {"failures", failures}};
+  writeFileAtomically(I.st.out / "results.json", results.dump(2) + "\n");
+  writeFileAtomically(I.st.out / "tables.md", tablesMarkdown(results));
+  if (I.st.plots) {
+    const std::vector<std::string> plots = makePlots(I.st.out, results);
+    writeFileAtomically(I.st.out / "report.html", reportHtml(I.st.out, results, I.ctx->provenance(), plots));
+  }
+  return results;
+}
+
+}  // namespace lnss::study
