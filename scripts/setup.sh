@@ -33,6 +33,9 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev  # CGAL mesh checks, repair, simplification, AABB tree
   libassimp-dev            # OBJ / PLY / STL / glTF mesh import
   libgtest-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin  # lnss study across machines (mpirun)
+  gnuplot-nox fonts-dejavu-core  # the study's figures
+  chromium                 # tests: the study report opened headless (screenshot)
   rtklib                   # data: GPS TLEs of 2020-12-01 and the PRN/SVN/block table
 )
 if [[ ${LNSS_WITH_FIXTURE_TOOLS:-0} == 1 ]]; then
@@ -64,15 +67,14 @@ build() {
 }
 
 run_main() {
-  # Until the case study exists, the most complete job: the four LNSS orbits of the paper's
-  # scene over its 61 days as CCSDS OEM (numerical force model, designed NRHO), every body, GPS
-  # and LNSS state at 10-minute sampling, and one ephemeris query.
+  # The main job: the paper's case study on the default scene (4 orbits x 5 clocks x m = 1, 5,
+  # 30, 60 over 61 days) into out/study: results.json, tables.md, plots/, report.html; and the
+  # four LNSS trajectories as CCSDS OEM.
   "$BUILD_DIR"/bin/lnss check scenes/paper.toml > /dev/null
   mkdir -p out/paper
   "$BUILD_DIR"/bin/lnss orbit --scene scenes/paper.toml --out out/paper/lnss.oem > out/paper/orbit_summary.json
-  "$BUILD_DIR"/bin/lnss states --scene scenes/paper.toml --out out/paper --step-s 600
-  "$BUILD_DIR"/bin/lnss ephemeris --body moon --center earth --utc 2026-03-01T12:00:00
-  echo "setup: outputs in out/paper (lnss.oem, orbit_summary.json, bodies.csv, gps.csv, lnss.csv, summary.json)"
+  "$BUILD_DIR"/bin/lnss study --scene scenes/paper.toml --out out/study
+  echo "setup: the study is in out/study (report.html, results.json, tables.md, plots/); trajectories in out/paper/lnss.oem"
 }
 
 run_tests() {

@@ -161,16 +161,30 @@ std::string html(const Table& t) {
 
 }  // namespace
 
-void writeVisibilityPlotData(const fs::path& path, const visibility::Timeline& tl) {
-  std::string o = "# t_days visible_count empty\n";
-  o.reserve(static_cast<std::size_t>(tl.epochs) * 16);
+void writeVisibilityPlotData(const fs::path& dir, const std::string& orbit, const visibility::Timeline& tl) {
+  // Full span: the visible count every 5th epoch (a 61-day figure cannot show more) and the
+  // ECOPs as [start, stop] runs of empty grid epochs; zoom: every epoch of the first 2 days.
+  std::string full = "# t_days visible_count\n", zoom = full, ecop = "# start_days stop_days\n";
   char buf[64];
+  const int zoom_epochs = static_cast<int>(2.0 * units::kDay / tl.step_s);
+  int run_start = -1;
   for (int i = 0; i < tl.epochs; ++i) {
-    const int n = std::snprintf(buf, sizeof buf, "%.6f %d %d\n", i * tl.step_s / units::kDay, tl.visible_count[i],
-                                tl.visible_count[i] == 0 ? 1 : 0);
-    o.append(buf, static_cast<std::size_t>(n));
+    const int n = std::snprintf(buf, sizeof buf, "%.6f %d\n", i * tl.step_s / units::kDay, tl.visible_count[i]);
+    if (i % 5 == 0) full.append(buf, static_cast<std::size_t>(n));
+    if (i <= zoom_epochs) zoom.append(buf, static_cast<std::size_t>(n));
+    const bool empty = tl.visible_count[i] == 0;
+    if (empty && run_start < 0) run_start = i;
+    if ((!empty || i == tl.epochs - 1) && run_start >= 0) {
+      const int stop = empty ? i + 1 : i;  // the run covers epochs [run_start, stop)
+      const int m = std::snprintf(buf, sizeof buf, "%.6f %.6f\n", run_start * tl.step_s / units::kDay,
+                                  stop * tl.step_s / units::kDay);
+      ecop.append(buf, static_cast<std::size_t>(m));
+      run_start = -1;
+    }
   }
-  writeFileAtomically(path, o);
+  writeFileAtomically(dir / ("visible_" + orbit + ".dat"), full);
+  writeFileAtomically(dir / ("visible_2d_" + orbit + ".dat"), zoom);
+  writeFileAtomically(dir / ("ecop_" + orbit + ".dat"), ecop);
 }
 
 json aggregate(const json& cases) {
@@ -222,16 +236,17 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
   std::ostringstream gp;
   gp << "set terminal pngcairo noenhanced size 1200,500 font 'DejaVu Sans,11'\nset grid\nset key top right\n";
   for (const std::string& o : orbits) {
-    const std::string data = "data/visible_" + o + ".dat";
-    if (!fs::exists(pd / data)) continue;
+    bool have = true;
+    for (const std::string f : {"visible_", "visible_2d_", "ecop_"}) have = have && fs::exists(pd / "data" / (f + o + ".dat"));
+    if (!have) continue;
     for (int zoom = 0; zoom < 2; ++zoom) {
+      const std::string data = std::string(zoom ? "data/visible_2d_" : "data/visible_") + o + ".dat";
       const std::string png = std::string(zoom ? "visibility_zoom_" : "visibility_") + o + ".png";
       gp << "set output '" << png << "'\nset title '" << o << ": visible GPS satellites" << (zoom ? " (first 2 days)" : "")
          << "; red: ECOP (none visible)'\nset xlabel 'time since start [days]'\nset ylabel 'visible satellites'\n"
-         << "set yrange [0:*]\n" << (zoom ? "set xrange [0:2]\n" : "set xrange [*:*]\n")
-         << "set style fill solid 0.35 noborder\nset boxwidth " << 60.0 / units::kDay << "\n"
-         << "plot '" << data << "' using 1:($3*14) with boxes lc rgb '#d62728' title 'ECOP', '' using 1:2 with points pt 7 ps "
-         << (zoom ? "0.5" : "0.15") << " lc rgb '#1f77b4' title 'visible'\n";
+         << "set yrange [0:14]\n" << (zoom ? "set xrange [0:2]\n" : "set xrange [*:*]\n") << "set style fill solid 0.35 noborder\n"
+         << "plot 'data/ecop_" << o << ".dat' using (($1+$2)/2):(7):(($2-$1)/2):(7) with boxxyerror lc rgb '#d62728' title 'ECOP', '"
+         << data << "' using 1:2 with points pt 7 ps " << (zoom ? "0.5" : "0.2") << " lc rgb '#1f77b4' title 'visible'\n";
       pngs.push_back("plots/" + png);
     }
     for (const std::string& c : clocks) {

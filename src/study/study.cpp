@@ -228,7 +228,7 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
       writeFileAtomically(vdir / "timeline.csv", visibility::timelineCsv(tl));
       if (I.st.write_schedules) writeFileAtomically(vdir / "schedule.csv", visibility::scheduleCsv(tl));
       writeFileAtomically(vdir / "summary.json", vis.dump(2) + "\n");
-      if (I.st.plots) writeVisibilityPlotData(plot_dir / ("visible_" + name + ".dat"), tl);
+      if (I.st.plots) writeVisibilityPlotData(plot_dir, name, tl);
       plan = planOf(tl);
       const double outd = since(t0);
       std::lock_guard<std::mutex> g(I.mutex);

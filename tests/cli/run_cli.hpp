@@ -13,8 +13,9 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-inline Result run(const std::string& args) {
-  const std::string cmd = std::string(LNSS_CLI) + " " + args + " 2>&1";
+//! Any shell command line; stdout and stderr together.
+inline Result runCommand(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -22,5 +23,8 @@ inline Result run(const std::string& args) {
   const int status = p ? pclose(p) : -1;
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+//! `lnss ARGS`.
+inline Result run(const std::string& args) { return runCommand(std::string(LNSS_CLI) + " " + args); }
 
 }  // namespace lnss_test

@@ -11,8 +11,9 @@
 
 namespace lnss::study {
 
-//! t_days, visible count, 1 if the epoch is empty (ECOP) — one row per grid epoch.
-void writeVisibilityPlotData(const std::filesystem::path& path, const visibility::Timeline& tl);
+//! Figure data into `dir`: visible_<orbit>.dat (every 5th epoch), visible_2d_<orbit>.dat (the
+//! first two days, every epoch), ecop_<orbit>.dat (runs of empty epochs, start/stop days).
+void writeVisibilityPlotData(const std::filesystem::path& dir, const std::string& orbit, const visibility::Timeline& tl);
 //! Mean and spread over seeds of every (orbit, clock, m).
 nlohmann::json aggregate(const nlohmann::json& cases);
 //! The paper's tables (visibility; RMS timing errors at m = 5) with ours beside them, and

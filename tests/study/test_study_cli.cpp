@@ -1,0 +1,129 @@
+// `lnss study` on short spans: the files a reader expects, results.json identical between a
+// serial run and a 2-rank MPI run, resume after an interruption giving the same results.json
+// without redoing finished cases, a failing case reported while the others finish, and the
+// report opening in headless Chromium.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "run_cli.hpp"
+
+namespace fs = std::filesystem;
+using lnss_test::run;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kPaper = std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml";
+// Two orbits, two clocks, two rates, half a day: 8 cases in a few seconds.
+const std::string kSmall = "--scene " + kPaper + " --orbits ELFO LLO --clocks CSAC DSAC --m 1 5 --duration-days 0.5 --quiet";
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("lnss_study_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(StudyCli, WritesResultsTablesPlotsAndReport) {
+  const fs::path out = fresh("full");
+  const auto r = run("study " + kSmall + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(slurp(out / "results.json"));
+  ASSERT_EQ(j["cases"].size(), 8u);
+  for (const auto& c : j["cases"])
+    for (const char* k : {"orbit", "clock", "m", "seed", "rms_bias_us", "rms_drift_ns_per_s", "lunar_uere_m",
+                          "visible_ge1_percent", "visible_ge4_percent", "max_ecop_s"})
+      EXPECT_TRUE(c.contains(k)) << k;
+  EXPECT_TRUE(j.contains("scene_sha256"));
+  EXPECT_EQ(j["lnss_version"].get<std::string>().empty(), false);
+  const std::string tables = slurp(out / "tables.md");
+  EXPECT_NE(tables.find("Table 3"), std::string::npos);
+  EXPECT_NE(tables.find("0.0405"), std::string::npos);  // the paper's CSAC/ELFO bias beside ours
+  for (const char* f : {"plots/visibility_ELFO.png", "plots/visibility_zoom_LLO.png", "plots/filter_LLO_CSAC.png",
+                        "plots/uere_m5.png", "plots/uere_vs_m.png", "report.html"})
+    EXPECT_GT(fs::file_size(out / f), 1000u) << f;
+  const std::string html = slurp(out / "report.html");
+  EXPECT_EQ(html.find("http://"), std::string::npos);  // nothing to fetch
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+
+  // Headless Chromium renders the page with its images (the figures make it far larger than a
+  // blank or broken page, whose PNG compresses to a few kB).
+  if (std::system("command -v chromium > /dev/null 2>&1") != 0) GTEST_SKIP() << "chromium not installed";
+  const fs::path shot = out / "report_screenshot.png";
+  const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=1300,2400 "
+                          "--screenshot=" + shot.string() + " file://" + (out / "report.html").string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string png = slurp(shot);
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_GT(png.size(), 60000u);
+}
+
+TEST(StudyCli, MpiTwoRanksMatchesTheSerialRun) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
+  const fs::path serial = fresh("serial"), mpi = fresh("mpi");
+  ASSERT_EQ(run("study " + kSmall + " --no-plots --out " + serial.string()).code, 0);
+  const auto r = lnss_test::runCommand("mpirun --allow-run-as-root --oversubscribe -n 2 " + std::string(LNSS_CLI) +
+                                       " study " + kSmall + " --no-plots --out " + mpi.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto log = nlohmann::json::parse(slurp(mpi / "study_log.json"));
+  EXPECT_EQ(log["ranks"], 2);
+  EXPECT_EQ(slurp(serial / "results.json"), slurp(mpi / "results.json"));
+}
+
+TEST(StudyCli, ResumeSkipsFinishedCasesAndGivesTheSameResults) {
+  const fs::path out = fresh("resume");
+  ASSERT_EQ(run("study " + kSmall + " --no-plots --out " + out.string()).code, 0);
+  const std::string first = slurp(out / "results.json");
+  // "Interrupt": lose the results and half of one orbit's cases; keep the others' timestamps.
+  fs::remove(out / "results.json");
+  fs::remove(out / "cases" / "LLO_CSAC_m1_s1.json");
+  fs::remove(out / "cases" / "LLO_DSAC_m5_s1.json");
+  const auto kept = fs::last_write_time(out / "cases" / "ELFO_CSAC_m1_s1.json");
+  const auto r = run("study " + kSmall + " --no-plots --resume --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(slurp(out / "results.json"), first);
+  EXPECT_EQ(fs::last_write_time(out / "cases" / "ELFO_CSAC_m1_s1.json"), kept);
+  EXPECT_TRUE(fs::exists(out / "cases" / "LLO_CSAC_m1_s1.json"));
+}
+
+TEST(StudyCli, AFailingOrbitIsReportedAndTheOthersFinish) {
+  const fs::path out = fresh("fail");
+  const fs::path dir = fresh("fail_scene");
+  fs::create_directories(dir);
+  // An OEM orbit that covers 1 hour of a 12-hour study: its stage fails, ELFO's does not.
+  ASSERT_EQ(run("orbit --scene " + std::string(LNSS_SOURCE_DIR) + "/scenes/llo.toml --duration-days 0.04 --out " +
+                (dir / "short.oem").string()).code, 0);
+  std::string scene = slurp(LNSS_SOURCE_DIR "/scenes/elfo.toml");
+  scene += "\n[[lnss]]\nname = \"SHORT\"\norbit = \"oem\"\nfile = \"" + (dir / "short.oem").string() + "\"\n";
+  std::ofstream(dir / "scene.toml") << scene;
+  const auto r = run("study --scene " + (dir / "scene.toml").string() + " --data-dir " + LNSS_SOURCE_DIR +
+                     "/scenes --clocks CSAC --m 5 --duration-days 0.5 --no-plots --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;  // not every case succeeded
+  const auto j = nlohmann::json::parse(slurp(out / "results.json"));
+  ASSERT_EQ(j["cases"].size(), 1u);
+  EXPECT_EQ(j["cases"][0]["orbit"], "ELFO");
+  ASSERT_EQ(j["failures"].size(), 1u);
+  EXPECT_EQ(j["failures"][0]["orbit"], "SHORT");
+  EXPECT_EQ(j["failures"][0]["clock"], "CSAC");
+  EXPECT_NE(j["failures"][0]["error"].get<std::string>().find("outside the span"), std::string::npos) << j["failures"][0]["error"];
+}
+
+TEST(StudyCli, BadSettingsAreRefusedWithExitCode2) {
+  EXPECT_EQ(run("study --scene " + kPaper + " --orbits NOPE --out " + fresh("bad").string()).code, 2);
+  EXPECT_EQ(run("study --scene " + kPaper + " --clocks QUARTZ --out " + fresh("bad").string()).code, 2);
+  EXPECT_EQ(run("study --scene " + kPaper + " --m 0 --out " + fresh("bad").string()).code, 2);
+}
