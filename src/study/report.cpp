@@ -307,10 +307,25 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
     gp << "\nunset logscale x\n";
     pngs.push_back("plots/uere_vs_m.png");
   }
-  writeFileAtomically(pd / "plots.gp", gp.str());
-  const std::string cmd = "cd '" + pd.string() + "' && gnuplot plots.gp > gnuplot.log 2>&1";
+  // Two gnuplot processes (every figure sets its own ranges and styles, so the script splits at
+  // any "set output"): the figures are the last stage and the machine has two cores.
+  const std::string all = gp.str();
+  const std::string header = all.substr(0, all.find("set output"));
+  std::vector<std::string> figures;
+  for (std::size_t at = all.find("set output"); at != std::string::npos;) {
+    const std::size_t next = all.find("set output", at + 1);
+    figures.push_back(all.substr(at, next == std::string::npos ? std::string::npos : next - at));
+    at = next;
+  }
+  std::string scripts[2] = {header, header};
+  for (std::size_t i = 0; i < figures.size(); ++i) scripts[i % 2] += figures[i];
+  writeFileAtomically(pd / "plots_a.gp", scripts[0]);
+  writeFileAtomically(pd / "plots_b.gp", scripts[1]);
+  const std::string cmd = "cd '" + pd.string() +
+                          "' && { gnuplot plots_a.gp > gnuplot_a.log 2>&1 & gnuplot plots_b.gp > gnuplot_b.log 2>&1; b=$?; wait $!; a=$?; "
+                          "[ $a -eq 0 ] && [ $b -eq 0 ]; }";
   if (std::system(cmd.c_str()) != 0)
-    throw Error("gnuplot failed or is missing (Debian: gnuplot-nox); see " + (pd / "gnuplot.log").string());
+    throw Error("gnuplot failed or is missing (Debian: gnuplot-nox); see " + (pd / "gnuplot_a.log").string() + " and _b.log");
   return pngs;
 }
 

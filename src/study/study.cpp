@@ -89,9 +89,14 @@ struct StudyRunner::Impl {
   json fingerprint;
   std::atomic<std::size_t> done{0};
   std::mutex mutex;
-  double propagation_s = 0, visibility_s = 0, filter_s = 0, output_s = 0;
+  double tables_s = 0, propagation_s = 0, visibility_s = 0, filter_s = 0, output_s = 0;
 
   fs::path casePath(const CaseKey& k) const { return st.out / "cases" / (k.id() + ".json"); }
+
+  // GPS, Moon, Sun and attitude tables: the same for every orbit, built once before the orbits
+  // run (not lazily inside the parallel loop: a TBB worker waiting in the build could pick up
+  // another orbit and re-enter).
+  std::shared_ptr<const visibility::EnvironmentTables> env;
 
   void tick(const std::string& what) {
     const std::size_t d = ++done;
@@ -214,7 +219,7 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
       const double prop = since(t0);
       t0 = std::chrono::steady_clock::now();
       auto occ = I.ctx->makeOccluder(Context::OcclusionEngine::Embree);
-      const visibility::VisibilityModel model(*I.ctx, traj, I.ctx->linkBudget(), start, stop);
+      const visibility::VisibilityModel model(I.env, traj, I.ctx->linkBudget());
       const visibility::Timeline tl = visibility::computeTimeline(model, *occ, I.scene.scenario.step.toSeconds(),
                                                                   I.scene.scenario.duration.toSeconds());
       const double visd = since(t0);
@@ -261,6 +266,17 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
     for (json& r : out) records.push_back(std::move(r));
   };
   arena.execute([&] {
+    bool any_pending = false;
+    for (const CaseKey& k : cases_) {
+      json r;
+      any_pending = any_pending || (std::find(orbits.begin(), orbits.end(), k.orbit) != orbits.end() && !I.finished(k, r));
+    }
+    if (any_pending && !I.env) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Epoch start = I.scene.scenario.start;
+      I.env = std::make_shared<const visibility::EnvironmentTables>(*I.ctx, start, start + I.scene.scenario.duration);
+      I.tables_s += since(t0);
+    }
     if (parallel_orbits) tbb::parallel_for(std::size_t{0}, orbits.size(), one);
     else for (std::size_t i = 0; i < orbits.size(); ++i) one(i);
   });
@@ -268,7 +284,7 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
 }
 
 json StudyRunner::stageTimes() const {
-  return {{"propagation_s", impl_->propagation_s}, {"visibility_s", impl_->visibility_s},
+  return {{"shared_tables_s", impl_->tables_s}, {"propagation_s", impl_->propagation_s}, {"visibility_s", impl_->visibility_s},
           {"filter_s", impl_->filter_s}, {"outputs_s", impl_->output_s}};
 }
 

@@ -60,46 +60,55 @@ std::string_view toString(EmptyCause c) {
   return "?";
 }
 
-VisibilityModel::VisibilityModel(const Context& ctx, const orbit::Trajectory& lnss_mci, const link::LinkBudget& link,
-                                 const Epoch& start, const Epoch& stop, VisibilitySettings settings)
-    : start_(start),
-      sats_(ctx.gps()),
+EnvironmentTables::EnvironmentTables(const Context& ctx, const Epoch& start_in, const Epoch& stop_in, double h)
+    : start(start_in),
+      stop(stop_in),
+      gps_node_step_s(h),
+      sats(ctx.gps()),
       // Cubic Hermite error h^4/384 max|x^(4)|: Moon (600 s nodes) ~1e-5 m; Sun (1 h) ~1 m, used
       // only for the yaw-steering direction.
-      moon_(bodyTable(ctx, Body::Moon, start, -3600.0, (stop - start).toSeconds() + 3600.0, 600.0)),
-      sun_(bodyTable(ctx, Body::Sun, start, -7200.0, (stop - start).toSeconds() + 7200.0, 3600.0)),
-      lnss_(lnss_mci),
-      earth_rot_(ctx.frames(), ctx.earthMesh().frame, FrameId::GCRF, start - Duration::hours(1), stop + Duration::hours(1), Duration::hours(1)),
-      moon_rot_(ctx.frames(), ctx.moonMesh().frame, FrameId::GCRF, start - Duration::hours(1), stop + Duration::hours(1), Duration::hours(1)),
-      link_(link),
-      settings_(settings) {
-  settings_.validate();
-  if (lnss_mci.frame() != FrameId::MoonInertial) throw UsageError("VisibilityModel: the LNSS trajectory must be MoonInertial");
-  if (ctx.earthMesh().frame != FrameId::ITRF) throw UsageError("VisibilityModel: the Earth mesh must be ITRF-fixed");
-  const auto [l0, l1] = lnss_mci.span();
-  if (l0 > start || l1 < stop)
-    throw CoverageError(lnss_mci.dataset(), (l0 > start ? start : stop).toIso8601(TimeScale::UTC),
-                        l0.toIso8601(TimeScale::UTC) + " .. " + l1.toIso8601(TimeScale::UTC));
-  for (const GpsSatellite& s : sats_) link::GpsTransmitters::blockIndex(s.block);  // refuses unknown blocks up front
+      moon(bodyTable(ctx, Body::Moon, start, -3600.0, (stop - start).toSeconds() + 3600.0, 600.0)),
+      sun(bodyTable(ctx, Body::Sun, start, -7200.0, (stop - start).toSeconds() + 7200.0, 3600.0)),
+      earth_rot(ctx.frames(), ctx.earthMesh().frame, FrameId::GCRF, start - Duration::hours(1), stop + Duration::hours(1), Duration::hours(1)),
+      moon_rot(ctx.frames(), ctx.moonMesh().frame, FrameId::GCRF, start - Duration::hours(1), stop + Duration::hours(1), Duration::hours(1)) {
+  if (!(h >= 10 && h <= 900)) throw InputError("visibility", 0, "gps_node_step_s", "a step in [10, 900] s");
+  if (ctx.earthMesh().frame != FrameId::ITRF) throw UsageError("EnvironmentTables: the Earth mesh must be ITRF-fixed");
+  for (const GpsSatellite& s : sats) link::GpsTransmitters::blockIndex(s.block);  // refuses unknown blocks up front
   // GPS tables: ECEF states from the constellation's provider, rotated to GCRF with the
   // Earth attitude table (r_G = R r_E, v_G = R (v_E + w x r_E)); cubic Hermite between
   // nodes (300 s: h^4/384 max|x^(4)| = 0.25 m for a 12 h orbit). Light time reaches ~1.4 s
   // before the first reception epoch: one node of margin.
-  const double h = settings_.gps_node_step_s, t0 = -h;
+  const double t0 = -h;
   const int n = static_cast<int>(std::ceil(((stop - start).toSeconds() + 2 * h) / h));
-  std::vector<std::vector<PosVel>> nodes(sats_.size(), std::vector<PosVel>(static_cast<std::size_t>(n) + 1));
+  std::vector<std::vector<PosVel>> nodes(sats.size(), std::vector<PosVel>(static_cast<std::size_t>(n) + 1));
   const Eigen::Vector3d w(0, 0, kEarthRotation_radps);
   tbb::parallel_for(0, n + 1, [&](int i) {
     const double t_s = t0 + h * i;
-    const Epoch t = start_ + Duration::seconds(t_s);
-    const Eigen::Matrix3d R = earth_rot_.rotation(t_s);
-    for (std::size_t k = 0; k < sats_.size(); ++k) {
-      const PosVel e = ctx.gpsOrbits().stateEcef(sats_[k].prn, t);
+    const Epoch t = start + Duration::seconds(t_s);
+    const Eigen::Matrix3d R = earth_rot.rotation(t_s);
+    for (std::size_t k = 0; k < sats.size(); ++k) {
+      const PosVel e = ctx.gpsOrbits().stateEcef(sats[k].prn, t);
       nodes[k][i] = {R * e.position_m, R * (e.velocity_mps + w.cross(e.position_m))};
     }
   });
-  gps_.reserve(sats_.size());
-  for (std::size_t k = 0; k < sats_.size(); ++k) gps_.emplace_back(t0, h, std::move(nodes[k]));
+  gps.reserve(sats.size());
+  for (std::size_t k = 0; k < sats.size(); ++k) gps.emplace_back(t0, h, std::move(nodes[k]));
+}
+
+VisibilityModel::VisibilityModel(const Context& ctx, const orbit::Trajectory& lnss_mci, const link::LinkBudget& link,
+                                 const Epoch& start, const Epoch& stop, VisibilitySettings settings)
+    : VisibilityModel((settings.validate(), std::make_shared<const EnvironmentTables>(ctx, start, stop, settings.gps_node_step_s)),
+                      lnss_mci, link, settings) {}
+
+VisibilityModel::VisibilityModel(std::shared_ptr<const EnvironmentTables> env, const orbit::Trajectory& lnss_mci,
+                                 const link::LinkBudget& link, VisibilitySettings settings)
+    : env_(std::move(env)), lnss_(lnss_mci), link_(link), settings_(settings) {
+  settings_.validate();
+  if (lnss_mci.frame() != FrameId::MoonInertial) throw UsageError("VisibilityModel: the LNSS trajectory must be MoonInertial");
+  const auto [l0, l1] = lnss_mci.span();
+  if (l0 > env_->start || l1 < env_->stop)
+    throw CoverageError(lnss_mci.dataset(), (l0 > env_->start ? env_->start : env_->stop).toIso8601(TimeScale::UTC),
+                        l0.toIso8601(TimeScale::UTC) + " .. " + l1.toIso8601(TimeScale::UTC));
 }
 
 UniformHermiteTable::UniformHermiteTable(double t0_s, double step_s, std::vector<PosVel> nodes)
@@ -121,23 +130,23 @@ PosVel UniformHermiteTable::at(double t_s) const {
 }
 
 PosVel VisibilityModel::lnssGcrf(double t_s) const {
-  return lnss_.state(start_ + Duration::seconds(t_s)) + moon_.at(t_s);
+  return lnss_.state(env_->start + Duration::seconds(t_s)) + env_->moon.at(t_s);
 }
 
-PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const { return gps_[sat].at(t_s); }
+PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const { return env_->gps[sat].at(t_s); }
 
 shapes::EpochPoses VisibilityModel::poses(double t_s, const PosVel& lnss) const {
   // The Earth where the signal passes it (about |r_LNSS|/c before reception); the Moon at
   // reception (the lines pass the Moon within ~0.2 s of it; it turns by < 1 mm meanwhile).
   const double te = t_s - (settings_.light_time ? lnss.position_m.norm() / kC : 0.0);
-  return {shapes::BodyPose{earth_rot_.rotation(te), Eigen::Vector3d::Zero()},
-          shapes::BodyPose{moon_rot_.rotation(t_s), moon_.at(t_s).position_m}};
+  return {shapes::BodyPose{env_->earth_rot.rotation(te), Eigen::Vector3d::Zero()},
+          shapes::BodyPose{env_->moon_rot.rotation(t_s), env_->moon.at(t_s).position_m}};
 }
 
 Eigen::Vector3d VisibilityModel::sunAt(double t_s) const {
   // For the yaw-steering azimuth only: taken once per epoch ~1.3 s before reception (the Sun
   // direction seen from a GPS satellite turns by 1e-5 rad per second at most).
-  return sun_.at(t_s - 1.3).position_m;
+  return env_->sun.at(t_s - 1.3).position_m;
 }
 
 LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,
@@ -169,7 +178,7 @@ LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, cons
   s.tx_off_boresight_rad = a.off_boresight_rad;
   s.tx_azimuth_rad = a.azimuth_rad;
   s.rx_off_boresight_rad = link::offBoresight(-L.position_m, -d);
-  s.link = link_.evaluate(sats_[k].block, s.tx_off_boresight_rad, s.tx_azimuth_rad, s.rx_off_boresight_rad, s.range_m,
+  s.link = link_.evaluate(env_->sats[k].block, s.tx_off_boresight_rad, s.tx_azimuth_rad, s.rx_off_boresight_rad, s.range_m,
                           settings_.power_offset_db);
   // The back hemisphere of the Earth-deck panel looks through the satellite's own bus.
   if (s.tx_off_boresight_rad > units::kPi / 2) s.block = Block::GpsBody;
@@ -187,7 +196,7 @@ void VisibilityModel::evaluateLines(double t_s, std::span<LosSample> out, shapes
   const PosVel L = lnssGcrf(t_s);
   p = poses(t_s, L);
   const Eigen::Vector3d sun = sunAt(t_s);
-  for (std::size_t k = 0; k < sats_.size(); ++k) out[k] = line(t_s, k, L, sun, nullptr);
+  for (std::size_t k = 0; k < env_->sats.size(); ++k) out[k] = line(t_s, k, L, sun, nullptr);
 }
 
 void VisibilityModel::evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const {
@@ -195,7 +204,7 @@ void VisibilityModel::evaluate(double t_s, shapes::Occluder& occ, std::span<LosS
   evaluateLines(t_s, out, p);
   std::vector<shapes::Segment> segs;
   std::vector<std::size_t> idx;
-  for (std::size_t k = 0; k < sats_.size(); ++k)
+  for (std::size_t k = 0; k < env_->sats.size(); ++k)
     if (out[k].block == Block::None) {
       segs.push_back({out[k].gps_m, out[k].lnss_m});
       idx.push_back(k);

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
@@ -68,16 +69,32 @@ class UniformHermiteTable {
   std::vector<PosVel> n_;
 };
 
-//! Everything sampled once for a run: GPS, Moon and Sun state tables, Earth and Moon attitude
-//! tables, the LNSS trajectory, and the link budget. Evaluation is const (thread-safe); the
-//! Occluder passed in carries the per-epoch poses.
+/*! What every LNSS orbit of a run shares, sampled once over [start, stop] (seconds from
+ *  start): the GPS states (GCRF), the geocentric Moon and Sun, and the Earth and Moon attitudes
+ *  (body-fixed -> GCRF). Immutable after construction; build it once and hand it to the
+ *  VisibilityModel of each orbit. */
+struct EnvironmentTables {
+  EnvironmentTables(const Context& ctx, const Epoch& start, const Epoch& stop, double gps_node_step_s = 300.0);
+  Epoch start, stop;
+  double gps_node_step_s;
+  std::vector<GpsSatellite> sats;
+  std::vector<UniformHermiteTable> gps;  //!< GCRF
+  UniformHermiteTable moon, sun;         //!< geocentric, GCRF
+  RotationTable earth_rot, moon_rot;     //!< body-fixed -> GCRF
+};
+
+//! One LNSS orbit's lines of sight: the shared tables, the LNSS trajectory, and the link
+//! budget. Evaluation is const (thread-safe); the Occluder passed in carries the poses.
 class VisibilityModel {
  public:
   VisibilityModel(const Context& ctx, const orbit::Trajectory& lnss_mci, const link::LinkBudget& link,
                   const Epoch& start, const Epoch& stop, VisibilitySettings settings = {});
-  std::size_t satelliteCount() const { return sats_.size(); }
-  const std::vector<GpsSatellite>& satellites() const { return sats_; }
-  const Epoch& origin() const { return start_; }
+  //! With tables already built (several orbits, one run); [env->start, env->stop] is the run.
+  VisibilityModel(std::shared_ptr<const EnvironmentTables> env, const orbit::Trajectory& lnss_mci,
+                  const link::LinkBudget& link, VisibilitySettings settings = {});
+  std::size_t satelliteCount() const { return env_->sats.size(); }
+  const std::vector<GpsSatellite>& satellites() const { return env_->sats; }
+  const Epoch& origin() const { return env_->start; }
   const link::LinkBudget& link() const { return link_; }
   const VisibilitySettings& settings() const { return settings_; }
   //! All satellites at reception time origin + t_s, without the Earth/Moon test; `poses`
@@ -99,12 +116,8 @@ class VisibilityModel {
   LosSample line(double t_s, std::size_t sat, const PosVel& lnss, const Eigen::Vector3d& sun_m,
                  shapes::Occluder* occ_single) const;
   Eigen::Vector3d sunAt(double t_s) const;
-  Epoch start_;
-  std::vector<GpsSatellite> sats_;
-  std::vector<UniformHermiteTable> gps_;  //!< GCRF
-  UniformHermiteTable moon_, sun_;        //!< geocentric, GCRF
-  const orbit::Trajectory& lnss_;       //!< MoonInertial
-  RotationTable earth_rot_, moon_rot_;  //!< body-fixed -> GCRF
+  std::shared_ptr<const EnvironmentTables> env_;
+  const orbit::Trajectory& lnss_;  //!< MoonInertial
   const link::LinkBudget& link_;
   VisibilitySettings settings_;
 };
