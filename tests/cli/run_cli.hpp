@@ -1,4 +1,4 @@
-// Runs the built `lnss` binary (LNSS_CLI) with arguments; stdout and stderr together.
+// Runs the built `lnss` binary (LNSS_CLI) with arguments; shared by the CLI test suites.
 #pragma once
 
 #include <array>
@@ -6,15 +6,16 @@
 #include <string>
 #include <sys/wait.h>
 
-namespace lnss::test {
+namespace lnss_test {
 
-struct CliResult {
+struct Result {
   int code;
-  std::string out;
+  std::string out;  // stdout and stderr together
 };
 
-inline CliResult runCli(const std::string& args) {
-  const std::string cmd = std::string(LNSS_CLI) + " " + args + " 2>&1";
+//! Any shell command line; stdout and stderr together.
+inline Result runCommand(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -23,4 +24,7 @@ inline CliResult runCli(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-}  // namespace lnss::test
+//! `lnss ARGS`.
+inline Result run(const std::string& args) { return runCommand(std::string(LNSS_CLI) + " " + args); }
+
+}  // namespace lnss_test

@@ -2,8 +2,6 @@
 // 2 usage or input errors) and messages that name what was wrong.
 #include <gtest/gtest.h>
 
-#include "run_cli.hpp"
-
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -14,11 +12,12 @@
 #include <sys/wait.h>
 
 #include "lnss/orbit/oem.hpp"
+#include "run_cli.hpp"
 
 namespace {
 
-using Result = lnss::test::CliResult;
-Result run(const std::string& args) { return lnss::test::runCli(args); }
+using lnss_test::Result;
+using lnss_test::run;
 
 const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml";
 
@@ -100,7 +99,7 @@ TEST(Cli, StatesWritesEveryOutputAndNoTemporaries) {
   for (const char* f : {"bodies.csv", "gps.csv", "lnss.csv", "summary.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   std::ifstream in(dir / "summary.json");
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["gps_satellites"], 31);

@@ -18,8 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Result = lnss::test::CliResult;
-Result run(const std::string& args) { return lnss::test::runCli(args); }
+using lnss_test::Result;
+using lnss_test::run;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);

@@ -1,7 +1,6 @@
 // `lnss render` on the built binary: a small snapshot written atomically that counts the lines
-// of sight as `lnss visibility` does, and bad input (epoch
-// outside the scene span, unparsable epoch, zero or huge size, missing texture) as exit code 2
-// with a message naming the option or file.
+// of sight as `lnss visibility` does, a time-lapse, and bad input (epoch outside the scene span,
+// unparsable epoch, zero or huge size, missing texture) as exit code 2 naming the option or file.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -13,8 +12,7 @@
 #include "run_cli.hpp"
 
 namespace {
-using lnss::test::runCli;
-auto run(const std::string& args) { return runCli(args); }
+using lnss_test::run;
 namespace fs = std::filesystem;
 const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/llo.toml";
 }  // namespace

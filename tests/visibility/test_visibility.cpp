@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "lnss/core/units.hpp"
+#include "lnss/timing/schedule.hpp"
 #include "lnss/visibility/visibility.hpp"
 
 using namespace lnss;
@@ -137,39 +138,28 @@ TEST(Visibility, AttitudeTablesReproduceTheFrameService) {
   EXPECT_LT(worst_m, 1e-8);
 }
 
-// The schedule reads back exactly: every row parsed from the CSV text equals the quantized
-// in-memory row bit for bit (docs/schedule-format.md).
+// The schedule reads back exactly: the timing module's strict reader (the filter's input path)
+// parses every row, and each value equals the quantized in-memory row bit for bit
+// (docs/schedule-format.md).
 TEST(Visibility, ScheduleReadsBackLosslessly) {
   VisRun& r = llo();
-  const std::string csv = scheduleCsv(r.tl);
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, kScheduleHeader);
-  std::size_t i = 0;
-  while (std::getline(in, line)) {
-    ASSERT_LT(i, r.tl.rows.size());
-    const ScheduleRow want = scheduleRow(r.tl, r.tl.rows[i++]);
-    std::vector<std::string> c;
-    std::string cell;
-    std::istringstream ls(line);
-    while (std::getline(ls, cell, ',')) c.push_back(cell);
-    ASSERT_EQ(c.size(), 13u);
-    auto num = [](const std::string& s) {
-      double v = NAN;
-      std::from_chars(s.data(), s.data() + s.size(), v);
-      return v;
-    };
-    EXPECT_EQ(num(c[1]), want.t_s);
-    EXPECT_EQ(std::stoi(c[2]), want.prn);
-    EXPECT_EQ(c[3], gnss::toString(want.block));
-    EXPECT_EQ(c[4] == "1", want.visible);
-    const double vals[] = {want.cn0_dbhz, want.range_m, want.range_rate_mps, want.off_boresight_deg, want.tx_azimuth_deg,
-                           want.rx_off_boresight_deg, want.tx_gain_dbi, want.rx_gain_dbi};
-    for (int j = 0; j < 8; ++j) EXPECT_EQ(num(c[5 + j]), vals[j]) << line;
-    EXPECT_EQ(c[0], (r.tl.start + Duration::seconds(want.t_s)).toIso8601(TimeScale::UTC, 3) + "Z");
+  const timing::Schedule back = timing::parseSchedule(scheduleCsv(r.tl), "llo/schedule.csv");
+  ASSERT_EQ(back.rows.size(), r.tl.rows.size());
+  ASSERT_TRUE(back.start.has_value());
+  EXPECT_LT(std::abs((*back.start - r.tl.start).toSeconds()), 1e-6);
+  for (std::size_t i = 0; i < back.rows.size(); ++i) {
+    const ScheduleRow want = scheduleRow(r.tl, r.tl.rows[i]);
+    const timing::ScheduleRow& got = back.rows[i];
+    ASSERT_EQ(got.t_s, want.t_s);
+    ASSERT_EQ(got.prn, want.prn);
+    ASSERT_EQ(timing::kGpsBlocks[got.block], gnss::toString(want.block));
+    ASSERT_EQ(got.visible, want.visible);
+    const double a[] = {got.cn0_dbhz, got.range_m, got.range_rate_mps, got.off_boresight_deg, got.tx_azimuth_deg,
+                        got.rx_off_boresight_deg, got.tx_gain_dbi, got.rx_gain_dbi};
+    const double w[] = {want.cn0_dbhz, want.range_m, want.range_rate_mps, want.off_boresight_deg, want.tx_azimuth_deg,
+                        want.rx_off_boresight_deg, want.tx_gain_dbi, want.rx_gain_dbi};
+    for (int j = 0; j < 8; ++j) ASSERT_EQ(a[j], w[j]) << "row " << i << " column " << 5 + j;
   }
-  EXPECT_EQ(i, r.tl.rows.size());
 }
 
 // Engines: the analytic ellipsoid/sphere and the Embree meshes give the same timeline apart
