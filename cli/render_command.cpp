@@ -88,8 +88,23 @@ class RenderCommand final : public Subcommand {
   }
 
   int run() override;
+  //! Draws `view` of scene `s` at its start into `out` (the study's renders/), printing nothing.
+  void drawForStudy(const scene::SceneSettings& s, const std::string& view, const std::string& satellite,
+                    const fs::path& out, int width, int height) {
+    view_ = view;
+    satellite_ = satellite;
+    out_ = out.string();
+    width_ = width;
+    height_ = height;
+    quiet_ = true;
+    render::Renderer renderer({width_, height_, samples_});
+    const render::Font font(render::findFont());
+    draw(s, s.scenario.start, renderer, font);
+  }
 
  private:
+  int draw(const scene::SceneSettings& s, const Epoch& t0, render::Renderer& renderer, const render::Font& font);
+  bool quiet_ = false;
   std::string scene_, utc_, out_, view_ = "snapshot", satellite_, earth_tex_ = kEarthTexture, moon_tex_ = kMoonTexture;
   int width_ = 1920, height_ = 1080, samples_ = 4;
   double span_s_ = 0.0, step_s_ = 600.0, main_lobe_deg_ = -1.0, side_lobe_deg_ = -1.0;  // < 0: from the pattern
@@ -238,11 +253,12 @@ render::Figure RenderCommand::orbits(const Epoch& t) {
   p.body_pose = pose(ctx.moonMesh(), FrameId::MoonInertial, t, Eigen::Vector3d::Zero());
   p.body_texture = moonTex();
   p.sun_direction = ctx.bodyState(Body::Sun, Body::Moon, t).position_m.normalized();
-  bool has_nrho = false;
+  bool has_nrho = false, clipped = false;
   for (std::size_t i = 0; i < ctx.scene().lnss.size(); ++i) {
     const auto& o = ctx.scene().lnss[i];
     const double per = periodOf(o);
     p.tracks.push_back({o.name, sample(o, t, t + Duration::seconds(per), 1500), orbitColour(o.name, i)});
+    if ((track(o).span().second - t).toSeconds() < per - 1.0) clipped = true;
     render::Marker m;
     m.position_m = ctx.lnssState(o, t, FrameId::MoonInertial).pv.position_m;
     m.colour = orbitColour(o.name, i);
@@ -253,6 +269,7 @@ render::Figure RenderCommand::orbits(const Epoch& t) {
     else p.zoom_tracks.push_back(o.name);
   }
   if (!has_nrho) p.zoom_tracks.clear();
+  if (clipped) p.title += "  (tracks cut at the scene's end)";
   p.notes = {"markers: the satellites at the epoch; tracks propagated with the scene's force model"};
   return render::orbitFigure(p, width_, height_);
 }
@@ -273,6 +290,7 @@ render::Figure RenderCommand::nrhoRotating(const Epoch& t) {
   const Epoch b = clampEpoch(t + Duration::seconds(periodOf(*orbit_)), tr.span().first, tr.span().second);
   render::OrbitTrack trk{orbit_->name, {}, orbitColour(orbit_->name, 0)};
   const int n = 1500;
+  if ((b - a).toSeconds() < periodOf(*orbit_) - 1.0) p.title += "  (cut at the scene's end)";
   for (int i = 0; i <= n; ++i) {
     const Epoch ti = a + Duration::seconds((b - a).toSeconds() * i / n);
     trk.points_m.push_back(ctx.frames().convert(tr.state(ti), FrameId::MoonInertial, R, ti).position_m);
@@ -363,6 +381,19 @@ int RenderCommand::run() {
   const render::Font font(render::findFont());
   const fs::path out = out_;
   if (out.extension() != ".png") throw UsageError("--out: expected a .png file name, got '" + out_ + "'");
+  const Epoch t0 = [&] {
+    try {
+      return Epoch::parse(utc_, TimeScale::UTC);
+    } catch (const InputError& e) {
+      throw InputError("--utc", 0, e.field(), e.expected(), "got '" + utc_ + "'");
+    }
+  }();
+  return draw(scene::loadScene(scene_, {data_dirs_.begin(), data_dirs_.end()}), t0, renderer, font);
+}
+
+int RenderCommand::draw(const scene::SceneSettings& s, const Epoch& t0, render::Renderer& renderer,
+                        const render::Font& font) {
+  const fs::path out = out_;
   const auto loadTex = [](const std::string& path, const char* option) -> std::optional<render::Texture> {
     if (path == "none") return std::nullopt;
     try {
@@ -371,14 +402,6 @@ int RenderCommand::run() {
       throw InputError(path, 0, option, e.expected(), "give an existing map or 'none' for a shaded body");
     }
   };
-  const Epoch t0 = [&] {
-    try {
-      return Epoch::parse(utc_, TimeScale::UTC);
-    } catch (const InputError& e) {
-      throw InputError("--utc", 0, e.field(), e.expected(), "got '" + utc_ + "'");
-    }
-  }();
-  scene::SceneSettings s = scene::loadScene(scene_, {data_dirs_.begin(), data_dirs_.end()});
   const Epoch end = t0 + Duration::seconds(span_s_);
   if ((t0 - s.scenario.start).toSeconds() < 0 || (end - s.scenario.stop()).toSeconds() > 0)
     throw InputError(s.file.string(), 0, span_s_ > 0 ? "--utc/--span-s" : "--utc",
@@ -447,12 +470,37 @@ int RenderCommand::run() {
   nlohmann::json summary = {{"view", view_}, {"satellite", orbit_->name}, {"width", width_}, {"height", height_},
                             {"msaa_samples", renderer.samples()}, {"gl", renderer.glVersion()}, {"files", written}};
   if (!lines_.is_null()) summary["lines_of_sight"] = lines_;  // of the last picture
-  std::cout << summary.dump(2) << "\n";
+  if (!quiet_) std::cout << summary.dump(2) << "\n";
   return 0;
 }
 
 }  // namespace
 
 std::unique_ptr<Subcommand> makeRenderCommand() { return std::make_unique<RenderCommand>(); }
+
+std::vector<fs::path> writeStudyRenders(const scene::SceneSettings& s, const std::vector<std::string>& orbits,
+                                        const fs::path& dir, int width, int height) {
+  fs::create_directories(dir);
+  std::vector<fs::path> written;
+  // Whole orbits even for a short study: the pictures propagate past its end (NRHO: ~7 days).
+  scene::SceneSettings sc = s;
+  if (sc.scenario.duration.toSeconds() < 8.0 * 86400.0) sc.scenario.duration = Duration::days(8.0);
+  const auto one = [&](const std::string& view, const std::string& sat, const std::string& name) {
+    RenderCommand rc;
+    rc.drawForStudy(sc, view, sat, dir / name, width, height);
+    written.push_back(dir / name);
+  };
+  one("orbits", "", "orbits.png");
+  for (const auto& o : sc.lnss)
+    if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
+      one("nrho-rotating", o.name, "nrho_rotating.png");
+      break;
+    }
+  one("gps-shell", "", "gps_shell.png");
+  for (const auto& o : sc.lnss)
+    if (orbits.empty() || std::find(orbits.begin(), orbits.end(), o.name) != orbits.end())
+      one("snapshot", o.name, "snapshot_" + o.name + ".png");
+  return written;
+}
 
 }  // namespace lnss::cli

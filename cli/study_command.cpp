@@ -152,6 +152,8 @@ class StudyCommand final : public Subcommand {
     for (const std::string& p : parts)
       for (const json& r : json::parse(p)) all.push_back(r);
     const auto tf = std::chrono::steady_clock::now();
+    // The study's pictures (lnss render) go to renders/, which the report shows.
+    if (!no_plots_) writeStudyRenders(s, orbits_, fs::path(out_) / "renders", 1280, 720);
     const json results = runner.finish(all);
     const double report_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
     json log = {{"ranks", mpi.size}, {"stage_times_rank0_s", runner.stageTimes()}, {"report_s", report_s},

@@ -6,6 +6,11 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
+
+namespace lnss::scene {
+struct SceneSettings;
+}
 
 namespace lnss::cli {
 
@@ -29,5 +34,10 @@ void writeAtomically(const std::filesystem::path& path, const std::string& text)
 std::unique_ptr<Subcommand> makeFilterCommand();
 //! `lnss render` (render_command.cpp): PNG snapshots, orbit plots, time-lapses.
 std::unique_ptr<Subcommand> makeRenderCommand();
+//! The study's pictures (render_command.cpp) at the scene's start into `dir`: orbits.png,
+//! nrho_rotating.png (if the scene has an NRHO), gps_shell.png and snapshot_<ORBIT>.png for each
+//! of `orbits` (empty: every LNSS of the scene). Returns the files written.
+std::vector<std::filesystem::path> writeStudyRenders(const scene::SceneSettings& s, const std::vector<std::string>& orbits,
+                                                     const std::filesystem::path& dir, int width, int height);
 
 }  // namespace lnss::cli

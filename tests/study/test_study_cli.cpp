@@ -53,8 +53,11 @@ TEST(StudyCli, WritesResultsTablesPlotsAndReport) {
   EXPECT_NE(tables.find("Table 3"), std::string::npos);
   EXPECT_NE(tables.find("0.0405"), std::string::npos);  // the paper's CSAC/ELFO bias beside ours
   for (const char* f : {"plots/visibility_ELFO.png", "plots/visibility_zoom_LLO.png", "plots/filter_LLO_CSAC.png",
-                        "plots/uere_m5.png", "plots/uere_vs_m.png", "report.html"})
+                        "plots/uere_m5.png", "plots/uere_vs_m.png", "report.html", "renders/orbits.png",
+                        "renders/nrho_rotating.png", "renders/gps_shell.png", "renders/snapshot_ELFO.png",
+                        "renders/snapshot_LLO.png"})
     EXPECT_GT(fs::file_size(out / f), 1000u) << f;
+  EXPECT_FALSE(fs::exists(out / "renders" / "snapshot_PCO.png")) << "only the study's orbits get a snapshot";
   const std::string html = slurp(out / "report.html");
   EXPECT_EQ(html.find("http://"), std::string::npos);  // nothing to fetch
   EXPECT_EQ(html.find("https://"), std::string::npos);
