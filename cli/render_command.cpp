@@ -486,9 +486,15 @@ std::vector<fs::path> writeStudyRenders(const scene::SceneSettings& s, const std
   scene::SceneSettings sc = s;
   if (sc.scenario.duration.toSeconds() < 8.0 * 86400.0) sc.scenario.duration = Duration::days(8.0);
   const auto one = [&](const std::string& view, const std::string& sat, const std::string& name) {
-    RenderCommand rc;
-    rc.drawForStudy(sc, view, sat, dir / name, width, height);
-    written.push_back(dir / name);
+    // A picture that cannot be drawn (say, a texture package missing) must not cost the study
+    // its results: warn and go on.
+    try {
+      RenderCommand rc;
+      rc.drawForStudy(sc, view, sat, dir / name, width, height);
+      written.push_back(dir / name);
+    } catch (const Error& e) {
+      std::cerr << "lnss study: renders/" << name << " not drawn: " << e.what() << "\n";
+    }
   };
   one("orbits", "", "orbits.png");
   for (const auto& o : sc.lnss)

@@ -36,7 +36,8 @@ std::unique_ptr<Subcommand> makeFilterCommand();
 std::unique_ptr<Subcommand> makeRenderCommand();
 //! The study's pictures (render_command.cpp) at the scene's start into `dir`: orbits.png,
 //! nrho_rotating.png (if the scene has an NRHO), gps_shell.png and snapshot_<ORBIT>.png for each
-//! of `orbits` (empty: every LNSS of the scene). Returns the files written.
+//! of `orbits` (empty: every LNSS of the scene). Returns the files written; a picture that fails
+//! is reported on stderr and left out.
 std::vector<std::filesystem::path> writeStudyRenders(const scene::SceneSettings& s, const std::vector<std::string>& orbits,
                                                      const std::filesystem::path& dir, int width, int height);
 
