@@ -276,7 +276,7 @@ Figure snapshotFigure(const SnapshotData& d, int W, int H) {
   for (const auto& q : d.lnss_track_m) r_l = std::max(r_l, (q - M).norm());
   m.camera = orthoAt(M, eye, b.k, std::max(2.4 * r_l, 4.0 * 1.7374e6));
   m.title = "Moon and " + d.lnss_name;
-  Panel v = lnssPanel(d, b, lw, top, W - lw, (H - top) * 55 / 100);
+  Panel v = lnssPanel(d, b, lw, top, W - lw, (H - top) * 50 / 100);
   f.panels = {a, e, m, v};
   f.overlay.legend_x = lw + W / 160;
   f.overlay.legend_y = top + v.height + H / 100;
