@@ -1,12 +1,14 @@
 # Modules, lowest first; each links only downward:
-#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss; time <- timing;
+#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss <- link; time <- timing;
 #   all <- context <- cli
 add_subdirectory(core)
 add_subdirectory(time)
 add_subdirectory(frames)
 add_subdirectory(ephem)
 add_subdirectory(gnss)
+add_subdirectory(link)
 add_subdirectory(orbit)
 add_subdirectory(scene)
 add_subdirectory(timing)
 add_subdirectory(context)
+add_subdirectory(visibility)

@@ -2,6 +2,8 @@
 // 2 usage or input errors) and messages that name what was wrong.
 #include <gtest/gtest.h>
 
+#include "run_cli.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -12,12 +14,11 @@
 #include <sys/wait.h>
 
 #include "lnss/orbit/oem.hpp"
-#include "run_cli.hpp"
 
 namespace {
 
-using lnss_test::Result;
-using lnss_test::run;
+using Result = lnss::test::CliResult;
+Result run(const std::string& args) { return lnss::test::runCli(args); }
 
 const std::string kScene = std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml";
 
