@@ -1,6 +1,7 @@
 #include "lnss/timing/run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -41,22 +42,28 @@ RunResult runImpl(const TrackingPlan& plan, const ClockModel& clock, const Measu
   const Eigen::Matrix2d P0 = Eigen::Vector2d(fs.initial_bias_sigma_m * fs.initial_bias_sigma_m,
                                              fs.initial_drift_sigma_mps * fs.initial_drift_sigma_mps)
                                  .asDiagonal();
-  std::mt19937_64 init_rng = streamRng(seed, 1);
+  // Truth: from (0, paper drift), or with draw_initial_truth from N(0, P0) (the filter's
+  // prior, for consistency tests) without the deterministic drift.
   Eigen::Vector2d x0_truth(0.0, 0.0);
   if (fs.draw_initial_truth) {
+    std::mt19937_64 init_rng = streamRng(seed, 1);
     std::normal_distribution<double> g(0.0, 1.0);
     x0_truth = Eigen::Vector2d(fs.initial_bias_sigma_m * g(init_rng), fs.initial_drift_sigma_mps * g(init_rng));
   }
-  const bool add_drift = !fs.draw_initial_truth;
   ClockTruth truth;
   if (fs.truth == TruthModel::Paper) {
     truth = paperTruth(clock, plan.step_s, n, x0_truth(0));
-    if (fs.draw_initial_truth)
-      for (auto& d : truth.drift_mps) d = x0_truth(1);
-    if (fs.draw_initial_truth)
+    if (fs.draw_initial_truth) {
+      truth.drift_mps.assign(n + 1, x0_truth(1));
       for (std::size_t k = 0; k <= n; ++k) truth.bias_m[k] = x0_truth(0) + x0_truth(1) * plan.step_s * static_cast<double>(k);
+    }
   } else {
-    truth = stochasticTruth(clock, plan.step_s, n, seed * 2654435761ULL + 3, x0_truth, add_drift);
+    // Its own stream of the run's seed (stream 3; 1 = initial state, 2 = measurement noise).
+    std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), 3u};
+    std::array<std::uint32_t, 2> words{};
+    seq.generate(words.begin(), words.end());
+    const std::uint64_t truth_seed = (static_cast<std::uint64_t>(words[0]) << 32) | words[1];
+    truth = stochasticTruth(clock, plan.step_s, n, truth_seed, x0_truth, !fs.draw_initial_truth);
   }
   ResidualSimulator sim(ms, streamRng(seed, 2));
 

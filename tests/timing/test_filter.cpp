@@ -144,7 +144,9 @@ TEST(TimingFilter, NeesOverMonteCarloRunsIsWithinChiSquareBounds) {
   // measurement noise from R), the mean NEES over N runs at an epoch is chi2(2N)/N. Check 20
   // epochs spread over 2 days against the two-sided 95 % interval: at least 17 of 20 inside
   // (a consistent filter fails that with probability 1.6 %, binomial), and the grand mean
-  // within 10 % of 2 (the runs x epochs average has relative sd ~ 3 % here).
+  // within 10 % of 2 (the runs x epochs average is correlated in time; its spread measured over
+  // 12 seed sets is sd 0.05, so 0.2 is 4 sd). This test caught an aliasing bug that gave
+  // every run the same truth (all 50 runs moved together: mean NEES 0.6 to 6.4).
   ClockModel c = builtinClock("CSAC");
   c.h_m1 = 0.0;
   const TrackingPlan plan = syntheticPlan(2880, 5, 17.0, true);
