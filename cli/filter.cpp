@@ -62,6 +62,9 @@ class FilterCommand : public Subcommand {
     c->add_option("--dll-spacing-chips", ms_.dll_spacing_chips, "early-late spacing [chip] (default 0.5)");
     c->add_option("--fll-bandwidth-hz", ms_.fll_bandwidth_hz, "FLL noise bandwidth [Hz] (default 1)");
     c->add_flag("--no-range-rate", no_rate_, "use pseudorange residuals only");
+    c->add_flag("--eph-common", ms_.eph_common_to_all_satellites,
+                "one LNSS ephemeris error per epoch shared by all satellites (R = D + s_eph^2 1 1^T) "
+                "instead of the paper's diagonal R");
     app_ = c;
     return c;
   }
@@ -144,7 +147,8 @@ class FilterCommand : public Subcommand {
           {"fll_integration_s", ms_.fll_integration_s}, {"fll_f_factor", ms_.fll_f_factor},
           {"sis_range_sigma_m", ms_.sis_range_sigma_m}, {"sis_rate_sigma_mps", ms_.sis_rate_sigma_mps},
           {"eph_sigma_m", ms_.eph_sigma_m}, {"eph_velocity_sigma_mps", ms_.eph_velocity_sigma_mps},
-          {"use_range_rate", ms_.use_range_rate}}},
+          {"use_range_rate", ms_.use_range_rate},
+          {"eph_common_to_all_satellites", ms_.eph_common_to_all_satellites}}},
         {"filter",
          {{"initial_bias_sigma_m", fs.initial_bias_sigma_m}, {"initial_drift_sigma_mps", fs.initial_drift_sigma_mps},
           {"joseph_form", true}}},

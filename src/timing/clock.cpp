@@ -4,11 +4,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <numbers>
 #include <set>
-#include <sstream>
 #include <toml++/toml.h>
 
 #include "lnss/core/error.hpp"

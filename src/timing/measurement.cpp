@@ -100,19 +100,23 @@ ClockMeasurement ResidualSimulator::simulate(double cn0_dbhz, double true_bias_m
 
 ClockMeasurement ResidualSimulator::simulateEpoch(std::span<const double> cn0_dbhz, double true_bias_m,
                                                   double true_drift_mps) {
+  // With a common ephemeris error, only the per-satellite part (d_i) is combined.
+  const bool common = s_.eph_common_to_all_satellites;
+  const double eph_pr = s_.eph_sigma_m * s_.eph_sigma_m;
+  const double eph_rate = s_.eph_velocity_sigma_mps * s_.eph_velocity_sigma_mps;
   double w_pr = 0.0, w_rate = 0.0;
   for (double c : cn0_dbhz) {
     const ClockMeasurement r = measurementCovariance(s_, c);
-    w_pr += 1.0 / r.pr_variance_m2;
-    if (r.has_rate) w_rate += 1.0 / r.rate_variance_m2ps2;
+    w_pr += 1.0 / (r.pr_variance_m2 - (common ? eph_pr : 0.0));
+    if (r.has_rate) w_rate += 1.0 / (r.rate_variance_m2ps2 - (common ? eph_rate : 0.0));
   }
   ClockMeasurement m;
   if (cn0_dbhz.empty()) return m;
-  m.pr_variance_m2 = 1.0 / w_pr;
+  m.pr_variance_m2 = 1.0 / w_pr + (common ? eph_pr : 0.0);
   m.pr_residual_m = true_bias_m + std::sqrt(m.pr_variance_m2) * unit_(rng_);
   if (s_.use_range_rate) {
     m.has_rate = true;
-    m.rate_variance_m2ps2 = 1.0 / w_rate;
+    m.rate_variance_m2ps2 = 1.0 / w_rate + (common ? eph_rate : 0.0);
     m.rate_residual_mps = true_drift_mps + std::sqrt(m.rate_variance_m2ps2) * unit_(rng_);
   }
   return m;

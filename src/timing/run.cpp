@@ -77,7 +77,7 @@ RunResult runImpl(const TrackingPlan& plan, const ClockModel& clock, const Measu
   }
   const Duration dt = Duration::seconds(plan.step_s);
   const auto m = static_cast<std::size_t>(fs.m);
-  ClockState s{Epoch(), Eigen::Vector2d::Zero(), P0};
+  ClockState s{plan.start, Eigen::Vector2d::Zero(), P0};
   double sum_b2 = 0.0, sum_d2 = 0.0, sum_nees = 0.0;
   for (std::size_t k = 0; k <= n; ++k) {
     if (k > 0) {

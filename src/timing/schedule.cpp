@@ -3,8 +3,6 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "lnss/core/error.hpp"
 #include "read_file.hpp"
@@ -143,6 +141,7 @@ TrackingPlan trackingPlan(const Schedule& s, double step_s, double duration_s) {
     throw InputError(s.file, 0, "t_s", "a span of 0 to " + std::to_string(static_cast<long long>(kMaxPlanSteps)) +
                      " steps of " + std::to_string(step_s) + " s", "got " + std::to_string(duration_s) + " s");
   TrackingPlan p;
+  if (s.start) p.start = *s.start;
   p.step_s = step_s;
   p.n_steps = static_cast<std::size_t>(std::floor(steps + 1e-9));
   p.offsets.assign(p.n_steps + 2, 0);

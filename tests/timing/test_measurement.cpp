@@ -1,6 +1,7 @@
 // Measurement noise model: DLL / FLL jitter limits, settings validation, simulated residuals.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 
 #include "lnss/core/error.hpp"
@@ -95,4 +96,21 @@ TEST(SimulatedMeasurement, EpochCombinationIsTheInformationWeightedMean) {
   EXPECT_GT(ss / m.pr_variance_m2, chiSquareQuantile(0.0005, N));
   EXPECT_LT(ss / m.pr_variance_m2, chiSquareQuantile(0.9995, N));
   EXPECT_FALSE(sim.simulateEpoch({}, 0, 0).has_rate);
+}
+
+TEST(SimulatedMeasurement, CommonEphemerisErrorIsNotAveragedDown) {
+  // Oracle: generalised least squares with the full R = D + s^2 1 1^T (Eigen, dense): the
+  // variance of the best combination of n measurements of one bias is (1^T R^-1 1)^-1.
+  MeasurementSettings s;
+  s.eph_common_to_all_satellites = true;
+  const std::vector<double> cn0{15.0, 17.0, 20.0, 22.0, 25.0};
+  const auto n = static_cast<Eigen::Index>(cn0.size());
+  Eigen::MatrixXd R = Eigen::MatrixXd::Constant(n, n, s.eph_sigma_m * s.eph_sigma_m);
+  for (Eigen::Index i = 0; i < n; ++i) R(i, i) = std::pow(pseudorangeSigma_m(s, cn0[static_cast<std::size_t>(i)]), 2);
+  const Eigen::VectorXd one = Eigen::VectorXd::Ones(n);
+  const double gls = 1.0 / one.dot(R.ldlt().solve(one));
+  ResidualSimulator sim(s, std::mt19937_64(1));
+  const ClockMeasurement m = sim.simulateEpoch(cn0, 0.0, 0.0);
+  EXPECT_NEAR(m.pr_variance_m2, gls, 1e-10 * gls);
+  EXPECT_GT(m.pr_variance_m2, s.eph_sigma_m * s.eph_sigma_m);  // never below s_eph^2
 }

@@ -50,6 +50,12 @@ struct MeasurementSettings {
   double eph_sigma_m = 3.0;             //!< [m]
   double eph_velocity_sigma_mps = 0.005;  //!< [m/s]
   bool use_range_rate = true;           //!< also update with pseudorange-rate residuals
+  /*! The paper's R is diagonal: the ephemeris error is independent from satellite to
+   *  satellite (default, false). Seen from the Moon every GPS satellite lies within ~4 deg of
+   *  the Earth, so an LNSS position error projects almost identically on every line of sight:
+   *  true draws one ephemeris error (position and velocity) per epoch shared by all
+   *  satellites, R = D + s_eph^2 1 1^T, which the epoch combination cannot average down. */
+  bool eph_common_to_all_satellites = false;
 
   //! Throws InputError naming every bad field (non-positive bandwidths, spacing outside
   //! (0, 1], B_L T >= 2, negative sigmas, NaN).
@@ -90,7 +96,10 @@ class ResidualSimulator {
    *  measurement per component that the filter's update forms (information-weighted mean,
    *  variance 1 / sum 1/r_i): truth + N(0, 1 / sum 1/r_i). Equal in distribution to
    *  simulate() per satellite followed by that combination, with 2 normal draws instead of
-   *  2n (the run's hot loop: 60 % of its time went to per-satellite draws). */
+   *  2n (the run's hot loop: 60 % of its time went to per-satellite draws). With
+   *  eph_common_to_all_satellites, R = D + s^2 1 1^T: the generalised least-squares
+   *  combination is the same D-weighted mean (Sherman-Morrison: R^-1 1 is parallel to
+   *  D^-1 1) with variance 1 / sum(1/d_i) + s^2. */
   ClockMeasurement simulateEpoch(std::span<const double> cn0_dbhz, double true_bias_m, double true_drift_mps);
 
  private:

@@ -60,6 +60,7 @@ Schedule readSchedule(const std::string& path);
  *  cn0_dbhz[offsets[k] .. offsets[k+1])). Rows at times off the grid (t_s not a multiple of
  *  step_s to 1e-6 s) or past the span are not measurements; they are counted. */
 struct TrackingPlan {
+  Epoch start;                          //!< t = 0 (the schedule's start; J2000 TAI if unknown)
   double step_s = 60.0;                 //!< [s]
   std::size_t n_steps = 0;              //!< grid epochs 0..n_steps
   std::vector<std::size_t> offsets;     //!< size n_steps + 2
