@@ -61,6 +61,8 @@ class FilterCommand : public Subcommand {
     c->add_option("--dll-bandwidth-hz", ms_.dll_bandwidth_hz, "DLL noise bandwidth [Hz] (default 0.25)");
     c->add_option("--dll-spacing-chips", ms_.dll_spacing_chips, "early-late spacing [chip] (default 0.5)");
     c->add_option("--fll-bandwidth-hz", ms_.fll_bandwidth_hz, "FLL noise bandwidth [Hz] (default 1)");
+    c->add_option("--series-every", series_every_, "write every k-th step to timeseries.csv (default 1: all)")
+        ->check(CLI::PositiveNumber);
     c->add_flag("--no-range-rate", no_rate_, "use pseudorange residuals only");
     c->add_flag("--eph-common", ms_.eph_common_to_all_satellites,
                 "one LNSS ephemeris error per epoch shared by all satellites (R = D + s_eph^2 1 1^T) "
@@ -165,14 +167,15 @@ class FilterCommand : public Subcommand {
                        {"start_utc", sched.start ? sched.start->toIso8601(TimeScale::UTC, 3) : std::string()},
                        {"span_source", span_source},
                        {"clocks_file", clocks_file_.empty() ? std::string("built-in (paper Table 2)") : clocks_file_},
-                       {"timeseries", "first run (seed " + std::to_string(first.seed) + ")"},
+                       {"timeseries", "first run (seed " + std::to_string(first.seed) + "), every " +
+                                          std::to_string(series_every_) + " step(s)"},
                        {"lnss_version", LNSS_VERSION}};
 
     std::string csv = "t_s,bias_error_m,drift_error_mps,bias_3sigma_m,drift_3sigma_mps,nees,satellites_used\n";
     const TimeSeries& ts = first.series;
     csv.reserve(ts.t_s.size() * 100);
     char buf[256];
-    for (std::size_t k = 0; k < ts.t_s.size(); ++k) {
+    for (std::size_t k = 0; k < ts.t_s.size(); k += static_cast<std::size_t>(series_every_)) {
       std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", ts.t_s[k], ts.bias_error_m[k],
                     ts.drift_error_mps[k], ts.bias_3sigma_m[k], ts.drift_3sigma_mps[k], ts.nees[k],
                     ts.satellites_used[k]);
@@ -194,6 +197,7 @@ class FilterCommand : public Subcommand {
   int m_ = 0;
   std::uint64_t seed_ = 1;
   int runs_ = 1;
+  int series_every_ = 1;
   double duration_s_ = 0.0, step_s_ = 0.0;
   bool no_rate_ = false;
   MeasurementSettings ms_;

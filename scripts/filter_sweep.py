@@ -9,7 +9,7 @@ lunar_uere_m (Monte Carlo means) and their standard deviations over the runs.
 
 Usage: /usr/bin/python3 scripts/filter_sweep.py VIS OUT [--orbits elfo,nrho,llo,pco]
        [--clocks CSAC,MAC,PRS-10,RAFS,DSAC] [--m 1,5,30,60] [--runs N] [--true-clock paper]
-       [--lnss build/bin/lnss]
+       [--series-every 10] [--lnss build/bin/lnss]
 """
 import argparse
 import csv
@@ -29,6 +29,7 @@ def main():
     ap.add_argument("--runs", type=int, default=1)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--true-clock", default="paper", choices=["paper", "stochastic"])
+    ap.add_argument("--series-every", type=int, default=10, help="timeseries.csv decimation (default 10)")
     ap.add_argument("--lnss", default=os.path.join(os.path.dirname(__file__), "..", "build", "bin", "lnss"))
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
@@ -39,7 +40,8 @@ def main():
             for m in a.m.split(","):
                 out = os.path.join(a.out, f"{orbit}-{clock}-m{m}")
                 cmd = [a.lnss, "filter", "--schedule", schedule, "--clock", clock, "--m", m, "--out", out,
-                       "--runs", str(a.runs), "--seed", str(a.seed), "--true-clock", a.true_clock]
+                       "--runs", str(a.runs), "--seed", str(a.seed), "--true-clock", a.true_clock,
+                       "--series-every", str(a.series_every)]
                 r = subprocess.run(cmd, capture_output=True, text=True)
                 if r.returncode != 0:
                     sys.stderr.write(r.stdout + r.stderr)

@@ -80,6 +80,12 @@ TEST(CliFilter, WritesTheContractSummaryAndTimeSeries) {
   int rows = 0;
   for (std::string l; std::getline(ts, l);) ++rows;
   EXPECT_EQ(rows, 1441);
+  // --series-every 10 keeps steps 0, 10, ..., 1440.
+  ASSERT_EQ(run("filter --schedule " + (d / "schedule.csv").string() + " --clock MAC --m 1 --series-every 10 --out " + (d / "out3").string()).code, 0);
+  std::ifstream ts3(d / "out3" / "timeseries.csv");
+  int rows3 = -1;
+  for (std::string l; std::getline(ts3, l);) ++rows3;
+  EXPECT_EQ(rows3, 145);
   // Same seed, same numbers (determinism).
   const Result r2 = run("filter --schedule " + (d / "schedule.csv").string() + " --clock csac --m 5 --out " +
                         (d / "out2").string() + " --runs 3 --seed 4");
