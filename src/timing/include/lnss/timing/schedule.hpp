@@ -70,8 +70,9 @@ struct TrackingPlan {
   std::size_t visibleAt(std::size_t k) const { return offsets[k + 1] - offsets[k]; }
 };
 
-//! Largest plan: 1e8 steps (190 years at 60 s); longer spans are refused before allocating.
-inline constexpr double kMaxPlanSteps = 1e8;
+//! Largest plan: 1e7 steps (19 years at 60 s; a recorded run then holds ~0.6 GB of time
+//! series); longer spans are refused before allocating.
+inline constexpr double kMaxPlanSteps = 1e7;
 
 //! Builds the plan over [0, duration_s] (n_steps = floor(duration_s / step_s)); InputError
 //! (naming the schedule file) for step_s <= 0 or a span outside [0, kMaxPlanSteps] steps.
