@@ -17,8 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Result = lnss::test::CliResult;
-Result run(const std::string& args) { return lnss::test::runCli(args); }
+using lnss_test::Result;
+using lnss_test::run;
 
 const char* kHeader =
     "utc,t_s,prn,block,visible,cn0_dbhz,range_m,range_rate_mps,off_boresight_deg,tx_azimuth_deg,"
