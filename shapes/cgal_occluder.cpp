@@ -23,38 +23,53 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 using Inside = CGAL::Side_of_triangle_mesh<SurfaceMesh, K, CGAL::Default, Tree>;
 }  // namespace
 
-struct CgalAabbOccluder::Body {
+struct CgalSegmentTester::Impl {
   SurfaceMesh mesh;
   std::optional<Tree> tree;
   std::optional<Inside> inside;
+};
+
+CgalSegmentTester::CgalSegmentTester(const TriangleMesh& m, bool check) : impl_(std::make_unique<Impl>()) {
+  if (check) {
+    TriangleMesh copy = m;  // checkMesh takes a mutable mesh (it repairs when asked); here it only reads
+    checkMesh(copy, false);
+  }
+  std::vector<SurfaceMesh::Vertex_index> v;
+  v.reserve(m.vertices_m.size());
+  for (const Eigen::Vector3d& p : m.vertices_m) v.push_back(impl_->mesh.add_vertex({p.x(), p.y(), p.z()}));
+  for (const auto& t : m.triangles) {
+    if (impl_->mesh.add_face(v[t[0]], v[t[1]], v[t[2]]) == SurfaceMesh::null_face()) {
+      throw InputError(m.name, 0, "triangles", "a valid halfedge mesh");
+    }
+  }
+  impl_->tree.emplace(faces(impl_->mesh).first, faces(impl_->mesh).second, impl_->mesh);
+  impl_->tree->accelerate_distance_queries();
+  impl_->inside.emplace(*impl_->tree);
+}
+CgalSegmentTester::~CgalSegmentTester() = default;
+CgalSegmentTester::CgalSegmentTester(CgalSegmentTester&&) noexcept = default;
+CgalSegmentTester& CgalSegmentTester::operator=(CgalSegmentTester&&) noexcept = default;
+
+bool CgalSegmentTester::blocks(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double margin_m) const {
+  const K::Point_3 pa(a.x(), a.y(), a.z()), pb(b.x(), b.y(), b.z());
+  if ((*impl_->inside)(pa) == CGAL::ON_BOUNDED_SIDE || (*impl_->inside)(pb) == CGAL::ON_BOUNDED_SIDE) return true;
+  const double len = (b - a).norm();
+  if (len <= 2.0 * margin_m) return false;
+  const Eigen::Vector3d u = (b - a) / len;
+  const Eigen::Vector3d a2 = a + margin_m * u, b2 = b - margin_m * u;
+  return impl_->tree->do_intersect(K::Segment_3({a2.x(), a2.y(), a2.z()}, {b2.x(), b2.y(), b2.z()}));
+}
+
+struct CgalAabbOccluder::Body {
+  CgalSegmentTester tester;
   BodyPose pose;
 
-  explicit Body(TriangleMesh m) {
-    checkMesh(m, false);
-    std::vector<SurfaceMesh::Vertex_index> v;
-    v.reserve(m.vertices_m.size());
-    for (const Eigen::Vector3d& p : m.vertices_m) v.push_back(mesh.add_vertex({p.x(), p.y(), p.z()}));
-    for (const auto& t : m.triangles) {
-      if (mesh.add_face(v[t[0]], v[t[1]], v[t[2]]) == SurfaceMesh::null_face()) {
-        throw InputError(m.name, 0, "triangles", "a valid halfedge mesh");
-      }
-    }
-    tree.emplace(faces(mesh).first, faces(mesh).second, mesh);
-    tree->accelerate_distance_queries();
-    inside.emplace(*tree);
-  }
+  explicit Body(TriangleMesh m) : tester(m) {}
 
   bool blocks(const Segment& s, double margin_m) const { return blocks(s, pose, margin_m); }
-  bool blocks(const Segment& s, const BodyPose& pose, double margin_m) const {
-    const Eigen::Vector3d a = pose.rotation.transpose() * (s.from_m - pose.translation_m);
-    const Eigen::Vector3d b = pose.rotation.transpose() * (s.to_m - pose.translation_m);
-    const K::Point_3 pa(a.x(), a.y(), a.z()), pb(b.x(), b.y(), b.z());
-    if ((*inside)(pa) == CGAL::ON_BOUNDED_SIDE || (*inside)(pb) == CGAL::ON_BOUNDED_SIDE) return true;
-    const double len = (b - a).norm();
-    if (len <= 2.0 * margin_m) return false;
-    const Eigen::Vector3d u = (b - a) / len;
-    const Eigen::Vector3d a2 = a + margin_m * u, b2 = b - margin_m * u;
-    return tree->do_intersect(K::Segment_3({a2.x(), a2.y(), a2.z()}, {b2.x(), b2.y(), b2.z()}));
+  bool blocks(const Segment& s, const BodyPose& p, double margin_m) const {
+    return tester.blocks(p.rotation.transpose() * (s.from_m - p.translation_m),
+                         p.rotation.transpose() * (s.to_m - p.translation_m), margin_m);
   }
 };
 

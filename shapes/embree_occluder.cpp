@@ -1,5 +1,7 @@
 #include "lnss/shapes/embree_occluder.hpp"
 
+#include "lnss/shapes/cgal_occluder.hpp"
+
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -8,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -29,6 +32,7 @@ void EmbreeOccluderSettings::validate() const {
   need(endpoint_margin_m >= 0.0 && std::isfinite(endpoint_margin_m), "endpoint_margin_m",
        ">= 0 [m]");
   need(threads >= 0, "threads", ">= 0 (0 = all cores)");
+  need(exact_band_m >= 0.0 && exact_band_m < 1e4 && std::isfinite(exact_band_m), "exact_band_m", "in [0, 1e4) [m]");
   if (!errs.empty()) throw InputError::combine(errs);
 }
 
@@ -37,11 +41,35 @@ namespace {
 constexpr std::size_t kChunk = 256;  // segments per ray stream
 
 struct Body {
-  SceneHandle scene;
+  SceneHandle scene;  //!< the mesh, or its outer offset (+band) in the exact mode
+  SceneHandle inner;  //!< exact mode: the inner offset (-band)
   bool committed = false;
   double r_in_m = 0.0;   //!< [m]
   double r_out_m = 0.0;  //!< [m]
+  // Exact mode: the double mesh and its CGAL tester, built on the first line that needs it.
+  std::shared_ptr<const TriangleMesh> mesh;
+  mutable std::unique_ptr<CgalSegmentTester> exact;
+  mutable std::unique_ptr<std::mutex> exact_mutex = std::make_unique<std::mutex>();
+  const CgalSegmentTester& tester() const {
+    std::lock_guard<std::mutex> g(*exact_mutex);
+    if (!exact) exact = std::make_unique<CgalSegmentTester>(*mesh, /*check=*/false);  // checked before
+    return *exact;
+  }
 };
+
+// Vertex normals (sum of the incident faces' area-weighted normals), for the offset meshes.
+std::vector<Eigen::Vector3d> vertexNormals(const TriangleMesh& m) {
+  std::vector<Eigen::Vector3d> n(m.vertices_m.size(), Eigen::Vector3d::Zero());
+  for (const auto& t : m.triangles) {
+    const Eigen::Vector3d f = (m.vertices_m[t[1]] - m.vertices_m[t[0]]).cross(m.vertices_m[t[2]] - m.vertices_m[t[0]]);
+    for (int k = 0; k < 3; ++k) n[t[k]] += f;
+  }
+  for (auto& v : n) {
+    const double l = v.norm();
+    v = l > 0 ? Eigen::Vector3d(v / l) : Eigen::Vector3d::Zero();
+  }
+  return n;
+}
 
 enum : std::uint8_t { kClear = 0, kBlocked = 1, kPending = 2 };
 
@@ -53,19 +81,16 @@ struct EmbreeOccluder::Impl {
   DeviceHandle device;
   Body earth, moon;
   mutable tbb::task_arena arena;
-  mutable std::atomic<std::uint64_t> segments{0}, rays{0};
+  mutable std::atomic<std::uint64_t> segments{0}, rays{0}, exact_tests{0};
 
   explicit Impl(const EmbreeOccluderSettings& s)
       : settings(s), arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic) {}
 
-  Body build(const TriangleMesh& mesh) {
-    if (mesh.vertices_m.empty() || mesh.triangles.empty())
-      throw InputError(mesh.name, 0, "triangles", "a non-empty closed mesh");
-    Body body;
-    body.scene = SceneHandle(rtcNewScene(device.get()));
+  SceneHandle scene(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& normals, double offset_m) {
+    SceneHandle sc(rtcNewScene(device.get()));
     errors->throwIfError("rtcNewScene");
-    rtcSetSceneFlags(body.scene.get(), settings.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
-    rtcSetSceneBuildQuality(body.scene.get(), RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneFlags(sc.get(), settings.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
+    rtcSetSceneBuildQuality(sc.get(), RTC_BUILD_QUALITY_HIGH);
     GeometryHandle geom(rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_VERTEX, 0,
                                                           RTC_FORMAT_FLOAT3, 3 * sizeof(float),
@@ -74,29 +99,44 @@ struct EmbreeOccluder::Impl {
         geom.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t),
         mesh.triangles.size()));
     errors->throwIfError("rtcSetNewGeometryBuffer");
-    for (std::size_t i = 0; i < mesh.vertices_m.size(); ++i)
-      for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(mesh.vertices_m[i][k]);
+    for (std::size_t i = 0; i < mesh.vertices_m.size(); ++i) {
+      const Eigen::Vector3d p = offset_m == 0.0 ? mesh.vertices_m[i] : Eigen::Vector3d(mesh.vertices_m[i] + offset_m * normals[i]);
+      for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(p[k]);
+    }
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
+      for (int k = 0; k < 3; ++k) ix[3 * i + k] = mesh.triangles[i][k];
+    rtcCommitGeometry(geom.get());
+    rtcAttachGeometry(sc.get(), geom.get());
+    geom.reset();  // the scene holds its own reference
+    rtcCommitScene(sc.get());
+    errors->throwIfError("rtcCommitScene");
+    return sc;
+  }
+
+  Body build(const TriangleMesh& mesh) {
+    if (mesh.vertices_m.empty() || mesh.triangles.empty())
+      throw InputError(mesh.name, 0, "triangles", "a non-empty closed mesh");
     double r_in = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-      const auto& t = mesh.triangles[i];
-      for (int k = 0; k < 3; ++k) {
-        if (t[k] >= mesh.vertices_m.size())
-          throw InputError(mesh.name, 0, "triangles", "indices < vertex count");
-        ix[3 * i + k] = t[k];
-      }
+    for (const auto& t : mesh.triangles) {
+      for (int k = 0; k < 3; ++k)
+        if (t[k] >= mesh.vertices_m.size()) throw InputError(mesh.name, 0, "triangles", "indices < vertex count");
       const Eigen::Vector3d& a = mesh.vertices_m[t[0]];
       const Eigen::Vector3d n = (mesh.vertices_m[t[1]] - a).cross(mesh.vertices_m[t[2]] - a);
       const double nn = n.norm();
       if (nn > 0.0) r_in = std::min(r_in, std::abs(n.dot(a)) / nn);
     }
-    rtcCommitGeometry(geom.get());
-    rtcAttachGeometry(body.scene.get(), geom.get());
-    geom.reset();  // the scene holds its own reference
-    rtcCommitScene(body.scene.get());
-    errors->throwIfError("rtcCommitScene");
+    Body body;
+    const bool exact = settings.mode == EmbreeMode::Hybrid && settings.exact_band_m > 0.0;
+    const double band = exact ? settings.exact_band_m : 0.0;
+    const std::vector<Eigen::Vector3d> normals = exact ? vertexNormals(mesh) : std::vector<Eigen::Vector3d>{};
+    body.scene = scene(mesh, normals, band);
+    if (exact) {
+      body.inner = scene(mesh, normals, -band);
+      body.mesh = std::make_shared<const TriangleMesh>(mesh);
+    }
     body.committed = true;
     body.r_in_m = std::max(0.0, r_in - settings.shell_margin_m);
-    body.r_out_m = mesh.maxRadius_m() + settings.shell_margin_m;
+    body.r_out_m = mesh.maxRadius_m() + band + settings.shell_margin_m;
     return body;
   }
 
@@ -184,10 +224,46 @@ struct EmbreeOccluder::Impl {
             RTCIntersectContext ctx;
             rtcInitIntersectContext(&ctx);
             ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+            const bool exact = earth.inner.get() != nullptr;
+            alignas(16) RTCRay er2[kChunk];
+            alignas(16) RTCRay mr2[kChunk];
+            if (exact) {
+              std::copy(er, er + ne, er2);
+              std::copy(mr, mr + nm, mr2);
+            }
             if (ne) rtcOccluded1M(earth.scene.get(), &ctx, er, static_cast<unsigned>(ne), sizeof(RTCRay));
             if (nm) rtcOccluded1M(moon.scene.get(), &ctx, mr, static_cast<unsigned>(nm), sizeof(RTCRay));
             for (std::size_t j = 0; j < ne; ++j) es[ei[j]] = er[j].tfar < 0.0f ? kBlocked : kClear;
             for (std::size_t j = 0; j < nm; ++j) ms[mi[j]] = mr[j].tfar < 0.0f ? kBlocked : kClear;
+            if (exact) {
+              // Lines that hit the outer offset (+band) but not the inner one (-band) pass within
+              // the band of the true surface, where float rounding (<= 1.5 m) could decide them
+              // wrongly: the CGAL tester decides them exactly on the double mesh and segment.
+              auto refine = [&](const Body& b, RTCRay* first, RTCRay* second, std::size_t cnt, const std::uint32_t* idx,
+                                std::uint8_t* state, bool is_earth) {
+                std::size_t nh = 0;
+                std::uint32_t hit[kChunk];
+                for (std::size_t j = 0; j < cnt; ++j)
+                  if (first[j].tfar < 0.0f) {
+                    second[nh] = second[j];
+                    hit[nh++] = static_cast<std::uint32_t>(j);
+                  }
+                if (!nh) return;
+                rtcOccluded1M(b.inner.get(), &ctx, second, static_cast<unsigned>(nh), sizeof(RTCRay));
+                for (std::size_t q = 0; q < nh; ++q) {
+                  if (second[q].tfar < 0.0f) continue;  // deep: blocked
+                  const std::size_t k = idx[hit[q]];
+                  const Segment& s = segs[r.begin() + k];
+                  const BodyPose& bp = is_earth ? pose_of(r.begin() + k).earth : pose_of(r.begin() + k).moon;
+                  const Eigen::Vector3d a = bp.rotation.transpose() * (s.from_m - bp.translation_m);
+                  const Eigen::Vector3d c = bp.rotation.transpose() * (s.to_m - bp.translation_m);
+                  state[k] = b.tester().blocks(a, c, settings.endpoint_margin_m) ? kBlocked : kClear;
+                  exact_tests.fetch_add(1, std::memory_order_relaxed);
+                }
+              };
+              refine(earth, er, er2, ne, ei, es, true);
+              refine(moon, mr, mr2, nm, mi, ms, false);
+            }
             for (std::size_t k = 0; k < n; ++k)
               out[r.begin() + k] = es[k] == kBlocked   ? Blocker::Earth
                                    : ms[k] == kBlocked ? Blocker::Moon
@@ -218,6 +294,8 @@ EmbreeOccluder::~EmbreeOccluder() {
   if (impl_) {  // scenes before the device
     impl_->earth.scene.reset();
     impl_->moon.scene.reset();
+    impl_->earth.inner.reset();
+    impl_->moon.inner.reset();
   }
 }
 EmbreeOccluder::EmbreeOccluder(EmbreeOccluder&&) noexcept = default;
@@ -248,7 +326,7 @@ void EmbreeOccluder::occludedPosed(std::span<const Segment> segs,
 }
 
 EmbreeBatchStats EmbreeOccluder::lastStats() const {
-  return {impl_->segments.load(), impl_->rays.load()};
+  return {impl_->segments.load(), impl_->rays.load(), impl_->exact_tests.load()};
 }
 double EmbreeOccluder::earthInnerRadius_m() const { return impl_->earth.r_in_m; }
 double EmbreeOccluder::earthOuterRadius_m() const { return impl_->earth.r_out_m; }

@@ -11,6 +11,7 @@
 
 #include "lnss/core/error.hpp"
 #include "lnss/shapes/analytic_occluder.hpp"
+#include "lnss/shapes/cgal_occluder.hpp"
 #include "lnss/shapes/embree_occluder.hpp"
 #include "test_meshes.hpp"
 
@@ -295,6 +296,62 @@ TEST(EmbreeOccluder, HybridBlocksSegmentInsideInnerBall) {
   std::vector<Blocker> out(1);
   occ.occluded({&s, 1}, out);
   EXPECT_EQ(out[0], Blocker::Moon);
+}
+
+// Oracle: CGAL's exact predicates on the same double mesh and segments (CgalAabbOccluder).
+// Lines tangent to random faces of the level-6 WGS84 mesh, offset by d in [-1, 1] m along the
+// face normal, sit inside Embree's float error (up to 1.5 m at the Earth's radius): the hybrid
+// engine with its exact band (default 4 m) must agree with CGAL on every one; the float-only
+// answer (exact_band_m = 0) is shown to miss some, which is why the band exists.
+TEST(EmbreeOccluder, ExactBandDecidesLinesWithinTheFloatErrorOfTheSurface) {
+  TriangleMesh earth = testing::icosphere(6, kA_m, kA_m, kB_m, FrameId::ITRF);
+  TriangleMesh moon = testing::icosphere(3, kMoonR_m, kMoonR_m, kMoonR_m, FrameId::MoonME);
+  EmbreeOccluder exact(earth, moon, EmbreeOccluderSettings{});
+  EmbreeOccluderSettings fs;
+  fs.exact_band_m = 0.0;
+  EmbreeOccluder flt(earth, moon, fs);
+  CgalAabbOccluder ref(earth, moon);
+  BodyPose ep, mp;
+  mp.translation_m = {kMoonDist_m, 0, 0};
+  for (Occluder* o : {static_cast<Occluder*>(&exact), static_cast<Occluder*>(&flt), static_cast<Occluder*>(&ref)})
+    o->setPoses(ep, mp);
+  std::mt19937 g(11);
+  std::uniform_int_distribution<std::size_t> face(0, earth.triangles.size() - 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0), off(-1.0, 1.0);
+  std::vector<Segment> segs;
+  for (int i = 0; i < 20000; ++i) {
+    const auto& t = earth.triangles[face(g)];
+    const Eigen::Vector3d a = earth.vertices_m[t[0]], b = earth.vertices_m[t[1]], c = earth.vertices_m[t[2]];
+    double w1 = u(g), w2 = u(g);
+    if (w1 + w2 > 1) {
+      w1 = 1 - w1;
+      w2 = 1 - w2;
+    }
+    const Eigen::Vector3d p = a + w1 * (b - a) + w2 * (c - a);
+    Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    if (n.dot(p) < 0) n = -n;
+    const Eigen::Vector3d t1 = (b - a).normalized(), t2 = n.cross(t1);
+    const double phi = 2 * M_PI * u(g);
+    const Eigen::Vector3d dir = std::cos(phi) * t1 + std::sin(phi) * t2;
+    const Eigen::Vector3d q = p + off(g) * n;
+    segs.push_back({q - 3.0e6 * dir, q + 3.0e6 * dir});
+  }
+  std::vector<Blocker> be(segs.size()), bf(segs.size()), br(segs.size());
+  exact.occluded(segs, be);
+  flt.occluded(segs, bf);
+  ref.occluded(segs, br);
+  int wrong_exact = 0, wrong_float = 0, blocked = 0;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    wrong_exact += be[i] != br[i];
+    wrong_float += bf[i] != br[i];
+    blocked += br[i] != Blocker::None;
+  }
+  std::printf("lines within 1 m of the Earth mesh: %zu (%d blocked); float-only wrong %d, exact band wrong %d, "
+              "exact tests %llu\n", segs.size(), blocked, wrong_float, wrong_exact,
+              static_cast<unsigned long long>(exact.lastStats().exact_tests));
+  EXPECT_EQ(wrong_exact, 0);
+  EXPECT_GT(blocked, 5000);  // both sides of the surface are exercised
+  EXPECT_LT(blocked, 15000);
 }
 
 TEST(EmbreeOccluder, RejectsEmptyMesh) {

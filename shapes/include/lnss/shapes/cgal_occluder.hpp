@@ -21,6 +21,24 @@
 
 namespace lnss::shapes {
 
+/*! One body mesh's exact segment test, in the body frame: does the segment a -> b (shortened
+ *  by `margin_m` at each end) cross the mesh, or has an endpoint strictly inside it? CGAL AABB
+ *  tree, Epick (exact predicates on the double input). Also the exact fallback of the Embree
+ *  engine for the rare lines that pass within its float error of a surface. */
+class CgalSegmentTester {
+ public:
+  //! Builds the tree; with `check`, throws InputError if the mesh fails checkMesh(repair = false).
+  explicit CgalSegmentTester(const TriangleMesh& mesh, bool check = true);
+  ~CgalSegmentTester();
+  CgalSegmentTester(CgalSegmentTester&&) noexcept;
+  CgalSegmentTester& operator=(CgalSegmentTester&&) noexcept;
+  bool blocks(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m, double margin_m) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 class CgalAabbOccluder final : public Occluder {
  public:
   //! Builds both trees; throws InputError if a mesh fails checkMesh(repair = false).

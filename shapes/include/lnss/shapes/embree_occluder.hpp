@@ -21,9 +21,15 @@
 //                                            (r < 2.1e6 m, ulp 0.125-0.25 m) <= 0.22 m;
 //   ray origin (on the r_out sphere) the same; ray direction (clip chord <= ~1100 km for
 //   Earth-grazing rays) 2^-24 * chord = 0.07 m; Embree's float edge tests ~ 1 ulp(r).
-//   Total worst case ~1.5 m (Earth), ~0.6 m (Moon); typical well below 1 m. Kilometres would not
-//   help: float precision is relative. The shell margin (1 m default) keeps the bracketing
-//   spheres conservative against vertex rounding.
+//   Total worst case ~1.5 m (Earth), ~0.6 m (Moon). Kilometres would not help: float precision
+//   is relative. So, in Hybrid mode, the float answer is only taken where it cannot be wrong:
+//   the clipped piece is cast against the mesh offset outward by `exact_band_m` (4 m, vertex
+//   normals) — a miss is clear — and, if hit, against the mesh offset inward by the same — a
+//   hit is blocked; a line hitting the outer but not the inner offset passes within the band of
+//   the true surface and is decided exactly (CGAL AABB tree, exact predicates, on the double
+//   mesh and segment; built on first need). Such lines are rare (~1e-5 of a lunar workload),
+//   so the hybrid answer equals the exact one at the cost of two casts for the few grazing rays.
+//   The shell margin (1 m default) keeps the bracketing spheres conservative.
 //   EmbreeOnly: origin up to 4.2e8 m away (ulp 32 m): errors ~ 4 * 2^-23 * |endpoint| ~ 200 m.
 //
 // Robust mode: ON by default (RTC_SCENE_FLAG_ROBUST). Visibility is a yes/no answer and a ray
@@ -65,6 +71,9 @@ struct EmbreeOccluderSettings {
   double shell_margin_m = 1.0;                   //!< widens the r_in/r_out bracket [m]
   double endpoint_margin_m = kEndpointMargin_m;  //!< [m]
   int threads = 0;                               //!< TBB worker limit (0 = all cores)
+  //! Hybrid only: lines within this distance of the surface are decided exactly in double
+  //! (CGAL) instead of by Embree's float tests (0: off, the float answer stands).
+  double exact_band_m = 4.0;                     //!< [m], > 2x the float error budget
   void validate() const;                         //!< throws InputError listing every problem
 };
 
@@ -72,6 +81,7 @@ struct EmbreeOccluderSettings {
 struct EmbreeBatchStats {
   std::uint64_t segments = 0;
   std::uint64_t rays_cast = 0;
+  std::uint64_t exact_tests = 0;  //!< lines decided by the exact double test (cumulative)
 };
 
 class EmbreeOccluder final : public Occluder {
