@@ -11,7 +11,7 @@ target_compile_definitions(bench_orbit PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE
 
 # Lines of sight per second: analytic vs Embree hybrid vs Embree alone, 1/2 threads, 3 Moon meshes.
 add_executable(bench_occlusion bench_occlusion.cpp)
-target_link_libraries(bench_occlusion PRIVATE lnss::shapes benchmark::benchmark)
+target_link_libraries(bench_occlusion PRIVATE lnss::shapes TBB::tbb benchmark::benchmark)
 target_include_directories(bench_occlusion PRIVATE ${PROJECT_SOURCE_DIR}/tests/shapes/occlusion)
 
 # A full 61-day visibility timeline per paper orbit, by stage (tables, timeline, outputs).

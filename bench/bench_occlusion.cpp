@@ -6,6 +6,7 @@
 // All epochs go in one batch (occludedPosed), segments ordered by epoch.
 //   build/bin/bench_occlusion --benchmark_format=json --benchmark_out=occlusion.json
 #include <benchmark/benchmark.h>
+#include <tbb/task_arena.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -188,7 +189,9 @@ void BM_GrazingEmbreeOnly(benchmark::State& state) {
 void BM_GrazingCgal(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
   CgalAabbOccluder occ(earthMesh(), moonMesh(level));
-  runGrazing(state, occ, moonMesh(level).size());
+  // One thread, like the Embree side of this comparison (the CGAL engine uses TBB otherwise).
+  tbb::task_arena one(1);
+  one.execute([&] { runGrazing(state, occ, moonMesh(level).size()); });
 }
 
 void BM_Hybrid(benchmark::State& state) { runEmbree(state, EmbreeMode::Hybrid); }

@@ -8,6 +8,9 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <optional>
 #include <stdexcept>
 
@@ -90,24 +93,29 @@ void CgalAabbOccluder::occluded(std::span<const Segment> segs, std::span<Blocker
   if (out.size() != segs.size()) {
     throw std::invalid_argument("CgalAabbOccluder::occluded: out.size() != segs.size()");
   }
-  for (std::size_t i = 0; i < segs.size(); ++i) {
-    out[i] = earth_->blocks(segs[i], margin_m_)  ? Blocker::Earth
-             : moon_->blocks(segs[i], margin_m_) ? Blocker::Moon
-                                                 : Blocker::None;
-  }
+  // Const AABB-tree queries are thread-safe: a reference may as well use the cores.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, segs.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      out[i] = earth_->blocks(segs[i], margin_m_)  ? Blocker::Earth
+               : moon_->blocks(segs[i], margin_m_) ? Blocker::Moon
+                                                   : Blocker::None;
+  });
 }
 
 void CgalAabbOccluder::occludedPosed(std::span<const Segment> segs, std::span<const std::uint32_t> pose_index,
                                      std::span<const EpochPoses> poses, std::span<Blocker> out) const {
   if (out.size() != segs.size() || pose_index.size() != segs.size())
     throw std::invalid_argument("CgalAabbOccluder::occludedPosed: out, pose_index and segs differ in size");
-  for (std::size_t i = 0; i < segs.size(); ++i) {
-    if (pose_index[i] >= poses.size()) throw std::out_of_range("CgalAabbOccluder::occludedPosed: pose_index");
-    const EpochPoses& p = poses[pose_index[i]];
-    out[i] = earth_->blocks(segs[i], p.earth, margin_m_)  ? Blocker::Earth
-             : moon_->blocks(segs[i], p.moon, margin_m_) ? Blocker::Moon
-                                                         : Blocker::None;
-  }
+  for (std::uint32_t k : pose_index)
+    if (k >= poses.size()) throw std::out_of_range("CgalAabbOccluder::occludedPosed: pose_index");
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, segs.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const EpochPoses& p = poses[pose_index[i]];
+      out[i] = earth_->blocks(segs[i], p.earth, margin_m_)  ? Blocker::Earth
+               : moon_->blocks(segs[i], p.moon, margin_m_) ? Blocker::Moon
+                                                           : Blocker::None;
+    }
+  });
 }
 
 }  // namespace lnss::shapes

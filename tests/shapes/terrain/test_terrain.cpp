@@ -71,3 +71,47 @@ TEST(TerrainMoon, Ldem4MeshPassesCgalChecksAndBlocksAGrazingLineTheSphereClears)
   }
 }
 
+
+// Oracle: CGAL's exact-predicate AABB tree on the same terrain mesh. One million segments from
+// 400 000 km to the Moon's neighbourhood, 40 % of them tangent to the terrain within -5..+15 km
+// of the mean sphere (where the terrain decides): the hybrid Embree engine, whose exact band
+// hands lines within 4 m of the surface to the exact test, must agree on every one.
+TEST(TerrainMoon, EmbreeHybridEqualsCgalOnAMillionSegments) {
+  if (!std::filesystem::exists(kDem)) GTEST_SKIP() << "no ../shared/reference/moon-dem";
+  const Dem dem = readPds3Dem(kDem);
+  TriangleMesh moon = demToMesh(dem, 2);
+  TriangleMesh earth = tessellateEllipsoid(6378137.0, 6356752.314245, 4, FrameId::ITRF);
+  const BodyPose far_earth{Eigen::Matrix3d::Identity(), Eigen::Vector3d(3.844e8, 0, 0)};
+  EmbreeOccluder terrain(earth, moon, EmbreeOccluderSettings{});
+  CgalAabbOccluder reference(earth, moon);
+  terrain.setPoses(far_earth, BodyPose{});
+  reference.setPoses(far_earth, BodyPose{});
+  std::mt19937_64 g(2026);
+  std::normal_distribution<double> nd;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto unit = [&] { return Eigen::Vector3d(nd(g), nd(g), nd(g)).normalized(); };
+  std::vector<Segment> segs;
+  segs.reserve(1000000);
+  for (int i = 0; i < 1000000; ++i) {
+    if (i % 5 < 2) {  // tangent to the terrain shell
+      const Eigen::Vector3d n = unit();
+      const Eigen::Vector3d t = n.cross(unit()).normalized();
+      const Eigen::Vector3d p = (1737.4e3 + (-5e3 + 20e3 * u(g))) * n;
+      segs.push_back({p - 4e8 * t, p + 5e6 * t});
+    } else {  // far to anywhere within 10 000 km of the Moon
+      segs.push_back({4e8 * unit(), 1e7 * u(g) * unit()});
+    }
+  }
+  std::vector<Blocker> e(segs.size()), c(segs.size());
+  terrain.occluded(segs, e);
+  reference.occluded(segs, c);
+  std::size_t differ = 0, blocked = 0;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    differ += e[i] != c[i];
+    blocked += c[i] != Blocker::None;
+  }
+  std::printf("terrain: %zu segments, %zu blocked, Embree hybrid vs CGAL disagreements %zu, exact tests %llu\n", segs.size(),
+              blocked, differ, static_cast<unsigned long long>(terrain.lastStats().exact_tests));
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(blocked, 100000u);
+}
