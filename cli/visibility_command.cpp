@@ -63,12 +63,14 @@ class VisibilityCommand final : public Subcommand {
                                             : engine_ == "cgal"   ? Context::OcclusionEngine::Cgal
                                                                   : Context::OcclusionEngine::Embree;
     auto occ = ctx.makeOccluder(engine);
+    // GPS, Moon, Sun and attitude tables once, for the nominal run and every sensitivity run.
+    const auto t_tab = std::chrono::steady_clock::now();
+    const auto env = std::make_shared<const visibility::EnvironmentTables>(ctx, start, stop);
+    const double tables_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_tab).count();
     auto runOnce = [&](double offset_db) {
       visibility::VisibilitySettings vs;
       vs.power_offset_db = power_offset_db_ + offset_db;
-      const auto t0 = std::chrono::steady_clock::now();
-      visibility::VisibilityModel model(ctx, traj, ctx.linkBudget(), start, stop, vs);
-      const double tables_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      visibility::VisibilityModel model(env, traj, ctx.linkBudget(), vs);
       visibility::Timeline tl = visibility::computeTimeline(model, *occ, s.scenario.step.toSeconds(), s.scenario.duration.toSeconds());
       tl.times.tables_s = tables_s;
       return tl;
