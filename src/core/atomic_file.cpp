@@ -12,8 +12,6 @@ namespace lnss {
 
 void writeFileAtomically(const std::filesystem::path& path, std::string_view text) {
   std::error_code ec;
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  if (ec) throw InputError(path.parent_path().string(), 0, "", "a folder that can be created", ec.message());
   // The process id keeps two writers of the same path (e.g. MPI ranks) off each other's file.
   const std::filesystem::path tmp = path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
   {

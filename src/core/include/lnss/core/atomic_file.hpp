@@ -7,8 +7,9 @@
 
 namespace lnss {
 
-//! Writes `text` to `path` (creating its folder) through `path`.tmp and a rename. Throws
-//! InputError if the folder or file cannot be created, Error if the write fails.
+//! Writes `text` to `path` through `path`.tmp-<pid> and a rename. The folder must exist (a
+//! missing one is the caller's choice to create, not a typo to paper over). Throws InputError if
+//! the file cannot be created, Error if the write or the rename fails.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view text);
 
 }  // namespace lnss
