@@ -60,6 +60,7 @@ Schedule readSchedule(const std::string& path);
  *  cn0_dbhz[offsets[k] .. offsets[k+1])). Rows at times off the grid (t_s not a multiple of
  *  step_s to 1e-6 s) or past the span are not measurements; they are counted. */
 struct TrackingPlan {
+  Epoch start;                          //!< t = 0 (the schedule's start; J2000 TAI if unknown)
   double step_s = 60.0;                 //!< [s]
   std::size_t n_steps = 0;              //!< grid epochs 0..n_steps
   std::vector<std::size_t> offsets;     //!< size n_steps + 2
@@ -69,8 +70,9 @@ struct TrackingPlan {
   std::size_t visibleAt(std::size_t k) const { return offsets[k + 1] - offsets[k]; }
 };
 
-//! Largest plan: 1e8 steps (190 years at 60 s); longer spans are refused before allocating.
-inline constexpr double kMaxPlanSteps = 1e8;
+//! Largest plan: 1e7 steps (19 years at 60 s; a recorded run then holds ~0.6 GB of time
+//! series); longer spans are refused before allocating.
+inline constexpr double kMaxPlanSteps = 1e7;
 
 //! Builds the plan over [0, duration_s] (n_steps = floor(duration_s / step_s)); InputError
 //! (naming the schedule file) for step_s <= 0 or a span outside [0, kMaxPlanSteps] steps.
