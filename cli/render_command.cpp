@@ -432,9 +432,14 @@ int RenderCommand::draw(const scene::SceneSettings& s, const Epoch& t0, render::
   if (needs_earth) earth_texture_ = loadTex(earth_tex_, "--earth-texture");
   if (needs_moon) moon_texture_ = loadTex(moon_tex_, "--moon-texture");
 
-  ctx_.emplace(s);
+  // One Context (meshes, constellation, link budget) and one set of propagated tracks serve
+  // every picture this object draws (the study draws several in a row).
+  if (!ctx_) {
+    ctx_.emplace(s);
+    occluder_ = ctx_->makeOccluder(Context::OcclusionEngine::Embree);
+  }
   orbit_ = ctx_->scene().findLnss(orbit_->name);  // the Context's own copy of the settings
-  occluder_ = ctx_->makeOccluder(Context::OcclusionEngine::Embree);
+  vis_.reset();  // lines of sight belong to the chosen LNSS
   first_ = t0;
   last_ = end;
 
@@ -485,11 +490,11 @@ std::vector<fs::path> writeStudyRenders(const scene::SceneSettings& s, const std
   // Whole orbits even for a short study: the pictures propagate past its end (NRHO: ~7 days).
   scene::SceneSettings sc = s;
   if (sc.scenario.duration.toSeconds() < 8.0 * 86400.0) sc.scenario.duration = Duration::days(8.0);
+  RenderCommand rc;  // shared: one Context and one propagation per orbit for all the pictures
   const auto one = [&](const std::string& view, const std::string& sat, const std::string& name) {
     // A picture that cannot be drawn (say, a texture package missing) must not cost the study
     // its results: warn and go on.
     try {
-      RenderCommand rc;
       rc.drawForStudy(sc, view, sat, dir / name, width, height);
       written.push_back(dir / name);
     } catch (const Error& e) {
