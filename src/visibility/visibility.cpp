@@ -218,6 +218,12 @@ void VisibilityModel::evaluate(double t_s, shapes::Occluder& occ, std::span<LosS
   }
 }
 
+LosSample VisibilityModel::evaluateLine(double t_s, std::size_t sat, shapes::EpochPoses& p) const {
+  const PosVel L = lnssGcrf(t_s);
+  p = poses(t_s, L);
+  return line(t_s, sat, L, sunAt(t_s), nullptr);
+}
+
 LosSample VisibilityModel::evaluateOne(double t_s, std::size_t sat, shapes::Occluder& occ) const {
   const PosVel L = lnssGcrf(t_s);
   const shapes::EpochPoses p = poses(t_s, L);
@@ -285,36 +291,66 @@ Timeline computeTimeline(const VisibilityModel& model, shapes::Occluder& occ, do
   tl.lines_of_sight = N * S;
   tl.times.geometry_s = seconds(t0);
 
-  // 2. Events: bisection of every trackable transition between grid epochs.
+  // 2. Events: every trackable transition between two grid epochs is narrowed by bisection,
+  //    all transitions together: each halving step evaluates every midpoint in parallel and
+  //    sends their lines to the occluder in one batch.
   t0 = std::chrono::steady_clock::now();
   const double tol = model.settings().refine_tolerance_s;
+  struct Edge {
+    std::size_t sat;
+    double lo, hi;
+    bool prev;  // the state at lo (the state at hi is !prev)
+  };
+  std::vector<Edge> edges;
+  for (std::size_t k = 0; k < S; ++k)
+    for (std::size_t i = 1; i < N; ++i)
+      if (track[i * S + k] != track[(i - 1) * S + k])
+        edges.push_back({k, static_cast<double>(i - 1) * step_s, static_cast<double>(i) * step_s, track[(i - 1) * S + k] != 0});
+  {
+    std::vector<LosSample> mid(edges.size());
+    std::vector<shapes::EpochPoses> mposes(edges.size());
+    std::vector<std::uint32_t> idx;
+    while (!edges.empty() && edges.front().hi - edges.front().lo > tol) {  // all edges halve together
+      tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t e) {
+        mid[e] = model.evaluateLine(0.5 * (edges[e].lo + edges[e].hi), edges[e].sat, mposes[e]);
+      });
+      segs.clear();
+      idx.clear();
+      for (std::size_t e = 0; e < edges.size(); ++e)
+        if (mid[e].block == Block::None) {
+          segs.push_back({mid[e].gps_m, mid[e].lnss_m});
+          idx.push_back(static_cast<std::uint32_t>(e));
+        }
+      blockers.assign(segs.size(), shapes::Blocker::None);
+      occ.occludedPosed(segs, idx, mposes, blockers);
+      for (std::size_t q = 0; q < segs.size(); ++q) {
+        if (blockers[q] == shapes::Blocker::Earth) mid[idx[q]].block = Block::Earth;
+        if (blockers[q] == shapes::Blocker::Moon) mid[idx[q]].block = Block::Moon;
+      }
+      for (std::size_t e = 0; e < edges.size(); ++e) {
+        const double m = 0.5 * (edges[e].lo + edges[e].hi);
+        (model.trackable(mid[e]) == edges[e].prev ? edges[e].lo : edges[e].hi) = m;
+      }
+      tl.lines_of_sight += edges.size();
+    }
+  }
   tl.trackable.resize(S);
   tl.access.resize(S);
-  for (std::size_t k = 0; k < S; ++k) {
-    std::vector<Interval> spans;
-    double open = -1.0;
-    bool prev = false;
-    for (std::size_t i = 0; i < N; ++i) {
-      const bool cur = track[i * S + k];
-      if (i == 0) {
-        if (cur) open = 0.0;
-      } else if (cur != prev) {
-        double lo = static_cast<double>(i - 1) * step_s, hi = static_cast<double>(i) * step_s;
-        while (hi - lo > tol) {  // invariant: state(lo) == prev, state(hi) == cur
-          const double mid = 0.5 * (lo + hi);
-          const bool m = model.trackable(model.evaluateOne(mid, k, occ));
-          ++tl.lines_of_sight;
-          (m == prev ? lo : hi) = mid;
-        }
-        const double edge = 0.5 * (lo + hi);
-        if (cur) open = edge;
-        else spans.push_back({open, edge});
-      }
-      prev = cur;
+  {
+    std::vector<std::vector<Interval>> spans(S);
+    std::vector<double> open(S, -1.0);
+    for (std::size_t k = 0; k < S; ++k)
+      if (track[k]) open[k] = 0.0;
+    for (const Edge& e : edges) {  // in time order per satellite
+      const double edge = 0.5 * (e.lo + e.hi);
+      if (!e.prev) open[e.sat] = edge;
+      else spans[e.sat].push_back({open[e.sat], edge});
     }
-    if (prev) spans.push_back({open, static_cast<double>(N - 1) * step_s});
-    tl.trackable[k] = IntervalSet(std::move(spans));
-    tl.access[k] = tl.trackable[k].withMinDuration(model.link().receiver().min_track_duration_s);
+    for (std::size_t k = 0; k < S; ++k) {
+      if (track[(N - 1) * S + k]) spans[k].push_back({open[k], static_cast<double>(N - 1) * step_s});
+      tl.trackable[k] = IntervalSet(std::move(spans[k]));
+      tl.access[k] = tl.trackable[k].withMinDuration(model.link().receiver().min_track_duration_s);
+    }
   }
   tl.times.events_s = seconds(t0);
 

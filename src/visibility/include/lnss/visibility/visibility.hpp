@@ -104,6 +104,8 @@ class VisibilityModel {
   void evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const;
   //! One satellite (poses the occluder).
   LosSample evaluateOne(double t_s, std::size_t sat, shapes::Occluder& occ) const;
+  //! One satellite without the Earth/Moon test (block None or GpsBody) and its poses; thread-safe.
+  LosSample evaluateLine(double t_s, std::size_t sat, shapes::EpochPoses& poses) const;
   //! trackable = unblocked and C/N0 above the receiver threshold.
   bool trackable(const LosSample& s) const {
     return s.block == Block::None && s.link.cn0_dbhz > link_.receiver().cn0_threshold_dbhz;
