@@ -237,7 +237,7 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
   gp << "set terminal pngcairo noenhanced size 1200,500 font 'DejaVu Sans,11'\nset grid\nset key top right\n";
   for (const std::string& o : orbits) {
     bool have = true;
-    for (const std::string f : {"visible_", "visible_2d_", "ecop_"}) have = have && fs::exists(pd / "data" / (f + o + ".dat"));
+    for (const char* f : {"visible_", "visible_2d_", "ecop_"}) have = have && fs::exists(pd / "data" / (std::string(f) + o + ".dat"));
     if (!have) continue;
     for (int zoom = 0; zoom < 2; ++zoom) {
       const std::string data = std::string(zoom ? "data/visible_2d_" : "data/visible_") + o + ".dat";
@@ -303,7 +303,10 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
     int idx = 0;
     for (const std::string& o : orbits)
       for (const std::string& c : clocks)
-        gp << (idx ? ", " : "") << "'data/uere_vs_m.dat' index " << idx++ << " with linespoints title '" << o << " " << c << "'";
+      {
+        gp << (idx ? ", " : "") << "'data/uere_vs_m.dat' index " << idx << " with linespoints title '" << o << " " << c << "'";
+        ++idx;
+      }
     gp << "\nunset logscale x\n";
     pngs.push_back("plots/uere_vs_m.png");
   }

@@ -176,7 +176,7 @@ StudyRunner::StudyRunner(const scene::SceneSettings& scene, StudySettings settin
       for (int m : impl_->st.m)
         for (int s = 0; s < impl_->st.seeds; ++s) cases_.push_back({o, c, m, impl_->st.seed + static_cast<std::uint64_t>(s)});
   impl_->total = cases_.size();
-  for (const fs::path d : {impl_->st.out / "cases", impl_->st.out / "plots" / "data", impl_->st.out / "visibility"}) {
+  for (const fs::path& d : {impl_->st.out / "cases", impl_->st.out / "plots" / "data", impl_->st.out / "visibility"}) {
     std::error_code ec;
     fs::create_directories(d, ec);
     if (ec) throw InputError(d.string(), 0, "--out", "a folder that can be created", ec.message());

@@ -64,9 +64,8 @@ double quantize(double v, int decimals) {
   return std::round(v * kPow10[decimals]) / kPow10[decimals];
 }
 
-std::string scheduleCsv(const Timeline& tl) {
-  const std::vector<std::string> utc = utcStrings(tl);
-  // Rows are formatted in parallel blocks and joined in order.
+// The schedule as the header and blocks of rows, formatted in parallel (written in order).
+std::vector<std::string> scheduleParts(const Timeline& tl, const std::vector<std::string>& utc) {
   constexpr std::size_t kBlock = 16384;
   const std::size_t nblocks = (tl.rows.size() + kBlock - 1) / kBlock;
   std::vector<std::string> parts(nblocks);
@@ -102,11 +101,13 @@ std::string scheduleCsv(const Timeline& tl) {
       o += '\n';
     }
   });
-  std::string o = std::string(kScheduleHeader) + "\n";
-  std::size_t total = o.size();
-  for (const std::string& p : parts) total += p.size();
-  o.reserve(total);
-  for (const std::string& p : parts) o += p;
+  parts.insert(parts.begin(), std::string(kScheduleHeader) + "\n");
+  return parts;
+}
+
+std::string scheduleCsv(const Timeline& tl) {
+  std::string o;
+  for (const std::string& p : scheduleParts(tl, utcStrings(tl))) o += p;
   return o;
 }
 
@@ -128,8 +129,10 @@ std::string intervalsCsv(const Timeline& tl) {
   return o;
 }
 
-std::string timelineCsv(const Timeline& tl) {
-  const std::vector<std::string> utc = utcStrings(tl);
+std::string timelineCsv(const Timeline& tl, const std::vector<std::string>& utc);
+std::string timelineCsv(const Timeline& tl) { return timelineCsv(tl, utcStrings(tl)); }
+
+std::string timelineCsv(const Timeline& tl, const std::vector<std::string>& utc) {
   std::string o = "utc,t_s,visible_count,unblocked_count,empty_cause\n";
   for (int i = 0; i < tl.epochs; ++i) {
     o += utc[i];
@@ -188,9 +191,10 @@ nlohmann::json writeOutputs(const Timeline& tl, const std::filesystem::path& dir
   if (ec) throw InputError(dir.string(), 0, "--out", "a folder that can be created", ec.message());
   nlohmann::json j = summaryJson(tl);
   j["provenance"] = provenance;
-  writeFileAtomically(dir / "schedule.csv", scheduleCsv(tl));
+  const std::vector<std::string> utc = utcStrings(tl);  // once for both per-epoch files
+  writeFileAtomically(dir / "schedule.csv", scheduleParts(tl, utc));
   writeFileAtomically(dir / "intervals.csv", intervalsCsv(tl));
-  writeFileAtomically(dir / "timeline.csv", timelineCsv(tl));
+  writeFileAtomically(dir / "timeline.csv", timelineCsv(tl, utc));
   writeFileAtomically(dir / "summary.json", j.dump(2) + "\n");
   return j;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -151,17 +152,13 @@ Eigen::Vector3d VisibilityModel::sunAt(double t_s) const {
 
 LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,
                                 shapes::Occluder* single) const {
-  // Light time: t_tx = t_rx - |r_L(t_rx) - r_G(t_tx)| / c by fixed-point iteration from the
-  // Earth-centre light time |r_L|/c (within 0.09 s): GPS moves < 4 km/s, so one step leaves
-  // < 350 m x 4e3/3e8 = 5 mm in range (1.5e-11 s), and a second step removes that too.
+  // Light time: t_tx = t_rx - |r_L(t_rx) - r_G(t_tx)| / c by one fixed-point step from the
+  // Earth-centre light time |r_L|/c, which is within 0.09 s (26 560 km / c) of the solution:
+  // the step contracts the error by |v_G| / c = 1.3e-5, to 1.2e-6 s, i.e. < 5 mm of GPS motion.
   PosVel G;
   if (settings_.light_time) {
-    double t_tx = t_s - L.position_m.norm() / kC;
-    for (int it = 0; it < 2; ++it) {
-      G = gpsGcrf(k, t_tx);
-      t_tx = t_s - (L.position_m - G.position_m).norm() / kC;
-    }
-    G = gpsGcrf(k, t_tx);
+    G = gpsGcrf(k, t_s - L.position_m.norm() / kC);
+    G = gpsGcrf(k, t_s - (L.position_m - G.position_m).norm() / kC);
   } else {
     G = gpsGcrf(k, t_s);
   }
@@ -178,10 +175,15 @@ LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, cons
   s.tx_off_boresight_rad = a.off_boresight_rad;
   s.tx_azimuth_rad = a.azimuth_rad;
   s.rx_off_boresight_rad = link::offBoresight(-L.position_m, -d);
+  // The back hemisphere of the Earth-deck panel looks through the satellite's own bus: no
+  // signal, no link budget (C/N0 -inf; about half of all lines from the Moon end here).
+  if (s.tx_off_boresight_rad > units::kPi / 2) {
+    s.block = Block::GpsBody;
+    s.link.cn0_dbhz = -std::numeric_limits<double>::infinity();
+    return s;
+  }
   s.link = link_.evaluate(env_->sats[k].block, s.tx_off_boresight_rad, s.tx_azimuth_rad, s.rx_off_boresight_rad, s.range_m,
                           settings_.power_offset_db);
-  // The back hemisphere of the Earth-deck panel looks through the satellite's own bus.
-  if (s.tx_off_boresight_rad > units::kPi / 2) s.block = Block::GpsBody;
   if (single && s.block == Block::None) {
     const shapes::Segment seg{G.position_m, L.position_m};
     shapes::Blocker b = shapes::Blocker::None;

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace lnss {
 
@@ -11,5 +13,7 @@ namespace lnss {
 //! missing one is the caller's choice to create, not a typo to paper over). Throws InputError if
 //! the file cannot be created, Error if the write or the rename fails.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view text);
+//! The same for text made of parts, written in order (no joined copy of a large file).
+void writeFileAtomically(const std::filesystem::path& path, const std::vector<std::string>& parts);
 
 }  // namespace lnss

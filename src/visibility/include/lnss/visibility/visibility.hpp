@@ -200,6 +200,8 @@ void writeSummary(const nlohmann::json& summary, const std::filesystem::path& di
 std::string scheduleCsv(const Timeline& tl);
 std::string intervalsCsv(const Timeline& tl);
 std::string timelineCsv(const Timeline& tl);
+//! With the per-epoch UTC strings already made (ISO 8601, ms, "Z").
+std::string timelineCsv(const Timeline& tl, const std::vector<std::string>& utc);
 nlohmann::json summaryJson(const Timeline& tl);
 inline constexpr const char* kScheduleFormat = "lnss-schedule/1";
 
