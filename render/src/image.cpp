@@ -1,4 +1,5 @@
 #include "lnss/render/image.hpp"
+#include "lnss/core/read_file.hpp"
 
 #include <png.h>
 #include <stb_image.h>
@@ -82,11 +83,7 @@ Image decodePng(std::string_view bytes, const std::string& name) {
 }
 
 Image readPng(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "", "a readable PNG file", "cannot open it");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return decodePng(ss.str(), path.string());
+  return decodePng(readFileText(path, "a readable PNG file"), path.string());
 }
 
 Texture decodeTexture(std::string_view bytes, const std::string& name) {
@@ -108,11 +105,7 @@ Texture decodeTexture(std::string_view bytes, const std::string& name) {
 Texture loadTexture(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path))
     throw InputError(path.string(), 0, "texture", "an existing JPEG or PNG map", "no such file");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (!in) throw InputError(path.string(), 0, "texture", "a readable JPEG or PNG map", "cannot read it");
-  return decodeTexture(ss.str(), path.string());
+  return decodeTexture(readFileText(path, "a readable JPEG or PNG map", "texture"), path.string());
 }
 
 }  // namespace lnss::render

@@ -1,4 +1,5 @@
 #include "lnss/gnss/satellite_catalog.hpp"
+#include "lnss/core/read_file.hpp"
 
 #include <cctype>
 #include <charconv>
@@ -115,11 +116,7 @@ std::vector<CatalogEntry> parseSatelliteCatalog(std::string_view text, const std
 }
 
 std::vector<CatalogEntry> readSatelliteCatalog(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "a readable satellite catalogue file", "cannot open it");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseSatelliteCatalog(ss.str(), path);
+  return parseSatelliteCatalog(readFileText(path, "a readable satellite catalogue file"), path);
 }
 
 }  // namespace lnss::gnss

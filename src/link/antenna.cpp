@@ -1,4 +1,5 @@
 #include "lnss/link/antenna.hpp"
+#include "lnss/core/read_file.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -280,11 +281,7 @@ std::unique_ptr<AntennaPattern> parsePattern(const std::string& text, const std:
 }
 
 std::unique_ptr<AntennaPattern> readPatternFile(const std::filesystem::path& path, double offset_db) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "", "a readable antenna pattern file", "cannot open it");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parsePattern(s.str(), path.string(), offset_db);
+  return parsePattern(readFileText(path, "a readable antenna pattern file"), path.string(), offset_db);
 }
 
 }  // namespace lnss::link

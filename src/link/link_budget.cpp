@@ -1,4 +1,5 @@
 #include "lnss/link/link_budget.hpp"
+#include "lnss/core/read_file.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -98,11 +99,7 @@ GpsTransmitters parseGpsTransmitters(const std::string& text, const std::string&
 }
 
 GpsTransmitters readGpsTransmitters(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "", "a readable GPS antenna model file", "cannot open it");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parseGpsTransmitters(s.str(), path.string());
+  return parseGpsTransmitters(readFileText(path, "a readable GPS antenna model file"), path.string());
 }
 
 const std::string& defaultGpsTransmittersText() {

@@ -1,4 +1,5 @@
 #include "lnss/orbit/gravity_field.hpp"
+#include "lnss/core/read_file.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -101,11 +102,7 @@ double inverseNormalisation(int n, int m) {
 }
 
 std::string readWholeFile(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), 0, "file", "a readable gravity-field file", "cannot open it");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return readFileText(file, "a readable gravity-field file", "file");
 }
 
 void checkDegreeOrder(const std::string& source, std::size_t line, int degree, int order,

@@ -1,5 +1,6 @@
 // CCSDS 502.0-B-2 Orbit Ephemeris Message (KVN) reader and writer (see oem.hpp).
 #include "lnss/orbit/oem.hpp"
+#include "lnss/core/read_file.hpp"
 
 #include <unistd.h>
 
@@ -657,11 +658,7 @@ OemFile parseOem(std::string_view text, const std::string& source) {
 }
 
 OemFile readOem(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "file", "a readable OEM file", "cannot open");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseOem(ss.str(), path);
+  return parseOem(readFileText(path, "a readable OEM file", "file"), path);
 }
 
 // ---- writing --------------------------------------------------------------------------

@@ -1,4 +1,5 @@
 #include "lnss/scene/scene.hpp"
+#include "lnss/core/read_file.hpp"
 
 #include <toml++/toml.h>
 
@@ -522,11 +523,7 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
 }
 
 SceneSettings loadScene(const fs::path& file, const std::vector<fs::path>& data_dirs) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), 0, "", "a readable scene file", "cannot open it");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseScene(ss.str(), file.string(), file.parent_path().empty() ? fs::path(".") : file.parent_path(), data_dirs);
+  return parseScene(readFileText(file, "a readable scene file"), file.string(), file.parent_path().empty() ? fs::path(".") : file.parent_path(), data_dirs);
 }
 
 }  // namespace lnss::scene

@@ -13,6 +13,7 @@
 #include "lnss/context/context.hpp"
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/core/error.hpp"
+#include "lnss/core/read_file.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/study/report.hpp"
 #include "lnss/timing/schedule.hpp"
@@ -28,12 +29,6 @@ double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The filter's measurement plan straight from the timeline: the visible rows, with C/N0 at
 // the schedule file's resolution, through timing::trackingPlan (so a study case and
@@ -109,8 +104,10 @@ struct StudyRunner::Impl {
     const fs::path p = casePath(k);
     if (!st.resume || !fs::exists(p)) return false;
     try {
-      record = json::parse(readText(p));
+      record = json::parse(readFileText(p, "a readable case file"));
     } catch (const json::exception&) {
+      return false;  // a damaged case file: run the case again
+    } catch (const InputError&) {
       return false;
     }
     return record.value("fingerprint", json()) == fingerprint && !record.contains("error");

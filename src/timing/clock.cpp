@@ -10,7 +10,7 @@
 #include <toml++/toml.h>
 
 #include "lnss/core/error.hpp"
-#include "read_file.hpp"
+#include "lnss/core/read_file.hpp"
 
 namespace lnss::timing {
 namespace {
@@ -225,7 +225,7 @@ std::vector<ClockModel> parseClockTable(std::string_view toml_text, const std::s
 }
 
 std::vector<ClockModel> readClockTable(const std::string& path) {
-  return parseClockTable(detail::readWholeFile(path, "a readable clock table (TOML)"), path);
+  return parseClockTable(readFileText(path, "a readable clock table (TOML)"), path);
 }
 
 }  // namespace lnss::timing

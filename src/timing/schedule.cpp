@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "lnss/core/error.hpp"
-#include "read_file.hpp"
+#include "lnss/core/read_file.hpp"
 
 namespace lnss::timing {
 namespace {
@@ -130,7 +130,7 @@ Schedule parseSchedule(std::string_view text, const std::string& file) {
 }
 
 Schedule readSchedule(const std::string& path) {
-  return parseSchedule(detail::readWholeFile(path, "a readable schedule file (lnss-schedule/1 CSV)"), path);
+  return parseSchedule(readFileText(path, "a readable schedule file (lnss-schedule/1 CSV)"), path);
 }
 
 TrackingPlan trackingPlan(const Schedule& s, double step_s, double duration_s) {
