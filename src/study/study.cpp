@@ -30,22 +30,15 @@ double since(std::chrono::steady_clock::time_point t) {
 }
 
 
-// The filter's measurement plan straight from the timeline: the visible rows, with C/N0 at
-// the schedule file's resolution, through timing::trackingPlan (so a study case and
-// `lnss filter` on the written schedule.csv see the same numbers).
+// The filter's measurement plan straight from the timeline: the visible rows exactly as
+// schedule.csv holds them (visibility::scheduleRow), through timing::trackingPlan, so a study
+// case and `lnss filter` on the written schedule see the same numbers.
 timing::TrackingPlan planOf(const visibility::Timeline& tl) {
   timing::Schedule s;
   s.file = "timeline";
   s.start = tl.start;
-  for (const visibility::Timeline::Row& r : tl.rows) {
-    if (!r.visible) continue;
-    timing::ScheduleRow row;
-    row.t_s = r.epoch * tl.step_s;
-    row.prn = tl.sats[r.sat].prn;
-    row.visible = true;
-    row.cn0_dbhz = visibility::quantize(r.los.link.cn0_dbhz, 4);
-    s.rows.push_back(row);
-  }
+  for (const visibility::Timeline::Row& r : tl.rows)
+    if (r.visible) s.rows.push_back(visibility::scheduleRow(tl, r));
   return timing::trackingPlan(s, tl.step_s, tl.duration_s);
 }
 

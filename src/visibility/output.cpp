@@ -41,21 +41,37 @@ std::string utcAt(const Timeline& tl, double t_s) {
 
 }  // namespace
 
-ScheduleRow scheduleRow(const Timeline& tl, const Timeline::Row& r) {
+namespace {
+
+// The numeric columns after `visible`, in file order, with their resolution (decimals).
+struct Column {
+  double timing::ScheduleRow::*field;
+  int decimals;
+};
+constexpr Column kColumns[] = {
+    {&timing::ScheduleRow::cn0_dbhz, 4},          {&timing::ScheduleRow::range_m, 4},
+    {&timing::ScheduleRow::range_rate_mps, 5},    {&timing::ScheduleRow::off_boresight_deg, 6},
+    {&timing::ScheduleRow::tx_azimuth_deg, 6},    {&timing::ScheduleRow::rx_off_boresight_deg, 6},
+    {&timing::ScheduleRow::tx_gain_dbi, 4},       {&timing::ScheduleRow::rx_gain_dbi, 4}};
+
+}  // namespace
+
+timing::ScheduleRow scheduleRow(const Timeline& tl, const Timeline::Row& r) {
   const LosSample& s = r.los;
-  ScheduleRow o;
+  timing::ScheduleRow o;
   o.t_s = r.epoch * tl.step_s;
   o.prn = tl.sats[r.sat].prn;
-  o.block = tl.sats[r.sat].block;
+  o.block = static_cast<std::uint8_t>(link::GpsTransmitters::blockIndex(tl.sats[r.sat].block));  // kGpsBlocks order
   o.visible = r.visible;
-  o.cn0_dbhz = quantize(s.link.cn0_dbhz, 4);
-  o.range_m = quantize(s.range_m, 4);
-  o.range_rate_mps = quantize(s.range_rate_mps, 5);
-  o.off_boresight_deg = quantize(s.tx_off_boresight_rad / units::kDegree, 6);
-  o.tx_azimuth_deg = quantize(s.tx_azimuth_rad / units::kDegree, 6);
-  o.rx_off_boresight_deg = quantize(s.rx_off_boresight_rad / units::kDegree, 6);
-  o.tx_gain_dbi = quantize(s.link.tx_gain_dbi, 4);
-  o.rx_gain_dbi = quantize(s.link.rx_gain_dbi, 4);
+  o.cn0_dbhz = s.link.cn0_dbhz;
+  o.range_m = s.range_m;
+  o.range_rate_mps = s.range_rate_mps;
+  o.off_boresight_deg = s.tx_off_boresight_rad / units::kDegree;
+  o.tx_azimuth_deg = s.tx_azimuth_rad / units::kDegree;
+  o.rx_off_boresight_deg = s.rx_off_boresight_rad / units::kDegree;
+  o.tx_gain_dbi = s.link.tx_gain_dbi;
+  o.rx_gain_dbi = s.link.rx_gain_dbi;
+  for (const Column& c : kColumns) o.*c.field = quantize(o.*c.field, c.decimals);
   return o;
 }
 
@@ -74,34 +90,23 @@ std::vector<std::string> scheduleParts(const Timeline& tl, const std::vector<std
     o.reserve(kBlock * 130);
     const std::size_t end = std::min(tl.rows.size(), (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i) {
-      const ScheduleRow r = scheduleRow(tl, tl.rows[i]);
+      const timing::ScheduleRow r = scheduleRow(tl, tl.rows[i]);
       o += utc[tl.rows[i].epoch];
       o += ',';
       put(o, r.t_s);
       o += ',';
       put(o, r.prn);
       o += ',';
-      o += gnss::toString(r.block);
-      o += r.visible ? ",1," : ",0,";
-      putFixed(o, r.cn0_dbhz, 4);
-      o += ',';
-      putFixed(o, r.range_m, 4);
-      o += ',';
-      putFixed(o, r.range_rate_mps, 5);
-      o += ',';
-      putFixed(o, r.off_boresight_deg, 6);
-      o += ',';
-      putFixed(o, r.tx_azimuth_deg, 6);
-      o += ',';
-      putFixed(o, r.rx_off_boresight_deg, 6);
-      o += ',';
-      putFixed(o, r.tx_gain_dbi, 4);
-      o += ',';
-      putFixed(o, r.rx_gain_dbi, 4);
+      o += timing::kGpsBlocks[r.block];
+      o += r.visible ? ",1" : ",0";
+      for (const Column& c : kColumns) {
+        o += ',';
+        putFixed(o, r.*c.field, c.decimals);
+      }
       o += '\n';
     }
   });
-  parts.insert(parts.begin(), std::string(kScheduleHeader) + "\n");
+  parts.insert(parts.begin(), std::string(timing::kScheduleHeader) + "\n");
   return parts;
 }
 

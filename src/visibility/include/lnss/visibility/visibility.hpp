@@ -28,6 +28,7 @@
 #include "lnss/link/link_budget.hpp"
 #include "lnss/orbit/trajectory.hpp"
 #include "lnss/shapes/occluder.hpp"
+#include "lnss/timing/schedule.hpp"
 #include "lnss/visibility/interval_set.hpp"
 
 namespace lnss::visibility {
@@ -178,22 +179,12 @@ struct Timeline {
  *  and DIR/summary.json, each through a temporary name and a rename. `provenance` goes into
  *  the summary as is. Returns the summary. */
 nlohmann::json writeOutputs(const Timeline& tl, const std::filesystem::path& dir, const nlohmann::json& provenance);
-//! One schedule.csv row in the file's units, each value quantized to the column's resolution
-//! (docs/schedule-format.md), so that writing and reading it back is exact.
-struct ScheduleRow {
-  double t_s = 0.0;
-  int prn = 0;
-  gnss::GpsBlock block = gnss::GpsBlock::Unknown;
-  bool visible = false;
-  double cn0_dbhz = 0, range_m = 0, range_rate_mps = 0, off_boresight_deg = 0, tx_azimuth_deg = 0,
-         rx_off_boresight_deg = 0, tx_gain_dbi = 0, rx_gain_dbi = 0;
-};
-ScheduleRow scheduleRow(const Timeline& tl, const Timeline::Row& r);
+/*! One schedule.csv row (the timing module's row type: the file's units and columns), each
+ *  value quantized to its column's resolution (docs/schedule-format.md), so that writing it and
+ *  reading it back is exact. */
+timing::ScheduleRow scheduleRow(const Timeline& tl, const Timeline::Row& r);
 //! round(v * 10^decimals) / 10^decimals: the double that prints as exactly that decimal.
 double quantize(double v, int decimals);
-inline constexpr const char* kScheduleHeader =
-    "utc,t_s,prn,block,visible,cn0_dbhz,range_m,range_rate_mps,off_boresight_deg,tx_azimuth_deg,"
-    "rx_off_boresight_deg,tx_gain_dbi,rx_gain_dbi";
 
 //! Rewrites DIR/summary.json atomically.
 void writeSummary(const nlohmann::json& summary, const std::filesystem::path& dir);
