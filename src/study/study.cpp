@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -189,20 +190,23 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
   // Swiss Ephemeris keeps global state: one orbit at a time then.
   const bool parallel_orbits = I.scene.ephemeris.backend != scene::EphemerisChoice::Backend::SwissEph;
   tbb::task_arena arena(I.st.jobs > 0 ? I.st.jobs : tbb::task_arena::automatic);
+  // Resume: the cases of these orbits already on disk (read once), the rest pending by orbit.
+  std::map<std::string, std::vector<CaseKey>> pending_of;
+  for (const CaseKey& k : cases_) {
+    if (std::find(orbits.begin(), orbits.end(), k.orbit) == orbits.end()) continue;
+    json r;
+    if (I.finished(k, r)) {
+      records.push_back(std::move(r));
+      I.tick(k.id() + " (done before)");
+    } else {
+      pending_of[k.orbit].push_back(k);
+    }
+  }
   auto one = [&](std::size_t oi) {
     const std::string& name = orbits[oi];
-    std::vector<CaseKey> pending;
-    for (const CaseKey& k : cases_) {
-      if (k.orbit != name) continue;
-      json r;
-      if (I.finished(k, r)) {
-        std::lock_guard<std::mutex> g(rec_mutex);
-        records.push_back(std::move(r));
-        I.tick(k.id() + " (done before)");
-      } else {
-        pending.push_back(k);
-      }
-    }
+    const auto found = pending_of.find(name);  // read-only here: the orbits run in parallel
+    if (found == pending_of.end()) return;
+    const std::vector<CaseKey>& pending = found->second;
     if (pending.empty()) return;
     json vis;
     timing::TrackingPlan plan;
@@ -261,12 +265,7 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
     for (json& r : out) records.push_back(std::move(r));
   };
   arena.execute([&] {
-    bool any_pending = false;
-    for (const CaseKey& k : cases_) {
-      json r;
-      any_pending = any_pending || (std::find(orbits.begin(), orbits.end(), k.orbit) != orbits.end() && !I.finished(k, r));
-    }
-    if (any_pending && !I.env) {
+    if (!pending_of.empty() && !I.env) {
       const auto t0 = std::chrono::steady_clock::now();
       const Epoch start = I.scene.scenario.start;
       I.env = std::make_shared<const visibility::EnvironmentTables>(*I.ctx, start, start + I.scene.scenario.duration);

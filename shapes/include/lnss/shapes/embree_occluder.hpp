@@ -27,8 +27,9 @@
 //   normals) — a miss is clear — and, if hit, against the mesh offset inward by the same — a
 //   hit is blocked; a line hitting the outer but not the inner offset passes within the band of
 //   the true surface and is decided exactly (CGAL AABB tree, exact predicates, on the double
-//   mesh and segment; built on first need). Such lines are rare (~1e-5 of a lunar workload),
-//   so the hybrid answer equals the exact one at the cost of two casts for the few grazing rays.
+//   mesh and segment; built on first need). Such lines are rare (146 of the 1 000 000
+//   limb-biased segments of test_shapes_terrain), so the hybrid answer equals the exact one at
+//   the cost of a second cast for the few grazing rays.
 //   The shell margin (1 m default) keeps the bracketing spheres conservative.
 //   EmbreeOnly: origin up to 4.2e8 m away (ulp 32 m): errors ~ 4 * 2^-23 * |endpoint| ~ 200 m.
 //
