@@ -1,12 +1,12 @@
 # Google Benchmark targets. Run with JSON output, e.g.
 #   build/bin/bench_foundation --benchmark_format=json --benchmark_out=bench.json
 add_executable(bench_foundation bench_foundation.cpp)
-target_link_libraries(bench_foundation PRIVATE lnss::context benchmark::benchmark)
+target_link_libraries(bench_foundation PRIVATE lnss::pipeline benchmark::benchmark)
 target_compile_definitions(bench_foundation PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The lunar force model and numerical propagator on the paper's orbits (+ --altitude-study).
 add_executable(bench_orbit bench_orbit.cpp)
-target_link_libraries(bench_orbit PRIVATE lnss::context benchmark::benchmark)
+target_link_libraries(bench_orbit PRIVATE lnss::pipeline benchmark::benchmark)
 target_compile_definitions(bench_orbit PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Lines of sight per second: analytic vs Embree hybrid vs Embree alone, 1/2 threads, 3 Moon meshes.
@@ -16,7 +16,7 @@ target_include_directories(bench_occlusion PRIVATE ${PROJECT_SOURCE_DIR}/tests/s
 
 # A full 61-day visibility timeline per paper orbit, by stage (tables, timeline, outputs).
 add_executable(bench_visibility bench_visibility.cpp)
-target_link_libraries(bench_visibility PRIVATE lnss::visibility benchmark::benchmark)
+target_link_libraries(bench_visibility PRIVATE lnss::pipeline benchmark::benchmark)
 target_compile_definitions(bench_visibility PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One 61-day timing-filter run (87,840 steps), synthetic 5-10 satellite pattern with outages.

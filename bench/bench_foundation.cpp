@@ -2,7 +2,7 @@
 // SGP4 and the Context's per-satellite state. Figures are quoted in the README.
 #include <benchmark/benchmark.h>
 
-#include "lnss/context/context.hpp"
+#include "lnss/pipeline/environment.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
 #include "lnss/gnss/sgp4.hpp"
@@ -14,8 +14,8 @@ using namespace lnss;
 namespace {
 const Epoch kT0 = Epoch::parse("2025-11-09T00:00:00", TimeScale::UTC);
 
-const Context& paperContext() {
-  static const Context ctx(scene::loadScene(std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml"));
+const pipeline::Environment& paperContext() {
+  static const pipeline::Environment ctx(scene::loadScene(std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml"));
   return ctx;
 }
 }  // namespace
@@ -82,10 +82,10 @@ static void BM_Sgp4GpsTeme(benchmark::State& st) {
 BENCHMARK(BM_Sgp4GpsTeme);
 
 static void BM_ContextGpsStateGcrf(benchmark::State& st) {
-  const Context& ctx = paperContext();
+  const pipeline::Environment& ctx = paperContext();
   Epoch t = kT0;
   for (auto _ : st) {
-    for (const GpsSatellite& g : ctx.gps()) benchmark::DoNotOptimize(ctx.gpsState(g.prn, t, FrameId::GCRF));
+    for (const gnss::GpsSatellite& g : ctx.gps()) benchmark::DoNotOptimize(pipeline::computeState(ctx, g.id(), t, FrameId::GCRF));
     t = t + Duration::seconds(60.0);
   }
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(ctx.gps().size()));

@@ -17,7 +17,7 @@
 #include <memory>
 #include <optional>
 
-#include "lnss/context/context.hpp"
+#include "lnss/pipeline/environment.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/orbit/lunar_force_model.hpp"
@@ -36,8 +36,8 @@ const Duration kSpan = Duration::days(61);
 // whatever the orbit (measured: 1.14e6 evaluations). Finer grids: interpolate (trajectory.hpp).
 const Duration kOutputStep = Duration::seconds(600);
 
-const Context& paperContext() {
-  static const Context ctx(scene::loadScene(std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml"));
+const pipeline::Environment& paperContext() {
+  static const pipeline::Environment ctx(scene::loadScene(std::string(LNSS_SOURCE_DIR) + "/scenes/paper.toml"));
   return ctx;
 }
 
@@ -52,16 +52,18 @@ std::optional<GravityField> fieldFor(int degree) {
   return readGrvFile(grv80(), kGl0660bGm_m3ps2, kLunarGravityRadius_m);
 }
 
-// Initial MoonInertial state of a scene orbit, exactly as the product computes it.
-PosVel initialState(const scene::LnssOrbitSettings& o) { return paperContext().initialMci(o); }
-
-const scene::LnssOrbitSettings& orbit(const char* name) {
-  const scene::LnssOrbitSettings* o = paperContext().scene().findLnss(name);
-  if (!o) throw InputError("scenes/paper.toml", 0, "lnss", std::string("an orbit named ") + name);
-  return *o;
+// The paper's Keplerian orbits (ELFO, LLO, PCO) as the scene gives them.
+const scene::KeplerianOrbit& orbit(const char* name) {
+  const scene::LnssSatellite* o = paperContext().scene().findLnss(name);
+  if (!o || !std::holds_alternative<scene::KeplerianOrbit>(o->orbit))
+    throw InputError("scenes/paper.toml", 0, "lnss", std::string("a Keplerian orbit named ") + name);
+  return std::get<scene::KeplerianOrbit>(o->orbit);
 }
 
-std::unique_ptr<LunarForceModel> model(const scene::LnssOrbitSettings& o, int degree, GravityField field) {
+// Initial MoonInertial state of a scene orbit, exactly as the product computes it.
+PosVel initialState(const scene::KeplerianOrbit& o) { return pipeline::keplerianToMoonInertial(o, paperContext().frames()); }
+
+std::unique_ptr<LunarForceModel> model(const scene::KeplerianOrbit& o, int degree, GravityField field) {
   ForceModelSettings fs;
   fs.degree = fs.order = degree;
   return std::make_unique<LunarForceModel>(fs, std::move(field), paperContext().ephemeris(), o.epoch, o.epoch + kSpan);
@@ -70,7 +72,7 @@ std::unique_ptr<LunarForceModel> model(const scene::LnssOrbitSettings& o, int de
 const char* kOrbits[] = {"ELFO", "LLO", "PCO"};
 
 void BM_Propagate61Days(benchmark::State& st) {
-  const scene::LnssOrbitSettings& o = orbit(kOrbits[st.range(0)]);
+  const scene::KeplerianOrbit& o = orbit(kOrbits[st.range(0)]);
   const auto f = model(o, kDefaultGravityDegree, defaultLunarGravity());
   const NumericalPropagator prop(*f, PropagatorSettings{});
   const PosVel x0 = initialState(o);
@@ -91,19 +93,19 @@ BENCHMARK(BM_Propagate61Days)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->
 // between); the NRHO includes its design (CR3BP continuation + multiple shooting).
 const char* kAllOrbits[] = {"ELFO", "NRHO", "LLO", "PCO"};
 void BM_LnssTrajectory61Days(benchmark::State& st) {
-  const Context& ctx = paperContext();
-  const scene::LnssOrbitSettings& o = orbit(kAllOrbits[st.range(0)]);
+  const pipeline::Environment& ctx = paperContext();
+  const pipeline::LnssOrbit& o = ctx.lnss(kAllOrbits[st.range(0)]);
   const Epoch t0 = ctx.scene().scenario.start;
   for (auto _ : st) {
-    const auto traj = ctx.lnssTrajectory(o, t0, t0 + kSpan, Duration::seconds(60));
+    const auto traj = o.propagate(t0, t0 + kSpan, Duration::seconds(60));
     benchmark::DoNotOptimize(traj.nodes().back().pv.position_m.x());
   }
-  st.SetLabel(std::string(kAllOrbits[st.range(0)]) + ": " + ctx.lnssModel(o));
+  st.SetLabel(std::string(kAllOrbits[st.range(0)]) + ": " + o.model());
 }
 BENCHMARK(BM_LnssTrajectory61Days)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 void BM_ForceModelConstruction61Days(benchmark::State& st) {
-  const scene::LnssOrbitSettings& o = orbit("LLO");
+  const scene::KeplerianOrbit& o = orbit("LLO");
   for (auto _ : st) benchmark::DoNotOptimize(model(o, kDefaultGravityDegree, defaultLunarGravity()));
 }
 BENCHMARK(BM_ForceModelConstruction61Days)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -115,7 +117,7 @@ void BM_Acceleration(benchmark::State& st) {
     st.SkipWithError("GL0660B_deg80.grv not present");
     return;
   }
-  const scene::LnssOrbitSettings& o = orbit("LLO");
+  const scene::KeplerianOrbit& o = orbit("LLO");
   const auto f = model(o, degree, *field);
   const PosVel x0 = initialState(o);
   double dt = 0;
@@ -129,7 +131,7 @@ BENCHMARK(BM_Acceleration)->Arg(8)->Arg(20)->Arg(50)->Arg(80);
 int altitudeStudy(const std::vector<int>& degrees) {
   std::printf("orbit degree   min_alt_km  max_alt_km  steps  f_evals   wall_s  note\n");
   for (const char* name : kOrbits) {
-    const scene::LnssOrbitSettings& o = orbit(name);
+    const scene::KeplerianOrbit& o = orbit(name);
     const PosVel x0 = initialState(o);
     for (int degree : degrees) {
       std::optional<GravityField> field = fieldFor(degree);

@@ -16,9 +16,8 @@
 #include <map>
 #include <memory>
 
-#include "lnss/context/context.hpp"
+#include "lnss/pipeline/observe.hpp"
 #include "lnss/scene/scene.hpp"
-#include "lnss/visibility/visibility.hpp"
 
 using namespace lnss;
 using namespace lnss::visibility;
@@ -26,11 +25,12 @@ using namespace lnss::visibility;
 namespace {
 
 struct OrbitSetup {
-  std::unique_ptr<Context> ctx;
+  std::unique_ptr<pipeline::Environment> env;
+  std::unique_ptr<pipeline::BodyShapes> bodies;
   std::unique_ptr<orbit::Trajectory> traj;
   std::unique_ptr<shapes::Occluder> occ;
-  Epoch start, stop;
-  double step_s, duration_s;
+  pipeline::RunSpan span;
+  std::string name;
 };
 
 const char* kOrbits[] = {"elfo", "nrho", "llo", "pco"};
@@ -41,13 +41,11 @@ OrbitSetup& setup(int i) {
   if (it != cache.end()) return it->second;
   OrbitSetup s;
   const scene::SceneSettings sc = scene::loadScene(std::string(LNSS_SOURCE_DIR) + "/scenes/" + kOrbits[i] + ".toml");
-  s.ctx = std::make_unique<Context>(sc);
-  s.start = sc.scenario.start;
-  s.stop = s.start + sc.scenario.duration;
-  s.step_s = sc.scenario.step.toSeconds();
-  s.duration_s = sc.scenario.duration.toSeconds();
-  s.traj = std::make_unique<orbit::Trajectory>(s.ctx->lnssTrajectory(sc.lnss.front(), s.start, s.stop, sc.propagation.output_step));
-  s.occ = s.ctx->makeOccluder(Context::OcclusionEngine::Embree);
+  s.env = std::make_unique<pipeline::Environment>(sc);
+  s.bodies = std::make_unique<pipeline::BodyShapes>(pipeline::buildBodyShapes(sc));
+  s.span = pipeline::RunSpan::of(sc);
+  s.name = sc.lnss.front().name;
+  s.traj = std::make_unique<orbit::Trajectory>(pipeline::propagateOver(s.env->lnss(s.name), sc, s.span));
   return cache.emplace(i, std::move(s)).first->second;
 }
 
@@ -61,15 +59,16 @@ void BM_Timeline61d(benchmark::State& st) {
   double tables = 0, timeline = 0, geometry = 0, events = 0, outputs = 0, los = 0;
   for (auto _ : st) {
     auto t0 = std::chrono::steady_clock::now();
-    const VisibilityModel model(*s.ctx, *s.traj, s.ctx->linkBudget(), s.start, s.stop);
+    const pipeline::SharedGeometry geo = pipeline::prepareGeometry(*s.env, *s.bodies, pipeline::OcclusionEngine::Embree, s.span);
     tables += since(t0);
     t0 = std::chrono::steady_clock::now();
-    const Timeline tl = computeTimeline(model, *s.occ, s.step_s, s.duration_s);
+    const pipeline::Observation obs = pipeline::observe(*s.env, geo, s.name, *s.traj, s.span);
+    const Timeline& tl = obs.timeline;
     timeline += since(t0);
     geometry += tl.times.geometry_s;
     events += tl.times.events_s;
     t0 = std::chrono::steady_clock::now();
-    writeOutputs(tl, dir, nlohmann::json::object());
+    pipeline::writeObservation(obs, dir, /*with_schedule=*/true);
     outputs += since(t0);
     los += static_cast<double>(tl.lines_of_sight);
   }

@@ -10,7 +10,8 @@
 #include <random>
 
 #include "lnss/core/atomic_file.hpp"
-#include "lnss/context/context.hpp"
+#include "lnss/pipeline/body_shapes.hpp"
+#include "lnss/pipeline/environment.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
@@ -21,6 +22,16 @@ namespace lnss::cli {
 namespace fs = std::filesystem;
 
 // The subcommands that live in their own files (see subcommand.hpp).
+std::string chooseLnss(const scene::SceneSettings& s, const std::string& satellite, const std::string& scene_file) {
+  if (!satellite.empty()) return s.resolveLnss(satellite, "--satellite").name;
+  if (s.lnss.empty()) throw InputError(scene_file, 0, "lnss", "at least one [[lnss]] satellite", "the scene has none");
+  if (s.lnss.size() == 1) return s.lnss.front().name;
+  std::string names;
+  for (const auto& o : s.lnss) names += (names.empty() ? "" : ", ") + o.name;
+  throw UsageError(scene_file + " has " + std::to_string(s.lnss.size()) + " LNSS satellites (" + names +
+                   "): choose one with --satellite");
+}
+
 std::vector<std::unique_ptr<Subcommand> (*)()> subcommandFactories() {
   return {&makeVisibilityCommand, &makeFilterCommand, &makeStudyCommand, &makeRenderCommand};
 }
@@ -158,18 +169,18 @@ int Commands::runEphemeris() {
   PosVel pv;
   if (!eph_.scene.empty()) {
     const scene::SceneSettings s = scene::loadScene(eph_.scene, toPaths(eph_.data_dirs));
-    const Context ctx(s);
+    const pipeline::Environment env(s);
     if (!eph_.satellite.empty()) {
       out["satellite"] = eph_.satellite;
-      const StateVector sv = ctx.satelliteState(eph_.satellite, t, frame);
+      const StateVector sv = pipeline::computeState(env, eph_.satellite, t, frame);
       pv = sv.pv;
     } else {
       out["body"] = eph_.body;
       const Body target = parseBody(eph_.body, "--body");
       const FrameId icrf_axes = center == Body::Moon ? FrameId::MoonInertial : FrameId::GCRF;
-      pv = ctx.frames().convert(ctx.bodyState(target, center, t), icrf_axes, frame, t);
+      pv = env.frames().convert(env.bodyState(target, center, t), icrf_axes, frame, t);
     }
-    out["provenance"] = ctx.provenance();
+    out["provenance"] = env.provenance();
   } else {
     EphemerisSettings es;
     if (eph_.backend == "swisseph") es.backend = EphemerisSettings::Backend::SwissEph;
@@ -192,7 +203,7 @@ int Commands::runStates() {
   scene::SceneSettings s = scene::loadScene(states_opt_.scene, toPaths(states_opt_.data_dirs));
   if (states_opt_.step_s > 0) s.scenario.step = Duration::seconds(states_opt_.step_s);
   if (states_opt_.duration_days > 0) s.scenario.duration = Duration::days(states_opt_.duration_days);
-  const Context ctx(s);
+  const pipeline::Environment env(s);
   const fs::path out_dir(states_opt_.out);
   fs::create_directories(out_dir);
   const TimeGrid grid = TimeGrid::inclusive(s.scenario.start, s.scenario.stop(), s.scenario.step);
@@ -210,18 +221,18 @@ int Commands::runStates() {
   };
   // Each LNSS trajectory is built once over the span, then sampled.
   std::vector<orbit::Trajectory> lnss_traj;
-  for (const scene::LnssOrbitSettings& o : s.lnss)
-    lnss_traj.push_back(ctx.lnssTrajectory(o, s.scenario.start, s.scenario.stop(), s.scenario.step));
+  for (const scene::LnssSatellite& o : s.lnss)
+    lnss_traj.push_back(env.lnss(o.name).propagate(s.scenario.start, s.scenario.stop(), s.scenario.step));
   for (std::int64_t i = 0; i < grid.count; ++i) {
     const Epoch t = grid.at(i);
     const std::string utc = t.toIso8601(TimeScale::UTC, 3);
-    row(bodies, utc + ",Sun,Earth,GCRF", ctx.bodyState(Body::Sun, Body::Earth, t));
-    row(bodies, utc + ",Moon,Earth,GCRF", ctx.bodyState(Body::Moon, Body::Earth, t));
+    row(bodies, utc + ",Sun,Earth,GCRF", env.bodyState(Body::Sun, Body::Earth, t));
+    row(bodies, utc + ",Moon,Earth,GCRF", env.bodyState(Body::Moon, Body::Earth, t));
     // One ITRF -> GCRF transform per epoch, shared by all satellites.
-    const FrameTransform itrf_to_gcrf = ctx.frames().transform(FrameId::ITRF, FrameId::GCRF, t);
-    for (const GpsSatellite& g : ctx.gps()) {
+    const FrameTransform itrf_to_gcrf = env.frames().transform(FrameId::ITRF, FrameId::GCRF, t);
+    for (const gnss::GpsSatellite& g : env.gps()) {
       row(gps, utc + "," + g.id() + "," + std::string(gnss::toString(g.block)) + ",GCRF",
-          itrf_to_gcrf.apply(ctx.gpsOrbits().stateEcef(g.prn, t)));
+          itrf_to_gcrf.apply(env.gpsOrbits().stateEcef(g.prn, t)));
     }
     for (std::size_t k = 0; k < s.lnss.size(); ++k) {
       row(lnss, utc + "," + s.lnss[k].name + ",MoonInertial", lnss_traj[k].state(t));
@@ -233,22 +244,22 @@ int Commands::runStates() {
   summary["step_s"] = s.scenario.step.toSeconds();
   summary["duration_s"] = s.scenario.duration.toSeconds();
   summary["epochs"] = grid.count;
-  summary["gps_satellites"] = ctx.gps().size();
+  summary["gps_satellites"] = env.gps().size();
   json blocks = json::object();
-  for (const GpsSatellite& g : ctx.gps()) blocks[std::string(gnss::toString(g.block))] = blocks.value(std::string(gnss::toString(g.block)), 0) + 1;
+  for (const gnss::GpsSatellite& g : env.gps()) blocks[std::string(gnss::toString(g.block))] = blocks.value(std::string(gnss::toString(g.block)), 0) + 1;
   summary["gps_blocks"] = blocks;
   json sats = json::array();
-  for (const GpsSatellite& g : ctx.gps()) sats.push_back({{"prn", g.id()}, {"svn", g.svn}, {"block", gnss::toString(g.block)}, {"name", g.name}});
+  for (const gnss::GpsSatellite& g : env.gps()) sats.push_back({{"prn", g.id()}, {"svn", g.svn}, {"block", gnss::toString(g.block)}, {"name", g.name}});
   summary["gps"] = sats;
   json l = json::array();
   for (const auto& o : s.lnss) l.push_back(o.name);
   summary["lnss_satellites"] = l;
-  summary["provenance"] = ctx.provenance();
+  summary["provenance"] = env.provenance();
   writeFileAtomically(out_dir / "bodies.csv", bodies);
   writeFileAtomically(out_dir / "gps.csv", gps);
   writeFileAtomically(out_dir / "lnss.csv", lnss);
   writeFileAtomically(out_dir / "summary.json", summary.dump(2) + "\n");
-  std::cerr << "lnss states: " << grid.count << " epochs x " << ctx.gps().size() << " GPS + "
+  std::cerr << "lnss states: " << grid.count << " epochs x " << env.gps().size() << " GPS + "
             << s.lnss.size() << " LNSS satellites -> " << out_dir.string() << "\n";
   return 0;
 }
@@ -257,21 +268,14 @@ int Commands::runOrbit() {
   scene::SceneSettings s = scene::loadScene(orbit_opt_.scene, toPaths(orbit_opt_.data_dirs));
   if (orbit_opt_.duration_days > 0) s.scenario.duration = Duration::days(orbit_opt_.duration_days);
   const Duration step = orbit_opt_.step_s > 0 ? Duration::seconds(orbit_opt_.step_s) : s.propagation.output_step;
-  std::vector<const scene::LnssOrbitSettings*> chosen;
+  std::vector<const scene::LnssSatellite*> chosen;
   if (!orbit_opt_.satellite.empty()) {
-    const scene::LnssOrbitSettings* o = s.findLnss(orbit_opt_.satellite);
-    if (!o) {
-      std::string known;
-      for (const auto& x : s.lnss) known += (known.empty() ? "" : ", ") + x.name;
-      throw InputError(s.file.string(), 0, "satellite", "an LNSS satellite of the scene: " + known,
-                       "got '" + orbit_opt_.satellite + "'");
-    }
-    chosen.push_back(o);
+    chosen.push_back(&s.resolveLnss(orbit_opt_.satellite));
   } else {
     for (const auto& o : s.lnss) chosen.push_back(&o);
   }
   if (chosen.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite");
-  const Context ctx(s);
+  const pipeline::Environment env(s);
   const TimeScale ts = timeScaleFromString(orbit_opt_.time_system);
   std::vector<orbit::OemSegment> segments;
   json summary;
@@ -282,23 +286,24 @@ int Commands::runOrbit() {
   summary["step_s"] = step.toSeconds();
   json sats = json::array();
   constexpr double kMoonMeanRadius_m = 1737.4e3;
-  for (const scene::LnssOrbitSettings* o : chosen) {
-    const orbit::Trajectory traj = ctx.lnssTrajectory(*o, s.scenario.start, s.scenario.stop(), step);
+  for (const scene::LnssSatellite* o : chosen) {
+    const pipeline::LnssOrbit& lo = env.lnss(o->name);
+    const orbit::Trajectory traj = lo.propagate(s.scenario.start, s.scenario.stop(), step);
     double rmin = 1e300, rmax = 0.0;
     for (const auto& n : traj.nodes()) {
       rmin = std::min(rmin, n.pv.position_m.norm());
       rmax = std::max(rmax, n.pv.position_m.norm());
     }
-    sats.push_back({{"name", o->name}, {"model", ctx.lnssModel(*o)}, {"samples", traj.size()},
+    sats.push_back({{"name", o->name}, {"model", lo.model()}, {"samples", traj.size()},
                     {"min_radius_km", rmin / 1e3}, {"max_radius_km", rmax / 1e3},
                     {"min_altitude_km", (rmin - kMoonMeanRadius_m) / 1e3},
                     {"max_altitude_km", (rmax - kMoonMeanRadius_m) / 1e3}});
     segments.push_back(orbit::oemSegmentFrom(traj, {o->name, "LNSS-" + o->name}, ts));
-    segments.back().metadata.comments.push_back("Propagated by lnss: " + ctx.lnssModel(*o));
+    segments.back().metadata.comments.push_back("Propagated by lnss: " + lo.model());
   }
   summary["satellites"] = sats;
-  summary["provenance"] = ctx.provenance();
-  std::vector<std::string> comments{"Scene: " + s.file.string(), "Ephemeris: " + std::string(ctx.ephemeris().name())};
+  summary["provenance"] = env.provenance();
+  std::vector<std::string> comments{"Scene: " + s.file.string(), "Ephemeris: " + std::string(env.ephemeris().name())};
   const orbit::OemFile oem = orbit::makeOem(std::move(segments), "lnss " LNSS_VERSION, nowUtc(), comments);
   orbit::writeOem(orbit_opt_.out, oem);
   std::cout << summary.dump(2) << "\n";
@@ -307,7 +312,9 @@ int Commands::runOrbit() {
 
 int Commands::runCheck() {
   const scene::SceneSettings s = scene::loadScene(check_opt_.scene, toPaths(check_opt_.data_dirs));
-  const Context ctx(s);
+  const pipeline::Environment env(s);
+  // A check builds and CGAL-checks the body meshes too (a bad DEM or mesh fails here).
+  const pipeline::BodyShapes bodies = pipeline::buildBodyShapes(s);
   json out;
   out["scene"] = s.file.string();
   out["valid"] = true;
@@ -315,11 +322,12 @@ int Commands::runCheck() {
                      {"start_utc", s.scenario.start.toIso8601(TimeScale::UTC, 3)},
                      {"duration_s", s.scenario.duration.toSeconds()},
                      {"step_s", s.scenario.step.toSeconds()}};
-  out["gps_satellites"] = ctx.gps().size();
+  out["gps_satellites"] = env.gps().size();
   json l = json::array();
   for (const auto& o : s.lnss) l.push_back(o.name);
   out["lnss_satellites"] = l;
-  out["provenance"] = ctx.provenance();
+  out["provenance"] = env.provenance();
+  out["provenance"]["shapes"] = bodies.provenance();
   std::cout << out.dump(2) << "\n";
   return 0;
 }

@@ -1,5 +1,5 @@
 // The subcommands of `lnss`. Each registers its options on the CLI11 app and, when chosen,
-// runs against a Context built from the scene (or the defaults without one).
+// runs against a pipeline::Environment built from the scene (or the defaults without one).
 #pragma once
 
 #include <CLI/CLI.hpp>

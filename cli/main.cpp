@@ -26,6 +26,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // An unknown first word is a mistyped subcommand: name it and list the commands (CLI11
+    // would only say that a subcommand is required).
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known |= argc > 1 && sub->check_name(argv[1]);
+    }
+    if (argc > 1 && argv[1][0] != '-' && !known) {
+      std::cerr << "lnss: usage error: unknown subcommand '" << argv[1] << "'; the commands are " << names
+                << " (lnss SUBCOMMAND --help)\n";
+      return 2;
+    }
     app.exit(e);
     return 2;  // usage errors are exit code 2, whatever CLI11's own code
   }

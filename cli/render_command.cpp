@@ -1,5 +1,5 @@
 // `lnss render`: pictures of a scene (visibility snapshot, view from the LNSS, orbit plots),
-// optionally as a time-lapse. The glue between the Context (states, poses, blocking) and the
+// optionally as a time-lapse. The glue between the pipeline (states, poses, blocking) and the
 // pure drawing layer lnss::render: every state is computed here, in one common frame.
 #include <cmath>
 #include <numbers>
@@ -12,7 +12,8 @@
 #include <unistd.h>
 
 #include "lnss/core/atomic_file.hpp"
-#include "lnss/context/context.hpp"
+#include "lnss/pipeline/body_shapes.hpp"
+#include "lnss/pipeline/environment.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/link/link_budget.hpp"
 #include "lnss/orbit/kepler.hpp"
@@ -29,7 +30,6 @@ using render::Rgba;
 
 constexpr const char* kEarthTexture = "/usr/share/xplanet/images/earth.jpg";        // xplanet-images
 constexpr const char* kMoonTexture = "/usr/share/openuniverse/textures/moon.jpg";   // openuniverse-common
-constexpr double kNrhoPeriod_s = 7.0 * 86400.0;  // the L2 southern NRHO of the paper: ~6.95-7.0 d
 
 // The paper's orbit figure colours; other names take the next colour of a fixed palette.
 Rgba orbitColour(const std::string& name, std::size_t index) {
@@ -39,20 +39,6 @@ Rgba orbitColour(const std::string& name, std::size_t index) {
   if (name == "PCO") return {0.25f, 0.5f, 1.0f, 1};
   static const Rgba palette[] = {{0.9f, 0.9f, 0.2f, 1}, {0.2f, 0.9f, 0.9f, 1}, {0.9f, 0.4f, 0.4f, 1}};
   return palette[index % 3];
-}
-
-// The beam of a transmit pattern along azimuth 0: the main lobe ends at the first null, the
-// first side lobe at the second. A null is a local minimum of the gain at least 10 dB below the
-// pattern's peak (the shallow dip near boresight that shapes the Earth coverage is not one).
-// 0.1 deg scan to 90 deg; a pattern without nulls gives 0 (no cone drawn).
-std::pair<double, double> beamEdges(const link::AntennaPattern& p) {
-  std::vector<double> g(901);
-  for (std::size_t i = 0; i < g.size(); ++i) g[i] = p.gain_dbi(0.1 * static_cast<double>(i) * std::numbers::pi / 180.0, 0.0);
-  const double peak = *std::max_element(g.begin(), g.end());
-  std::vector<double> nulls;
-  for (std::size_t i = 1; i + 1 < g.size() && nulls.size() < 2; ++i)
-    if (g[i] < g[i - 1] && g[i] <= g[i + 1] && g[i] < peak - 10.0) nulls.push_back(0.1 * static_cast<double>(i));
-  return {nulls.size() > 0 ? nulls[0] : 0.0, nulls.size() > 1 ? nulls[1] : 0.0};
 }
 
 class RenderCommand final : public Subcommand {
@@ -90,18 +76,19 @@ class RenderCommand final : public Subcommand {
 
   int run() override;
   //! Draws `view` of scene `s` at its start into `out` (the study's renders/), printing nothing.
-  //! `shared` / `tracks`: a Context and trajectories to use instead of building them (the
-  //! study's); tracks are taken only where they cover the span a picture needs.
+  //! `env` / `bodies` / `tracks`: an Environment, meshes and trajectories to use instead of
+  //! building them (the study's); tracks are taken only where they cover the span a picture needs.
   void drawForStudy(const scene::SceneSettings& s, const std::string& view, const std::string& satellite,
-                    const fs::path& out, render::Renderer& renderer, const render::Font& font, const Context* shared,
-                    const std::map<std::string, orbit::Trajectory>* tracks) {
+                    const fs::path& out, render::Renderer& renderer, const render::Font& font, const pipeline::Environment* env,
+                    const pipeline::BodyShapes* bodies, const std::map<std::string, orbit::Trajectory>* tracks) {
     view_ = view;
     satellite_ = satellite;
     out_ = out.string();
     width_ = renderer.width();
     height_ = renderer.height();
     quiet_ = true;
-    if (shared && !ctx_) ctx_ = shared;
+    if (env && !env_) env_ = env;
+    if (bodies && !bodies_) bodies_ = bodies;
     shared_tracks_ = tracks;
     draw(s, s.scenario.start, renderer, font);
   }
@@ -115,15 +102,18 @@ class RenderCommand final : public Subcommand {
   std::vector<std::string> data_dirs_;
 
   // Per-run state for the frames of a time-lapse.
-  const Context* ctx_ = nullptr;  //!< own_ctx_ or a shared one
-  std::optional<Context> own_ctx_;
+  const pipeline::Environment* env_ = nullptr;  //!< own_env_ or a shared one
+  std::optional<pipeline::Environment> own_env_;
+  const pipeline::BodyShapes* bodies_ = nullptr;  //!< own_bodies_ or shared ones
+  std::optional<pipeline::BodyShapes> own_bodies_;
   const std::map<std::string, orbit::Trajectory>* shared_tracks_ = nullptr;
-  const scene::LnssOrbitSettings* orbit_ = nullptr;
+  const scene::LnssSatellite* orbit_ = nullptr;
   std::optional<render::Texture> earth_texture_, moon_texture_;
   bool earth_loaded_ = false, moon_loaded_ = false;
   std::unique_ptr<shapes::Occluder> occluder_;
   std::map<std::string, orbit::Trajectory> tracks_;
   std::optional<visibility::VisibilityModel> vis_;  //!< lines of sight + C/N0 of the chosen LNSS
+  std::shared_ptr<const visibility::SharedTables> vis_tables_;
   nlohmann::json lines_ = nullptr;                  //!< counts of the last snapshot's lines
   Epoch first_, last_;
 
@@ -132,12 +122,12 @@ class RenderCommand final : public Subcommand {
   render::Figure orbits(const Epoch& t);
   render::Figure nrhoRotating(const Epoch& t);
   render::Figure gpsShell(const Epoch& t);
-  double periodOf(const scene::LnssOrbitSettings& o) const;
+  double periodOf(const scene::LnssSatellite& o) const { return env_->lnss(o.name).nominalPeriod().toSeconds(); }
   //! The orbit's MoonInertial trajectory over [first_ - period, last_ + period] within the scene.
-  const orbit::Trajectory& track(const scene::LnssOrbitSettings& o);
-  std::vector<Eigen::Vector3d> sample(const scene::LnssOrbitSettings& o, const Epoch& a, const Epoch& b, int n);
+  const orbit::Trajectory& track(const scene::LnssSatellite& o);
+  std::vector<Eigen::Vector3d> sample(const scene::LnssSatellite& o, const Epoch& a, const Epoch& b, int n);
   shapes::BodyPose pose(const shapes::TriangleMesh& mesh, FrameId common, const Epoch& t, const Eigen::Vector3d& centre) const {
-    return {ctx_->frames().rotation(mesh.frame, common, t), centre};
+    return {env_->frames().rotation(mesh.frame, common, t), centre};
   }
   const render::Texture* earthTex() const { return earth_texture_ ? &*earth_texture_ : nullptr; }
   const render::Texture* moonTex() const { return moon_texture_ ? &*moon_texture_ : nullptr; }
@@ -149,19 +139,10 @@ Epoch clampEpoch(const Epoch& t, const Epoch& lo, const Epoch& hi) {
   return t;
 }
 
-double RenderCommand::periodOf(const scene::LnssOrbitSettings& o) const {
-  if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) return kNrhoPeriod_s;
-  const PosVel x = ctx_->initialMci(o);
-  const double energy = 0.5 * x.velocity_mps.squaredNorm() - orbit::kMoonGm_m3ps2 / x.position_m.norm();
-  if (energy >= 0) return 86400.0;  // not bound in two-body terms: draw a day
-  const double a = -orbit::kMoonGm_m3ps2 / (2.0 * energy);
-  return 2.0 * std::numbers::pi * std::sqrt(a * a * a / orbit::kMoonGm_m3ps2);
-}
-
-const orbit::Trajectory& RenderCommand::track(const scene::LnssOrbitSettings& o) {
+const orbit::Trajectory& RenderCommand::track(const scene::LnssSatellite& o) {
   auto it = tracks_.find(o.name);
   if (it != tracks_.end()) return it->second;
-  const auto& sc = ctx_->scene().scenario;
+  const auto& sc = env_->scene().scenario;
   const double p = periodOf(o);
   const Epoch a = clampEpoch(first_ - Duration::seconds(p), sc.start, sc.stop());
   const Epoch b = clampEpoch(last_ + Duration::seconds(p), sc.start, sc.stop());
@@ -170,10 +151,10 @@ const orbit::Trajectory& RenderCommand::track(const scene::LnssOrbitSettings& o)
     const auto sh = shared_tracks_->find(o.name);
     if (sh != shared_tracks_->end() && sh->second.span().first <= a && sh->second.span().second >= b) return sh->second;
   }
-  return tracks_.emplace(o.name, ctx_->lnssTrajectory(o, a, b, step)).first->second;
+  return tracks_.emplace(o.name, env_->lnss(o.name).propagate(a, b, step)).first->second;
 }
 
-std::vector<Eigen::Vector3d> RenderCommand::sample(const scene::LnssOrbitSettings& o, const Epoch& a0, const Epoch& b0, int n) {
+std::vector<Eigen::Vector3d> RenderCommand::sample(const scene::LnssSatellite& o, const Epoch& a0, const Epoch& b0, int n) {
   const orbit::Trajectory& tr = track(o);
   const Epoch a = clampEpoch(a0, tr.span().first, tr.span().second);
   const Epoch b = clampEpoch(b0, tr.span().first, tr.span().second);
@@ -184,27 +165,31 @@ std::vector<Eigen::Vector3d> RenderCommand::sample(const scene::LnssOrbitSetting
 }
 
 render::Figure RenderCommand::snapshot(const Epoch& t, bool lnss_only) {
-  const Context& ctx = *ctx_;
+  const pipeline::Environment& env = *env_;
+  const pipeline::BodyShapes& bodies = *bodies_;
   const FrameId G = FrameId::GCRF;
   render::SnapshotData d;
   d.lnss_name = orbit_->name;
   d.title = orbit_->name + "  \u00b7  " + t.toIso8601(TimeScale::UTC, 0) + " UTC  \u00b7  " +
             (lnss_only ? "GPS beams seen from the LNSS" : "visibility snapshot");
-  d.earth_mesh = &ctx.earthMesh();
-  d.moon_mesh = &ctx.moonMesh();
-  const Eigen::Vector3d r_EM = ctx.bodyState(Body::Moon, Body::Earth, t).position_m;
-  d.earth_pose = pose(ctx.earthMesh(), G, t, Eigen::Vector3d::Zero());
-  d.moon_pose = pose(ctx.moonMesh(), G, t, r_EM);
+  d.earth_mesh = &bodies.earth;
+  d.moon_mesh = &bodies.moon;
+  const Eigen::Vector3d r_EM = env.bodyState(Body::Moon, Body::Earth, t).position_m;
+  d.earth_pose = pose(bodies.earth, G, t, Eigen::Vector3d::Zero());
+  d.moon_pose = pose(bodies.moon, G, t, r_EM);
   d.earth_texture = earthTex();
   d.moon_texture = moonTex();
-  d.sun_direction = ctx.bodyState(Body::Sun, Body::Earth, t).position_m.normalized();
+  d.sun_direction = env.bodyState(Body::Sun, Body::Earth, t).position_m.normalized();
   // Lines of sight exactly as `lnss visibility` evaluates them: GPS at transmission (light
   // time), blocking by the scene's meshes, the GPS bus, and C/N0 from the scene's link budget.
   if (!vis_) {
     const orbit::Trajectory& tr = track(*orbit_);
     const Epoch a = clampEpoch(first_ - Duration::seconds(600.0), tr.span().first, tr.span().second);
     const Epoch b = clampEpoch(last_ + Duration::seconds(600.0), tr.span().first, tr.span().second);
-    vis_.emplace(ctx, tr, ctx.linkBudget(), a, b);
+    vis_tables_ = std::make_shared<const visibility::SharedTables>(
+        visibility::TableSources{env.gpsOrbits(), env.gps(), env.ephemeris(), env.frames(), bodies.earth.frame, bodies.moon.frame},
+        a, b);
+    vis_.emplace(vis_tables_, tr, env.linkBudget());
   }
   std::vector<visibility::LosSample> los(vis_->satelliteCount());
   vis_->evaluate((t - vis_->origin()).toSeconds(), *occluder_, los);
@@ -213,9 +198,9 @@ render::Figure RenderCommand::snapshot(const Epoch& t, bool lnss_only) {
   const double half = 0.5 * periodOf(*orbit_);  // the whole orbit, centred on the epoch
   for (const auto& q : sample(*orbit_, t - Duration::seconds(half), t + Duration::seconds(half), 400))
     d.lnss_track_m.push_back(r_EM + q);
-  const link::LinkBudget& lb = ctx.linkBudget();
+  const link::LinkBudget& lb = env.linkBudget();
   for (std::size_t k = 0; k < los.size(); ++k) {
-    const GpsSatellite& g = vis_->satellites()[k];
+    const gnss::GpsSatellite& g = vis_->satellites()[k];
     render::SightLine l;
     l.prn = g.id();
     l.gps_m = los[k].gps_m;
@@ -225,7 +210,7 @@ render::Figure RenderCommand::snapshot(const Epoch& t, bool lnss_only) {
                                                           : shapes::Blocker::None;
     l.behind_gps_antenna = los[k].block == visibility::Block::GpsBody;
     if (los[k].block == visibility::Block::None) l.cn0_dbhz = los[k].link.cn0_dbhz;
-    const auto [main_deg, side_deg] = beamEdges(*lb.transmitters().of(g.block).pattern);
+    const auto [main_deg, side_deg] = link::beamEdges(*lb.transmitters().of(g.block).pattern);
     l.main_lobe_deg = main_lobe_deg_ >= 0 ? main_lobe_deg_ : main_deg;
     l.side_lobe_deg = side_lobe_deg_ >= 0 ? side_lobe_deg_ : side_deg;
     d.lines.push_back(l);
@@ -250,33 +235,34 @@ render::Figure RenderCommand::snapshot(const Epoch& t, bool lnss_only) {
   std::snprintf(thr, sizeof thr, "C/N0: the scene's link budget, tracking threshold %.0f dB-Hz; light time applied",
                 lb.receiver().cn0_threshold_dbhz);
   d.notes = {thr, "GCRF (Earth-centred, ICRF axes); blocking: " + std::string(occluder_->name()) + " on the scene meshes",
-             "Earth mesh " + std::to_string(ctx.earthMesh().size()) + " triangles (" + std::string(toString(ctx.earthMesh().frame)) +
-                 "), Moon mesh " + std::to_string(ctx.moonMesh().size()) + " triangles (" + std::string(toString(ctx.moonMesh().frame)) + ")"};
+             "Earth mesh " + std::to_string(bodies.earth.size()) + " triangles (" + std::string(toString(bodies.earth.frame)) +
+                 "), Moon mesh " + std::to_string(bodies.moon.size()) + " triangles (" + std::string(toString(bodies.moon.frame)) + ")"};
   return lnss_only ? render::lnssViewFigure(d, width_, height_) : render::snapshotFigure(d, width_, height_);
 }
 
 render::Figure RenderCommand::orbits(const Epoch& t) {
-  const Context& ctx = *ctx_;
+  const pipeline::Environment& env = *env_;
+  const pipeline::BodyShapes& bodies = *bodies_;
   render::OrbitPlot p;
   p.title = "LNSS orbits about the Moon  \u00b7  Moon-inertial frame (Moon-centred, ICRF axes)  \u00b7  one period from " +
             t.toIso8601(TimeScale::UTC, 0) + " UTC";
-  p.body_mesh = &ctx.moonMesh();
-  p.body_pose = pose(ctx.moonMesh(), FrameId::MoonInertial, t, Eigen::Vector3d::Zero());
+  p.body_mesh = &bodies.moon;
+  p.body_pose = pose(bodies.moon, FrameId::MoonInertial, t, Eigen::Vector3d::Zero());
   p.body_texture = moonTex();
-  p.sun_direction = ctx.bodyState(Body::Sun, Body::Moon, t).position_m.normalized();
+  p.sun_direction = env.bodyState(Body::Sun, Body::Moon, t).position_m.normalized();
   bool has_nrho = false, clipped = false;
-  for (std::size_t i = 0; i < ctx.scene().lnss.size(); ++i) {
-    const auto& o = ctx.scene().lnss[i];
+  for (std::size_t i = 0; i < env.scene().lnss.size(); ++i) {
+    const auto& o = env.scene().lnss[i];
     const double per = periodOf(o);
     p.tracks.push_back({o.name, sample(o, t, t + Duration::seconds(per), 1500), orbitColour(o.name, i)});
     if ((track(o).span().second - t).toSeconds() < per - 1.0) clipped = true;
     render::Marker m;
-    m.position_m = ctx.lnssState(o, t, FrameId::MoonInertial).pv.position_m;
+    m.position_m = track(o).state(clampEpoch(t, track(o).span().first, track(o).span().second)).position_m;
     m.colour = orbitColour(o.name, i);
     m.size_px = 9;
     m.label = o.name;
     p.markers.push_back(m);
-    if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) has_nrho = true;
+    if (std::holds_alternative<scene::NrhoOrbit>(o.orbit)) has_nrho = true;
     else p.zoom_tracks.push_back(o.name);
   }
   if (!has_nrho) p.zoom_tracks.clear();
@@ -286,16 +272,17 @@ render::Figure RenderCommand::orbits(const Epoch& t) {
 }
 
 render::Figure RenderCommand::nrhoRotating(const Epoch& t) {
-  const Context& ctx = *ctx_;
+  const pipeline::Environment& env = *env_;
+  const pipeline::BodyShapes& bodies = *bodies_;
   const FrameId R = FrameId::EarthMoonRotating;
   render::OrbitPlot p;
   p.title = orbit_->name + "  \u00b7  Earth\u2013Moon rotating frame (Moon-centred; x: Earth\u2192Moon, z: orbit normal)  \u00b7  " +
             "one period from " + t.toIso8601(TimeScale::UTC, 0) + " UTC";
-  p.body_mesh = &ctx.moonMesh();
-  p.body_pose = pose(ctx.moonMesh(), R, t, Eigen::Vector3d::Zero());
+  p.body_mesh = &bodies.moon;
+  p.body_pose = pose(bodies.moon, R, t, Eigen::Vector3d::Zero());
   p.body_texture = moonTex();
-  p.sun_direction = ctx.frames().rotation(FrameId::MoonInertial, R, t) *
-                    ctx.bodyState(Body::Sun, Body::Moon, t).position_m.normalized();
+  p.sun_direction = env.frames().rotation(FrameId::MoonInertial, R, t) *
+                    env.bodyState(Body::Sun, Body::Moon, t).position_m.normalized();
   const orbit::Trajectory& tr = track(*orbit_);
   const Epoch a = clampEpoch(t, tr.span().first, tr.span().second);
   const Epoch b = clampEpoch(t + Duration::seconds(periodOf(*orbit_)), tr.span().first, tr.span().second);
@@ -304,18 +291,18 @@ render::Figure RenderCommand::nrhoRotating(const Epoch& t) {
   if ((b - a).toSeconds() < periodOf(*orbit_) - 1.0) p.title += "  (cut at the scene's end)";
   for (int i = 0; i <= n; ++i) {
     const Epoch ti = a + Duration::seconds((b - a).toSeconds() * i / n);
-    trk.points_m.push_back(ctx.frames().convert(tr.state(ti), FrameId::MoonInertial, R, ti).position_m);
+    trk.points_m.push_back(env.frames().convert(tr.state(ti), FrameId::MoonInertial, R, ti).position_m);
   }
   p.tracks.push_back(trk);
   render::Marker m;
-  m.position_m = ctx.frames().convert(tr.state(a), FrameId::MoonInertial, R, a).position_m;
+  m.position_m = env.frames().convert(tr.state(a), FrameId::MoonInertial, R, a).position_m;
   m.colour = trk.colour;
   m.size_px = 9;
   m.label = orbit_->name;
   p.markers.push_back(m);
   // Where the Earth is (far off the picture): an arrow along -x.
-  const PosVel earth_mci{-ctx.bodyState(Body::Moon, Body::Earth, t).position_m, Eigen::Vector3d::Zero()};
-  const Eigen::Vector3d to_earth = ctx.frames().convert(earth_mci, FrameId::MoonInertial, R, t).position_m.normalized();
+  const PosVel earth_mci{-env.bodyState(Body::Moon, Body::Earth, t).position_m, Eigen::Vector3d::Zero()};
+  const Eigen::Vector3d to_earth = env.frames().convert(earth_mci, FrameId::MoonInertial, R, t).position_m.normalized();
   double r = 0;
   for (const auto& q : trk.points_m) r = std::max(r, q.norm());
   render::Polyline arrow;
@@ -335,19 +322,20 @@ render::Figure RenderCommand::nrhoRotating(const Epoch& t) {
 }
 
 render::Figure RenderCommand::gpsShell(const Epoch& t) {
-  const Context& ctx = *ctx_;
+  const pipeline::Environment& env = *env_;
+  const pipeline::BodyShapes& bodies = *bodies_;
   render::OrbitPlot p;
-  p.title = "GPS constellation  \u00b7  GCRF (Earth-centred, ICRF axes)  \u00b7  " + std::to_string(ctx.gps().size()) +
+  p.title = "GPS constellation  \u00b7  GCRF (Earth-centred, ICRF axes)  \u00b7  " + std::to_string(env.gps().size()) +
             " satellites at " + t.toIso8601(TimeScale::UTC, 0) + " UTC, orbits over 12 h";
-  p.body_mesh = &ctx.earthMesh();
-  p.body_pose = pose(ctx.earthMesh(), FrameId::GCRF, t, Eigen::Vector3d::Zero());
+  p.body_mesh = &bodies.earth;
+  p.body_pose = pose(bodies.earth, FrameId::GCRF, t, Eigen::Vector3d::Zero());
   p.body_texture = earthTex();
-  p.sun_direction = ctx.bodyState(Body::Sun, Body::Earth, t).position_m.normalized();
+  p.sun_direction = env.bodyState(Body::Sun, Body::Earth, t).position_m.normalized();
   const Rgba col{0.35f, 0.8f, 1.0f, 0.55f};
-  for (const GpsSatellite& g : ctx.gps()) {
+  for (const gnss::GpsSatellite& g : env.gps()) {
     render::Polyline l;
     for (int i = 0; i <= 240; ++i)
-      l.points_m.push_back(ctx.gpsState(g.prn, t + Duration::seconds(43082.0 * i / 240), FrameId::GCRF).pv.position_m);
+      l.points_m.push_back(pipeline::computeState(env, g.id(), t + Duration::seconds(43082.0 * i / 240), FrameId::GCRF).pv.position_m);
     l.colour = col;
     l.width_px = 1.2f;
     p.extra_lines.push_back(l);
@@ -421,16 +409,10 @@ int RenderCommand::draw(const scene::SceneSettings& s, const Epoch& t0, render::
                      "got " + t0.toIso8601(TimeScale::UTC, 0) + (span_s_ > 0 ? " + " + std::to_string(span_s_) + " s" : ""));
   if (s.lnss.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite");
   if (!satellite_.empty()) {
-    orbit_ = s.findLnss(satellite_);
-    if (!orbit_) {
-      std::string known;
-      for (const auto& x : s.lnss) known += (known.empty() ? "" : ", ") + x.name;
-      throw InputError(s.file.string(), 0, "--satellite", "an LNSS satellite of the scene: " + known,
-                       "got '" + satellite_ + "'");
-    }
+    orbit_ = &s.resolveLnss(satellite_, "--satellite");
   } else if (view_ == "nrho-rotating") {
     for (const auto& o : s.lnss)
-      if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
+      if (std::holds_alternative<scene::NrhoOrbit>(o.orbit)) {
         orbit_ = &o;
         break;
       }
@@ -450,11 +432,12 @@ int RenderCommand::draw(const scene::SceneSettings& s, const Epoch& t0, render::
     moon_loaded_ = true;
   }
 
-  // One Context (meshes, constellation, link budget) and one set of propagated tracks serve
-  // every picture this object draws (the study draws several in a row).
-  if (!ctx_) ctx_ = &own_ctx_.emplace(s);
-  if (!occluder_) occluder_ = ctx_->makeOccluder(Context::OcclusionEngine::Embree);
-  orbit_ = ctx_->scene().findLnss(orbit_->name);  // the Context's own copy of the settings
+  // One Environment (constellation, link budget, orbits), one set of meshes and one set of
+  // propagated tracks serve every picture this object draws (the study draws several in a row).
+  if (!env_) env_ = &own_env_.emplace(s);
+  if (!bodies_) bodies_ = &own_bodies_.emplace(pipeline::buildBodyShapes(s));
+  if (!occluder_) occluder_ = pipeline::makeOccluder(pipeline::OcclusionEngine::Embree, *bodies_);
+  orbit_ = env_->scene().findLnss(orbit_->name);  // the Environment's own copy of the settings
   vis_.reset();  // lines of sight belong to the chosen LNSS
   first_ = t0;
   last_ = end;
@@ -500,19 +483,20 @@ int RenderCommand::draw(const scene::SceneSettings& s, const Epoch& t0, render::
 std::unique_ptr<Subcommand> makeRenderCommand() { return std::make_unique<RenderCommand>(); }
 
 std::vector<fs::path> writeStudyRenders(const scene::SceneSettings& s, const std::vector<std::string>& orbits,
-                                        const fs::path& dir, int width, int height, const Context* context,
+                                        const fs::path& dir, int width, int height, const pipeline::Environment* env,
+                                        const pipeline::BodyShapes* bodies,
                                         const std::map<std::string, orbit::Trajectory>* tracks) {
   fs::create_directories(dir);
   std::vector<fs::path> written;
   // Whole orbits even for a short study: the pictures propagate past its end (NRHO: ~7 days),
-  // in a Context of their own then (its scene spans the longer time).
+  // in an Environment of their own then (its scene spans the longer time).
   scene::SceneSettings sc = s;
   if (sc.scenario.duration.toSeconds() < 8.0 * 86400.0) {
     sc.scenario.duration = Duration::days(8.0);
-    context = nullptr;
+    env = nullptr;
     tracks = nullptr;
   }
-  // One GL context, font, Context, set of tracks and texture decode for all the pictures.
+  // One GL context, font, Environment, set of meshes and tracks and texture decode for all the pictures.
   render::Renderer renderer({width, height, 4});
   const render::Font font(render::findFont());
   RenderCommand rc;
@@ -520,7 +504,7 @@ std::vector<fs::path> writeStudyRenders(const scene::SceneSettings& s, const std
     // A picture that cannot be drawn (say, a texture package missing) must not cost the study
     // its results: warn and go on.
     try {
-      rc.drawForStudy(sc, view, sat, dir / name, renderer, font, context, tracks);
+      rc.drawForStudy(sc, view, sat, dir / name, renderer, font, env, bodies, tracks);
       written.push_back(dir / name);
     } catch (const Error& e) {
       std::cerr << "lnss study: renders/" << name << " not drawn: " << e.what() << "\n";
@@ -528,7 +512,7 @@ std::vector<fs::path> writeStudyRenders(const scene::SceneSettings& s, const std
   };
   one("orbits", "", "orbits.png");
   for (const auto& o : sc.lnss)
-    if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) {
+    if (std::holds_alternative<scene::NrhoOrbit>(o.orbit)) {
       one("nrho-rotating", o.name, "nrho_rotating.png");
       break;
     }

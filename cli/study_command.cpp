@@ -163,7 +163,8 @@ class StudyCommand final : public Subcommand {
       renders = std::thread([&] {
         const auto tr = std::chrono::steady_clock::now();
         try {  // pictures never cost the study its results (each failing one is already reported)
-          writeStudyRenders(s, orbits_, fs::path(out_) / "renders", 1280, 720, &runner.context(), &runner.trajectories());
+          writeStudyRenders(s, orbits_, fs::path(out_) / "renders", 1280, 720, &runner.environment(), &runner.bodies(),
+                            &runner.trajectories());
         } catch (const std::exception& e) {
           std::cerr << "lnss study: renders not drawn: " << e.what() << "\n";
         }

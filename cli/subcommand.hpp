@@ -9,8 +9,9 @@
 #include <string>
 #include <vector>
 
-namespace lnss {
-class Context;
+namespace lnss::pipeline {
+class Environment;
+struct BodyShapes;
 }
 namespace lnss::orbit {
 class Trajectory;
@@ -30,6 +31,11 @@ class Subcommand {
   virtual int run() = 0;
 };
 
+/*! The LNSS satellite a command runs on: `satellite` as the user typed it (any case; "LNSS" for
+ *  the only one; scene::SceneSettings::resolveLnss), or, when empty, the scene's only LNSS
+ *  satellite. UsageError naming the choices when the scene has several and none is given. */
+std::string chooseLnss(const scene::SceneSettings& scene, const std::string& satellite, const std::string& scene_file);
+
 std::unique_ptr<Subcommand> makeVisibilityCommand();
 std::unique_ptr<Subcommand> makeStudyCommand();
 
@@ -41,11 +47,13 @@ std::unique_ptr<Subcommand> makeRenderCommand();
 //! nrho_rotating.png (if the scene has an NRHO), gps_shell.png and snapshot_<ORBIT>.png for each
 //! of `orbits` (empty: every LNSS of the scene). Returns the files written; a picture that fails
 //! is reported on stderr and left out.
-//! `context` / `tracks` (optional): the study's own Context and 61-day trajectories, used
-//! instead of building and propagating them again when they cover what a picture needs.
+//! `env` / `bodies` / `tracks` (optional): the study's own Environment, meshes and 61-day
+//! trajectories, used instead of building and propagating them again when they cover what a
+//! picture needs.
 std::vector<std::filesystem::path> writeStudyRenders(const scene::SceneSettings& s, const std::vector<std::string>& orbits,
                                                      const std::filesystem::path& dir, int width, int height,
-                                                     const Context* context = nullptr,
+                                                     const pipeline::Environment* env = nullptr,
+                                                     const pipeline::BodyShapes* bodies = nullptr,
                                                      const std::map<std::string, orbit::Trajectory>* tracks = nullptr);
 
 }  // namespace lnss::cli

@@ -1,6 +1,6 @@
 # Modules, lowest first; each links only downward:
 #   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss <- link; time <- timing;
-#   all <- context <- visibility <- study <- cli
+#   gnss, ephem, link, timing, orbit, shapes <- visibility;  all <- pipeline <- study <- cli
 add_subdirectory(core)
 add_subdirectory(time)
 add_subdirectory(frames)
@@ -10,6 +10,6 @@ add_subdirectory(link)
 add_subdirectory(orbit)
 add_subdirectory(scene)
 add_subdirectory(timing)
-add_subdirectory(context)
 add_subdirectory(visibility)
+add_subdirectory(pipeline)
 add_subdirectory(study)

@@ -1,4 +1,6 @@
 #include "lnss/gnss/satellite_catalog.hpp"
+
+#include <cstdio>
 #include "lnss/core/read_file.hpp"
 
 #include <cctype>
@@ -117,6 +119,12 @@ std::vector<CatalogEntry> parseSatelliteCatalog(std::string_view text, const std
 
 std::vector<CatalogEntry> readSatelliteCatalog(const std::string& path) {
   return parseSatelliteCatalog(readFileText(path, "a readable satellite catalogue file"), path);
+}
+
+std::string GpsSatellite::id() const {
+  char b[8];
+  std::snprintf(b, sizeof b, "G%02d", prn);
+  return b;
 }
 
 }  // namespace lnss::gnss

@@ -284,4 +284,14 @@ std::unique_ptr<AntennaPattern> readPatternFile(const std::filesystem::path& pat
   return parsePattern(readFileText(path, "a readable antenna pattern file"), path.string(), offset_db);
 }
 
+BeamEdges beamEdges(const AntennaPattern& p) {
+  std::vector<double> g(901);
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = p.gain_dbi(0.1 * static_cast<double>(i) * units::kDegree, 0.0);
+  const double peak = *std::max_element(g.begin(), g.end());
+  std::vector<double> nulls;
+  for (std::size_t i = 1; i + 1 < g.size() && nulls.size() < 2; ++i)
+    if (g[i] < g[i - 1] && g[i] <= g[i + 1] && g[i] < peak - 10.0) nulls.push_back(0.1 * static_cast<double>(i));
+  return {nulls.size() > 0 ? nulls[0] : 0.0, nulls.size() > 1 ? nulls[1] : 0.0};
+}
+
 }  // namespace lnss::link

@@ -3,6 +3,8 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -241,16 +243,33 @@ FrameId parseFrame(TableReader& r, std::string_view key, FrameId fallback,
 
 constexpr double kMoonMeanRadius_m = 1737.4e3;  // IAU WGCCRE 2009 mean radius
 
-void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSettings& o,
+void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssSatellite& sat,
               const fs::path& base_dir, const std::vector<fs::path>& data_dirs) {
-  o.name = r.requireString("name", "a satellite name such as \"ELFO\"");
+  sat.name = r.requireString("name", "a satellite name such as \"ELFO\"");
   const std::string kind = r.requireString("orbit", "\"keplerian\", \"cartesian\", \"nrho\" or \"oem\"");
   if (const auto c = r.optString("center"); c && *c != "moon") {
     r.problem("center", r.get("center"), "\"moon\" (LNSS orbits are Moon-centred)", "got \"" + *c + "\"");
   }
-  o.epoch = r.optEpoch("epoch").value_or(scenario.start);
+  const Epoch epoch = r.optEpoch("epoch").value_or(scenario.start);
+  // The state of a cartesian orbit, and the phase of an NRHO.
+  auto readCartesian = [&]() {
+    CartesianOrbit c;
+    c.epoch = epoch;
+    if (!r.has("epoch")) r.problem("epoch", nullptr, "the epoch of the cartesian state", "the key is missing");
+    c.frame = parseFrame(r, "frame", FrameId::EarthMoonRotating,
+                         {FrameId::EarthMoonRotating, FrameId::MoonInertial, FrameId::MoonME, FrameId::MoonPA});
+    if (auto p = r.optVector3("position_km", "3 finite numbers [x, y, z] in km")) c.position_m = *p * units::kKilometre;
+    else if (!r.has("position_km")) r.problem("position_km", nullptr, "[x, y, z] in km", "the key is missing");
+    if (auto v = r.optVector3("velocity_kmps", "3 finite numbers [vx, vy, vz] in km/s")) c.velocity_mps = *v * units::kKilometre;
+    else if (!r.has("velocity_kmps")) r.problem("velocity_kmps", nullptr, "[vx, vy, vz] in km/s", "the key is missing");
+    if (c.position_m.norm() > 0 && c.position_m.norm() < kMoonMeanRadius_m) {
+      r.problem("position_km", r.get("position_km"), "a position outside the Moon (|r| > 1737.4 km)");
+    }
+    return c;
+  };
   if (kind == "keplerian") {
-    o.kind = LnssOrbitSettings::Kind::Keplerian;
+    KeplerianOrbit o;
+    o.epoch = epoch;
     o.frame = parseFrame(r, "frame", FrameId::MoonME,
                          {FrameId::MoonME, FrameId::MoonPA, FrameId::MoonInertial});
     const bool has_a = r.has("semi_major_axis_km"), has_alt = r.has("altitude_km");
@@ -273,30 +292,23 @@ void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSetting
                 "a periapsis radius a(1-e) above the lunar mean radius 1737.4 km",
                 "got " + std::to_string(o.semi_major_axis_m * (1.0 - o.eccentricity) / 1e3) + " km");
     }
-  } else if (kind == "cartesian" || kind == "nrho") {
-    o.kind = kind == "nrho" ? LnssOrbitSettings::Kind::Nrho : LnssOrbitSettings::Kind::Cartesian;
-    if (o.kind == LnssOrbitSettings::Kind::Nrho) {
-      o.perilune_radius_m = r.optNumber("perilune_radius_km", 1800.0, 20000.0,
-                                        "a perilune radius in km, 1800 (above the Moon) .. 20000")
-                                .value_or(4500.0) * units::kKilometre;
-      o.hold_period_band = r.optBool("hold_period_band").value_or(false);
-    }
-    if (!r.has("epoch")) r.problem("epoch", nullptr, "the epoch of the cartesian state", "the key is missing");
-    o.frame = parseFrame(r, "frame", FrameId::EarthMoonRotating,
-                         {FrameId::EarthMoonRotating, FrameId::MoonInertial, FrameId::MoonME,
-                          FrameId::MoonPA});
-    if (auto p = r.optVector3("position_km", "3 finite numbers [x, y, z] in km")) o.position_m = *p * units::kKilometre;
-    else if (!r.has("position_km")) r.problem("position_km", nullptr, "[x, y, z] in km", "the key is missing");
-    if (auto v = r.optVector3("velocity_kmps", "3 finite numbers [vx, vy, vz] in km/s")) o.velocity_mps = *v * units::kKilometre;
-    else if (!r.has("velocity_kmps")) r.problem("velocity_kmps", nullptr, "[vx, vy, vz] in km/s", "the key is missing");
-    if (o.position_m.norm() > 0 && o.position_m.norm() < kMoonMeanRadius_m) {
-      r.problem("position_km", r.get("position_km"), "a position outside the Moon (|r| > 1737.4 km)");
-    }
+    sat.orbit = o;
+  } else if (kind == "cartesian") {
+    sat.orbit = readCartesian();
+  } else if (kind == "nrho") {
+    NrhoOrbit o;
+    o.perilune_radius_m = r.optNumber("perilune_radius_km", 1800.0, 20000.0,
+                                      "a perilune radius in km, 1800 (above the Moon) .. 20000")
+                              .value_or(4500.0) * units::kKilometre;
+    o.hold_period_band = r.optBool("hold_period_band").value_or(false);
+    o.phase = readCartesian();
+    sat.orbit = o;
   } else if (kind == "oem") {
-    o.kind = LnssOrbitSettings::Kind::Oem;
+    OemOrbit o;
     if (!r.has("file")) r.problem("file", nullptr, "the CCSDS OEM file", "the key is missing");
-    if (auto f = r.optPath("file", base_dir, data_dirs)) o.oem_file = *f;
-    o.oem_object = r.optString("object_name").value_or("");
+    if (auto f = r.optPath("file", base_dir, data_dirs)) o.file = *f;
+    o.object_name = r.optString("object_name").value_or("");
+    sat.orbit = o;
   } else if (!kind.empty()) {
     r.problem("orbit", r.get("orbit"), "\"keplerian\", \"cartesian\", \"nrho\" or \"oem\"", "got \"" + kind + "\"");
   }
@@ -305,10 +317,32 @@ void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSetting
 
 }  // namespace
 
-const LnssOrbitSettings* SceneSettings::findLnss(std::string_view name) const {
-  for (const LnssOrbitSettings& o : lnss)
+const LnssSatellite* SceneSettings::findLnss(std::string_view name) const {
+  for (const LnssSatellite& o : lnss)
     if (o.name == name) return &o;
   return nullptr;
+}
+
+const LnssSatellite& SceneSettings::resolveLnss(std::string_view name, const std::string& field) const {
+  const auto same = [](std::string_view a, std::string_view b) {
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+             return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+           });
+  };
+  if (const LnssSatellite* exact = findLnss(name)) return *exact;
+  const LnssSatellite* found = nullptr;
+  int matches = 0;
+  for (const LnssSatellite& o : lnss)
+    if (same(o.name, name)) found = &o, ++matches;
+  if (matches == 1) return *found;
+  if (matches == 0 && same(name, "LNSS") && lnss.size() == 1) return lnss.front();
+  std::string known;
+  for (const LnssSatellite& o : lnss) known += (known.empty() ? "" : ", ") + o.name;
+  throw InputError(file.string(), 0, field,
+                   lnss.empty() ? std::string("a scene with an [[lnss]] satellite")
+                                : "an LNSS satellite of the scene: " + known + (lnss.size() == 1 ? " (or LNSS)" : ""),
+                   matches > 1 ? "'" + std::string(name) + "' matches several names (they differ only in case)"
+                               : "got '" + std::string(name) + "'");
 }
 
 void SceneSettings::validate() const {
@@ -325,7 +359,7 @@ void SceneSettings::validate() const {
     problems.push_back(e);
   }
   std::set<std::string> names;
-  for (const LnssOrbitSettings& o : lnss) {
+  for (const LnssSatellite& o : lnss) {
     if (!names.insert(o.name).second)
       problems.emplace_back(f, 0, "lnss.name", "unique satellite names", "'" + o.name + "' repeats");
     if (o.name.size() == 3 && o.name[0] == 'G' && std::isdigit(static_cast<unsigned char>(o.name[1])))

@@ -1,3 +1,3 @@
 lnss_add_module(study SOURCES study.cpp report.cpp
-                LINKS lnss::visibility lnss::timing nlohmann_json::nlohmann_json PRIVATE_LINKS TBB::tbb)
+                LINKS lnss::pipeline nlohmann_json::nlohmann_json PRIVATE_LINKS TBB::tbb)
 target_compile_definitions(lnss_study PRIVATE LNSS_VERSION="${PROJECT_VERSION}")

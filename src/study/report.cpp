@@ -1,4 +1,5 @@
 #include "lnss/study/report.hpp"
+#include "lnss/timing/run.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -200,17 +201,10 @@ json aggregate(const json& cases) {
     const auto& g = groups[key];
     json a = {{"orbit", std::get<0>(key)}, {"clock", std::get<1>(key)}, {"m", std::get<2>(key)}, {"seeds", g.size()}};
     for (const char* metric : {"rms_bias_us", "rms_drift_ns_per_s", "lunar_uere_m"}) {
-      double sum = 0, sum2 = 0, lo = INFINITY, hi = -INFINITY;
-      for (const json* c : g) {
-        const double v = c->at(metric);
-        sum += v;
-        sum2 += v * v;
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
-      const double n = static_cast<double>(g.size()), mean = sum / n;
-      const double var = n > 1 ? std::max(0.0, (sum2 - n * mean * mean) / (n - 1)) : 0.0;
-      a[metric] = {{"mean", mean}, {"std", std::sqrt(var)}, {"min", lo}, {"max", hi}};
+      std::vector<double> v;
+      for (const json* c : g) v.push_back(c->at(metric).get<double>());
+      const timing::Spread sp = timing::spread(v);
+      a[metric] = {{"mean", sp.mean}, {"std", sp.std}, {"min", sp.min}, {"max", sp.max}};
     }
     out.push_back(a);
   }

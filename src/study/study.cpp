@@ -6,19 +6,20 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "lnss/context/context.hpp"
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/read_file.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/study/report.hpp"
-#include "lnss/timing/schedule.hpp"
-#include "lnss/visibility/visibility.hpp"
+#include "lnss/pipeline/body_shapes.hpp"
+#include "lnss/pipeline/estimate.hpp"
+#include "lnss/pipeline/observe.hpp"
 
 namespace lnss::study {
 namespace fs = std::filesystem;
@@ -31,17 +32,9 @@ double since(std::chrono::steady_clock::time_point t) {
 }
 
 
-// The filter's measurement plan straight from the timeline: the visible rows exactly as
-// schedule.csv holds them (visibility::scheduleRow), through timing::trackingPlan, so a study
-// case and `lnss filter` on the written schedule see the same numbers.
-timing::TrackingPlan planOf(const visibility::Timeline& tl) {
-  timing::Schedule s;
-  s.file = "timeline";
-  s.start = tl.start;
-  for (const visibility::Timeline::Row& r : tl.rows)
-    if (r.visible) s.rows.push_back(visibility::scheduleRow(tl, r));
-  return timing::trackingPlan(s, tl.step_s, tl.duration_s);
-}
+// The keys of a case record taken from the estimate's record (pipeline::Estimate::toJson).
+constexpr const char* kEstimateKeys[] = {"rms_bias_us", "rms_drift_ns_per_s", "lunar_uere_m", "rms_bias_m",
+                                         "max_abs_bias_us", "mean_nees", "updates", "measurements"};
 
 }  // namespace
 
@@ -75,7 +68,8 @@ struct StudyRunner::Impl {
   scene::SceneSettings scene;
   StudySettings st;
   ProgressFn progress;
-  std::unique_ptr<Context> ctx;
+  std::unique_ptr<pipeline::Environment> env;
+  std::optional<pipeline::BodyShapes> bodies;  //!< built with the shared geometry
   std::vector<timing::ClockModel> clocks;
   json fingerprint;
   std::atomic<std::size_t> done{0};
@@ -85,12 +79,11 @@ struct StudyRunner::Impl {
 
   fs::path casePath(const CaseKey& k) const { return st.out / "cases" / (k.id() + ".json"); }
 
-  // GPS, Moon, Sun and attitude tables: the same for every orbit, built once before the orbits
-  // run (not lazily inside the parallel loop: a TBB worker waiting in the build could pick up
-  // another orbit and re-enter).
-  std::shared_ptr<const visibility::EnvironmentTables> env;
-  // One Embree occluder for all orbits: the timelines use only its thread-safe batched query.
-  std::unique_ptr<shapes::Occluder> occ;
+  // GPS, Moon, Sun and attitude tables and one Embree occluder: the same for every orbit, built
+  // once before the orbits run (not lazily inside the parallel loop: a TBB worker waiting in the
+  // build could pick up another orbit and re-enter). The timelines use only the occluder's
+  // thread-safe batched query.
+  std::optional<pipeline::SharedGeometry> geometry;
 
   void tick(const std::string& what) {
     const std::size_t d = ++done;
@@ -115,24 +108,18 @@ struct StudyRunner::Impl {
   json runCase(const CaseKey& k, const timing::TrackingPlan& plan, const json& vis, const fs::path& plot_dir) {
     json r = {{"orbit", k.orbit}, {"clock", k.clock}, {"m", k.m}, {"seed", k.seed}, {"fingerprint", fingerprint}};
     try {
-      const timing::ClockModel clock = timing::findClock(clocks, k.clock);
-      timing::FilterSettings fs;
-      fs.m = k.m;
-      fs.truth = st.truth;
+      pipeline::EstimateSettings es;
+      es.filter.m = k.m;
+      es.filter.truth = st.truth;
       const bool series = st.plots && k.m == 5 && k.seed == st.seed;
-      fs.record_timeseries = series;
-      fs.validate();
-      const timing::RunResult res = timing::runFilter(plan, clock, timing::MeasurementSettings{}, fs, k.seed);
-      r["rms_bias_us"] = res.rms_bias_m / units::kSpeedOfLight_mps / units::kMicrosecond;
-      r["rms_drift_ns_per_s"] = res.rms_drift_mps / units::kSpeedOfLight_mps / units::kNanosecond;
-      r["lunar_uere_m"] = res.lunar_uere_m;
-      r["rms_bias_m"] = res.rms_bias_m;
-      r["max_abs_bias_us"] = res.max_abs_bias_m / units::kSpeedOfLight_mps / units::kMicrosecond;
-      r["mean_nees"] = res.mean_nees;
-      r["updates"] = res.updates;
-      r["measurements"] = res.measurements;
+      es.filter.record_timeseries = series;
+      es.seed = k.seed;
+      es.t_pred_s = scene.scenario.step.toSeconds();
+      const pipeline::Estimate e = pipeline::estimate(plan, timing::findClock(clocks, k.clock), es);
+      const json record = e.toJson();
+      for (const char* key : kEstimateKeys) r[key] = record.at(key);
       for (const char* key : {"visible_ge1_percent", "visible_ge4_percent", "max_ecop_s"}) r[key] = vis.at(key);
-      if (series) writeSeries(plot_dir / ("filter_" + k.orbit + "_" + k.clock + "_m5.dat"), res.series);
+      if (series) writeSeries(plot_dir / ("filter_" + k.orbit + "_" + k.clock + "_m5.dat"), e.result.runs.front().series);
     } catch (const Error& e) {
       r["error"] = e.what();
     } catch (const std::exception& e) {
@@ -159,7 +146,7 @@ StudyRunner::StudyRunner(const scene::SceneSettings& scene, StudySettings settin
   impl_->scene = scene;
   impl_->st = std::move(settings);
   impl_->progress = std::move(progress);
-  impl_->ctx = std::make_unique<Context>(scene);
+  impl_->env = std::make_unique<pipeline::Environment>(scene);
   for (const auto& o : scene.lnss)
     if (impl_->st.orbits.empty() || std::find(impl_->st.orbits.begin(), impl_->st.orbits.end(), o.name) != impl_->st.orbits.end())
       orbits_.push_back(o.name);
@@ -178,7 +165,7 @@ StudyRunner::StudyRunner(const scene::SceneSettings& scene, StudySettings settin
     if (ec) throw InputError(d.string(), 0, "--out", "a folder that can be created", ec.message());
   }
   impl_->fingerprint = {{"lnss_version", LNSS_VERSION},
-                        {"scene_sha256", scene.file.empty() ? std::string() : sha256File(scene.file.string())},
+                        {"scene_sha256", scene.file.empty() ? std::string() : pipeline::sha256File(scene.file.string())},
                         {"start_utc", scene.scenario.start.toIso8601(TimeScale::UTC, 3)},
                         {"duration_s", scene.scenario.duration.toSeconds()},
                         {"step_s", scene.scenario.step.toSeconds()},
@@ -216,28 +203,19 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
     json vis;
     timing::TrackingPlan plan;
     try {
-      const scene::LnssOrbitSettings& orbit = *I.scene.findLnss(name);
-      const Epoch start = I.scene.scenario.start, stop = start + I.scene.scenario.duration;
+      const pipeline::RunSpan span = pipeline::RunSpan::of(I.scene);
       auto t0 = std::chrono::steady_clock::now();
-      const orbit::Trajectory traj = I.ctx->lnssTrajectory(orbit, start, stop, I.scene.propagation.output_step);
+      const orbit::Trajectory traj = pipeline::propagateOver(I.env->lnss(name), I.scene, span);
       const double prop = since(t0);
-      t0 = std::chrono::steady_clock::now();
-      const visibility::VisibilityModel model(I.env, traj, I.ctx->linkBudget());
       // Rows of untrackable lines only matter to schedule.csv.
-      const visibility::Timeline tl = visibility::computeTimeline(
-          model, *I.occ, I.scene.scenario.step.toSeconds(), I.scene.scenario.duration.toSeconds(),
-          I.st.write_schedules ? visibility::TimelineRows::Unblocked : visibility::TimelineRows::Trackable);
-      const double visd = since(t0);
+      pipeline::ObserveSettings os;
+      os.rows = I.st.write_schedules ? visibility::TimelineRows::Unblocked : visibility::TimelineRows::Trackable;
+      const pipeline::Observation obs = pipeline::observe(*I.env, *I.geometry, name, traj, span, os);
+      const double visd = obs.visibility_s;
       t0 = std::chrono::steady_clock::now();
-      const fs::path vdir = I.st.out / "visibility" / name;
-      fs::create_directories(vdir);
-      vis = visibility::summaryJson(tl);
-      vis.erase("stage_times_s");
-      vis["satellite"] = name;
-      visibility::writeTimelineFiles(tl, vdir, I.st.write_schedules);
-      writeFileAtomically(vdir / "summary.json", vis.dump(2) + "\n");
-      if (I.st.plots) writeVisibilityPlotData(plot_dir, name, tl);
-      plan = planOf(tl);
+      vis = pipeline::writeObservation(obs, I.st.out / "visibility" / name, I.st.write_schedules);
+      if (I.st.plots) writeVisibilityPlotData(plot_dir, name, obs.timeline);
+      plan = pipeline::trackingPlanOf(obs.timeline);
       const double outd = since(t0);
       std::lock_guard<std::mutex> g(I.mutex);
       if (I.st.plots) I.tracks.insert_or_assign(name, traj);
@@ -270,20 +248,22 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
     for (json& r : out) records.push_back(std::move(r));
   };
   arena.execute([&] {
-    if (!pending_of.empty() && !I.env) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const Epoch start = I.scene.scenario.start;
-      I.env = std::make_shared<const visibility::EnvironmentTables>(*I.ctx, start, start + I.scene.scenario.duration);
-      I.tables_s += since(t0);
+    if (!pending_of.empty() && !I.geometry) {
+      if (!I.bodies) I.bodies = pipeline::buildBodyShapes(I.scene);
+      I.geometry = pipeline::prepareGeometry(*I.env, *I.bodies, pipeline::OcclusionEngine::Embree, pipeline::RunSpan::of(I.scene));
+      I.tables_s += I.geometry->tables_s;
     }
-    if (!pending_of.empty() && !I.occ) I.occ = I.ctx->makeOccluder(Context::OcclusionEngine::Embree);
     if (parallel_orbits) tbb::parallel_for(std::size_t{0}, orbits.size(), one);
     else for (std::size_t i = 0; i < orbits.size(); ++i) one(i);
   });
   return records;
 }
 
-const Context& StudyRunner::context() const { return *impl_->ctx; }
+const pipeline::Environment& StudyRunner::environment() const { return *impl_->env; }
+const pipeline::BodyShapes& StudyRunner::bodies() {
+  if (!impl_->bodies) impl_->bodies = pipeline::buildBodyShapes(impl_->scene);
+  return *impl_->bodies;
+}
 const std::map<std::string, orbit::Trajectory>& StudyRunner::trajectories() const { return impl_->tracks; }
 
 json StudyRunner::stageTimes() const {
@@ -326,7 +306,7 @@ json StudyRunner::finish(const std::vector<json>& records_in, const std::functio
     const std::vector<std::string> plots = makePlots(I.st.out, results);
     I.plots_s = since(t0);
     if (before_report) before_report();
-    writeFileAtomically(I.st.out / "report.html", reportHtml(I.st.out, results, I.ctx->provenance(), plots));
+    writeFileAtomically(I.st.out / "report.html", reportHtml(I.st.out, results, I.env->provenance(), plots));
   }
   return results;
 }

@@ -17,25 +17,6 @@ std::mt19937_64 streamRng(std::uint64_t seed, std::uint32_t stream) {
   return std::mt19937_64(seq);
 }
 
-Spread spread(const std::vector<double>& v) {
-  Spread s;
-  if (v.empty()) return s;
-  double sum = 0.0;
-  s.min = s.max = v[0];
-  for (double x : v) {
-    sum += x;
-    s.min = std::min(s.min, x);
-    s.max = std::max(s.max, x);
-  }
-  s.mean = sum / static_cast<double>(v.size());
-  if (v.size() > 1) {
-    double ss = 0.0;
-    for (double x : v) ss += (x - s.mean) * (x - s.mean);
-    s.std = std::sqrt(ss / static_cast<double>(v.size() - 1));
-  }
-  return s;
-}
-
 RunResult runImpl(const TrackingPlan& plan, const ClockModel& clock, const MeasurementSettings& ms,
                   const FilterSettings& fs, std::uint64_t seed, std::vector<double>* nees_sum) {
   const std::size_t n = plan.n_steps;
@@ -138,6 +119,25 @@ void FilterSettings::validate() const {
                          std::pair{"uere.receiver_sigma_m", uere.receiver_sigma_m}})
     if (!std::isfinite(v) || v < 0.0) p.emplace_back(f, 0, name, "a finite number >= 0", "got " + std::to_string(v));
   if (!p.empty()) throw InputError::combine(p);
+}
+
+Spread spread(const std::vector<double>& v) {
+  Spread s;
+  if (v.empty()) return s;
+  double sum = 0.0;
+  s.min = s.max = v[0];
+  for (double x : v) {
+    sum += x;
+    s.min = std::min(s.min, x);
+    s.max = std::max(s.max, x);
+  }
+  s.mean = sum / static_cast<double>(v.size());
+  if (v.size() > 1) {
+    double ss = 0.0;
+    for (double x : v) ss += (x - s.mean) * (x - s.mean);
+    s.std = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  }
+  return s;
 }
 
 RunResult runFilter(const TrackingPlan& plan, const ClockModel& clock, const MeasurementSettings& ms,

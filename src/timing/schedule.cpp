@@ -49,7 +49,7 @@ Schedule parseSchedule(std::string_view text, const std::string& file) {
   std::string_view line;
   if (!nextLine(line)) throw InputError(file, 1, "header", std::string(kScheduleHeader), "the file is empty");
   if (line != kScheduleHeader)
-    throw InputError(file, 1, "header", "the lnss-schedule/1 header '" + std::string(kScheduleHeader) + "'",
+    throw InputError(file, 1, "header", "the lnss-schedule/1 and /2 header '" + std::string(kScheduleHeader) + "'",
                      "got '" + std::string(line.substr(0, 300)) + "'");
   std::string_view prev_utc;
   double prev_t = -1.0;
@@ -75,6 +75,8 @@ Schedule parseSchedule(std::string_view text, const std::string& file) {
                        "got " + std::to_string(n));
     ScheduleRow r;
     r.t_s = lp.number(1, f[1]);
+    // lnss-schedule/1 wrote t_s in the shortest form, which may carry an exponent; /2 never does.
+    if (f[1].find_first_of("eE") != std::string_view::npos) s.format = "lnss-schedule/1";
     if (r.t_s < 0.0 || r.t_s > 1e10) lp.fail(1, "0 <= t_s <= 1e10 s (317 years)", f[1]);
     {
       const auto [p, ec] = std::from_chars(f[2].data(), f[2].data() + f[2].size(), r.prn);
@@ -130,7 +132,7 @@ Schedule parseSchedule(std::string_view text, const std::string& file) {
 }
 
 Schedule readSchedule(const std::string& path) {
-  return parseSchedule(readFileText(path, "a readable schedule file (lnss-schedule/1 CSV)"), path);
+  return parseSchedule(readFileText(path, "a readable schedule file (lnss-schedule CSV)"), path);
 }
 
 TrackingPlan trackingPlan(const Schedule& s, double step_s, double duration_s) {

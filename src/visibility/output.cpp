@@ -15,10 +15,11 @@
 namespace lnss::visibility {
 namespace {
 
-// Shortest representation that reads back to the same double (docs/schedule-format.md).
+// Shortest fixed-notation representation that reads back to the same double (never an
+// exponent: lnss-schedule/2, docs/schedule-format.md).
 void put(std::string& o, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  char buf[400];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
   o.append(buf, r.ptr);
 }
 constexpr double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
@@ -148,7 +149,7 @@ std::vector<std::string> formatBlocks(const Timeline& tl, const std::vector<std:
       const std::string& u = utc[tl.rows[i].epoch];
       char* w = std::copy(u.begin(), u.end(), line);
       *w++ = ',';
-      w = std::to_chars(w, line + sizeof line, r.t_s).ptr;
+      w = std::to_chars(w, line + sizeof line, r.t_s, std::chars_format::fixed).ptr;  // no exponent (/2)
       *w++ = ',';
       w = std::to_chars(w, line + sizeof line, r.prn).ptr;
       *w++ = ',';
@@ -246,10 +247,6 @@ nlohmann::json summaryJson(const Timeline& tl) {
   return j;
 }
 
-void writeSummary(const nlohmann::json& summary, const std::filesystem::path& dir) {
-  writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
-}
-
 void writeTimelineFiles(const Timeline& tl, const std::filesystem::path& dir, bool with_schedule) {
   const std::vector<std::string> utc = utcStrings(tl);  // once for both per-epoch files
   if (with_schedule) {
@@ -284,17 +281,6 @@ void writeTimelineFiles(const Timeline& tl, const std::filesystem::path& dir, bo
   }
   writeFileAtomically(dir / "intervals.csv", intervalsCsv(tl));
   writeFileAtomically(dir / "timeline.csv", timelineCsv(tl, utc));
-}
-
-nlohmann::json writeOutputs(const Timeline& tl, const std::filesystem::path& dir, const nlohmann::json& provenance) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string(), 0, "--out", "a folder that can be created", ec.message());
-  nlohmann::json j = summaryJson(tl);
-  j["provenance"] = provenance;
-  writeTimelineFiles(tl, dir, true);
-  writeFileAtomically(dir / "summary.json", j.dump(2) + "\n");
-  return j;
 }
 
 }  // namespace lnss::visibility

@@ -1,11 +1,9 @@
 #include "lnss/visibility/visibility.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
@@ -22,15 +20,11 @@ constexpr double kC = units::kSpeedOfLight_mps;
 // table nodes (LOD variations change it by < 1e-8 relative).
 constexpr double kEarthRotation_radps = 7.292115e-5;
 
-double seconds(std::chrono::steady_clock::time_point a) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
-}
-
 // Geocentric Moon or Sun states every step_s over [t0_s, t1_s] (seconds from `origin`).
-UniformHermiteTable bodyTable(const Context& ctx, Body body, const Epoch& origin, double t0_s, double t1_s, double step_s) {
+UniformHermiteTable bodyTable(const Ephemeris& eph, Body body, const Epoch& origin, double t0_s, double t1_s, double step_s) {
   const int n = static_cast<int>(std::ceil((t1_s - t0_s) / step_s)) + 1;
   std::vector<PosVel> nodes(static_cast<std::size_t>(n) + 1);
-  tbb::parallel_for(0, n + 1, [&](int i) { nodes[i] = ctx.bodyState(body, Body::Earth, origin + Duration::seconds(t0_s + step_s * i)); });
+  tbb::parallel_for(0, n + 1, [&](int i) { nodes[i] = eph.state(body, Body::Earth, origin + Duration::seconds(t0_s + step_s * i)); });
   return UniformHermiteTable(t0_s, step_s, std::move(nodes));
 }
 
@@ -64,11 +58,11 @@ std::string_view toString(EmptyCause c) {
   return "?";
 }
 
-struct EnvironmentTables::Bodies {
+struct SharedTables::Bodies {
   UniformHermiteTable moon, sun;
   std::optional<RotationTable> earth_rot, moon_rot;
   std::vector<std::vector<PosVel>> gps_ecef;  //!< [node][satellite], at t0 + h i
-  Bodies(const Context& ctx, const Epoch& start, const Epoch& stop, double t0, double h, int n) {
+  Bodies(const TableSources& src, const Epoch& start, const Epoch& stop, double t0, double h, int n) {
     // The attitude tables are serial (one frame-service call per node), so they run beside the
     // Moon and Sun tables and the GPS states (which need no attitude until they are rotated).
     // Cubic Hermite between nodes: Moon (1800 s) within 3 mm of the ephemeris (measured in
@@ -77,18 +71,18 @@ struct EnvironmentTables::Bodies {
     const Epoch a = start - Duration::seconds(kRotationLead_s), b = stop + Duration::hours(1);
     const double span_s = (stop - start).toSeconds();
     std::vector<int> prns;
-    for (const GpsSatellite& g : ctx.gps()) prns.push_back(g.prn);
+    for (const gnss::GpsSatellite& g : src.satellites) prns.push_back(g.prn);
     gps_ecef.assign(static_cast<std::size_t>(n) + 1, std::vector<PosVel>(prns.size()));
     tbb::parallel_invoke(
-        [&] { earth_rot.emplace(ctx.frames(), ctx.earthMesh().frame, FrameId::GCRF, a, b, Duration::hours(1)); },
-        [&] { moon_rot.emplace(ctx.frames(), ctx.moonMesh().frame, FrameId::GCRF, a, b, Duration::hours(1)); },
+        [&] { earth_rot.emplace(src.frames, src.earth_fixed, FrameId::GCRF, a, b, Duration::hours(1)); },
+        [&] { moon_rot.emplace(src.frames, src.moon_fixed, FrameId::GCRF, a, b, Duration::hours(1)); },
         [&] {
-          moon = bodyTable(ctx, Body::Moon, start, -3600.0, span_s + 3600.0, 1800.0);
-          sun = bodyTable(ctx, Body::Sun, start, -7200.0, span_s + 7200.0, 3600.0);
+          moon = bodyTable(src.ephemeris, Body::Moon, start, -3600.0, span_s + 3600.0, 1800.0);
+          sun = bodyTable(src.ephemeris, Body::Sun, start, -7200.0, span_s + 7200.0, 3600.0);
         },
         [&] {
           tbb::parallel_for(0, n + 1, [&](int i) {
-            ctx.gpsOrbits().statesEcef(prns, start + Duration::seconds(t0 + h * i), gps_ecef[static_cast<std::size_t>(i)]);
+            src.gps_orbits.statesEcef(prns, start + Duration::seconds(t0 + h * i), gps_ecef[static_cast<std::size_t>(i)]);
           });
         });
   }
@@ -101,20 +95,20 @@ int gpsNodeCount(const Epoch& start, const Epoch& stop, double h) {
 }
 }  // namespace
 
-EnvironmentTables::EnvironmentTables(const Context& ctx, const Epoch& start_in, const Epoch& stop_in, double h)
-    : EnvironmentTables(ctx, start_in, stop_in, h, Bodies(ctx, start_in, stop_in, -h, h, gpsNodeCount(start_in, stop_in, h))) {}
+SharedTables::SharedTables(const TableSources& src, const Epoch& start_in, const Epoch& stop_in, double h)
+    : SharedTables(src, start_in, stop_in, h, Bodies(src, start_in, stop_in, -h, h, gpsNodeCount(start_in, stop_in, h))) {}
 
-EnvironmentTables::EnvironmentTables(const Context& ctx, const Epoch& start_in, const Epoch& stop_in, double h, Bodies&& b)
+SharedTables::SharedTables(const TableSources& src, const Epoch& start_in, const Epoch& stop_in, double h, Bodies&& b)
     : start(start_in),
       stop(stop_in),
       gps_node_step_s(h),
-      sats(ctx.gps()),
+      sats(src.satellites),
       moon(std::move(b.moon)),
       sun(std::move(b.sun)),
       earth_rot(std::move(*b.earth_rot)),
       moon_rot(std::move(*b.moon_rot)) {
-  if (ctx.earthMesh().frame != FrameId::ITRF) throw UsageError("EnvironmentTables: the Earth mesh must be ITRF-fixed");
-  for (const GpsSatellite& s : sats) link::GpsTransmitters::blockIndex(s.block);  // refuses unknown blocks up front
+  if (src.earth_fixed != FrameId::ITRF) throw UsageError("SharedTables: the Earth mesh must be ITRF-fixed");
+  for (const gnss::GpsSatellite& s : sats) link::GpsTransmitters::blockIndex(s.block);  // refuses unknown blocks up front
   // GPS tables: ECEF states from the constellation's provider, rotated to GCRF with the
   // Earth attitude table (r_G = R r_E, v_G = R (v_E + w x r_E)); cubic Hermite between
   // nodes (300 s: h^4/384 max|x^(4)| = 0.25 m for a 12 h orbit). Light time reaches ~1.4 s
@@ -136,12 +130,7 @@ EnvironmentTables::EnvironmentTables(const Context& ctx, const Epoch& start_in, 
   for (std::size_t k = 0; k < sats.size(); ++k) gps.emplace_back(t0, h, std::move(nodes[k]));
 }
 
-VisibilityModel::VisibilityModel(const Context& ctx, const orbit::Trajectory& lnss_mci, const link::LinkBudget& link,
-                                 const Epoch& start, const Epoch& stop, VisibilitySettings settings)
-    : VisibilityModel((settings.validate(), std::make_shared<const EnvironmentTables>(ctx, start, stop, settings.gps_node_step_s)),
-                      lnss_mci, link, settings) {}
-
-VisibilityModel::VisibilityModel(std::shared_ptr<const EnvironmentTables> env, const orbit::Trajectory& lnss_mci,
+VisibilityModel::VisibilityModel(std::shared_ptr<const SharedTables> env, const orbit::Trajectory& lnss_mci,
                                  const link::LinkBudget& link, VisibilitySettings settings)
     : env_(std::move(env)), lnss_(lnss_mci), link_(link), settings_(settings) {
   settings_.validate();
@@ -285,214 +274,10 @@ LosSample VisibilityModel::evaluateOne(double t_s, std::size_t sat, shapes::Occl
 }
 
 Timeline computeTimeline(const VisibilityModel& model, shapes::Occluder& occ, double step_s, double duration_s,
-                         TimelineRows which_rows) {
-  if (!(step_s > 0) || !(duration_s > 0))
-    throw InputError("scenario", 0, !(step_s > 0) ? "step_s" : "duration_days", "a positive value", "a zero-length span has no timeline");
-  Timeline tl;
+                         TimelineRows rows) {
+  Timeline tl = assembleTimeline(model, occ, step_s, duration_s, rows);
   tl.start = model.origin();
-  tl.step_s = step_s;
-  tl.duration_s = duration_s;
-  tl.epochs = static_cast<int>(std::floor(duration_s / step_s + 1e-9)) + 1;
   tl.sats = model.satellites();
-  const std::size_t S = tl.sats.size(), N = static_cast<std::size_t>(tl.epochs);
-  const double thr = model.link().receiver().cn0_threshold_dbhz;
-
-  // 1. The grid, in chunks of epochs: lines and link budgets in parallel (TBB), then one
-  //    occlusion batch per chunk (the engines thread it themselves).
-  auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::uint8_t> track(N * S, 0), above(N * S, 0);
-  tl.unblocked_count.assign(N, 0);
-  constexpr std::size_t kChunk = 2048;
-  std::vector<LosSample> buf(kChunk * S);
-  std::vector<shapes::EpochPoses> poses(kChunk);
-  std::vector<shapes::Segment> segs;
-  std::vector<std::uint32_t> pose_index, line_index;
-  std::vector<shapes::Blocker> blockers;
-  for (std::size_t c0 = 0; c0 < N; c0 += kChunk) {
-    const std::size_t n = std::min(kChunk, N - c0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t j = r.begin(); j != r.end(); ++j)
-        model.evaluateLines(static_cast<double>(c0 + j) * step_s, std::span<LosSample>(&buf[j * S], S), poses[j]);
-    });
-    // The chunk's bookkeeping in parallel too (per-epoch counts, then prefix offsets), so that
-    // only the occlusion batch itself is one call.
-    std::vector<std::size_t> nseg(n + 1, 0), nrow(n + 1, 0);
-    const auto perEpoch = [&](auto&& f) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t j = r.begin(); j != r.end(); ++j) f(j);
-      });
-    };
-    perEpoch([&](std::size_t j) {
-      for (std::size_t k = 0; k < S; ++k) nseg[j + 1] += buf[j * S + k].block == Block::None;
-    });
-    for (std::size_t j = 0; j < n; ++j) nseg[j + 1] += nseg[j];
-    segs.resize(nseg[n]);
-    pose_index.resize(nseg[n]);
-    line_index.resize(nseg[n]);
-    perEpoch([&](std::size_t j) {
-      std::size_t q = nseg[j];
-      for (std::size_t k = 0; k < S; ++k) {
-        const LosSample& b = buf[j * S + k];
-        if (b.block != Block::None) continue;
-        segs[q] = {b.gps_m, b.lnss_m};
-        pose_index[q] = static_cast<std::uint32_t>(j);
-        line_index[q++] = static_cast<std::uint32_t>(j * S + k);
-      }
-    });
-    blockers.assign(segs.size(), shapes::Blocker::None);
-    occ.occludedPosed(segs, pose_index, std::span<const shapes::EpochPoses>(poses.data(), n), blockers);
-    perEpoch([&](std::size_t j) {
-      const std::size_t i = c0 + j;
-      for (std::size_t q = nseg[j]; q < nseg[j + 1]; ++q) {
-        if (blockers[q] == shapes::Blocker::Earth) buf[line_index[q]].block = Block::Earth;
-        if (blockers[q] == shapes::Blocker::Moon) buf[line_index[q]].block = Block::Moon;
-      }
-      for (std::size_t k = 0; k < S; ++k) {
-        const LosSample& s = buf[j * S + k];
-        above[i * S + k] = s.link.cn0_dbhz > thr && s.block != Block::GpsBody;
-        if (s.block != Block::None) continue;
-        track[i * S + k] = model.trackable(s);
-        ++tl.unblocked_count[i];
-        nrow[j + 1] += which_rows == TimelineRows::Unblocked || track[i * S + k];
-      }
-    });
-    for (std::size_t j = 0; j < n; ++j) nrow[j + 1] += nrow[j];
-    const std::size_t base = tl.rows.size();
-    tl.rows.resize(base + nrow[n]);
-    perEpoch([&](std::size_t j) {
-      const std::size_t i = c0 + j;
-      std::size_t q = base + nrow[j];
-      for (std::size_t k = 0; k < S; ++k) {
-        const LosSample& s = buf[j * S + k];
-        if (s.block != Block::None || !(which_rows == TimelineRows::Unblocked || track[i * S + k])) continue;
-        tl.rows[q++] = {static_cast<int>(i), static_cast<int>(k), false,
-                        {s.link.cn0_dbhz, s.range_m, s.range_rate_mps, s.tx_off_boresight_rad, s.tx_azimuth_rad,
-                         s.rx_off_boresight_rad, s.link.tx_gain_dbi, s.link.rx_gain_dbi}};
-      }
-    });
-    // Room for the rest of the rows at the rate of the chunks so far (one reallocation, not a
-    // doubling of a ~200 MB vector near the end).
-    if (c0 == 0 && n < N) tl.rows.reserve(tl.rows.size() * (N + n - 1) / n * 21 / 20 + S);
-  }
-  tl.lines_of_sight = N * S;
-  tl.times.geometry_s = seconds(t0);
-
-  // 2. Events: every trackable transition between two grid epochs is narrowed by bisection,
-  //    all transitions together: each halving step evaluates every midpoint in parallel and
-  //    sends their lines to the occluder in one batch.
-  t0 = std::chrono::steady_clock::now();
-  const double tol = model.settings().refine_tolerance_s;
-  struct Edge {
-    std::size_t sat;
-    double lo, hi;
-    bool prev;  // the state at lo (the state at hi is !prev)
-  };
-  std::vector<Edge> edges;
-  for (std::size_t k = 0; k < S; ++k)
-    for (std::size_t i = 1; i < N; ++i)
-      if (track[i * S + k] != track[(i - 1) * S + k])
-        edges.push_back({k, static_cast<double>(i - 1) * step_s, static_cast<double>(i) * step_s, track[(i - 1) * S + k] != 0});
-  {
-    std::vector<LosSample> mid(edges.size());
-    std::vector<shapes::EpochPoses> mposes(edges.size());
-    std::vector<std::uint32_t> idx;
-    while (!edges.empty() && edges.front().hi - edges.front().lo > tol) {  // all edges halve together
-      tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t e) {
-        mid[e] = model.evaluateLine(0.5 * (edges[e].lo + edges[e].hi), edges[e].sat, mposes[e]);
-      });
-      segs.clear();
-      idx.clear();
-      for (std::size_t e = 0; e < edges.size(); ++e)
-        if (mid[e].block == Block::None) {
-          segs.push_back({mid[e].gps_m, mid[e].lnss_m});
-          idx.push_back(static_cast<std::uint32_t>(e));
-        }
-      blockers.assign(segs.size(), shapes::Blocker::None);
-      occ.occludedPosed(segs, idx, mposes, blockers);
-      for (std::size_t q = 0; q < segs.size(); ++q) {
-        if (blockers[q] == shapes::Blocker::Earth) mid[idx[q]].block = Block::Earth;
-        if (blockers[q] == shapes::Blocker::Moon) mid[idx[q]].block = Block::Moon;
-      }
-      for (std::size_t e = 0; e < edges.size(); ++e) {
-        const double m = 0.5 * (edges[e].lo + edges[e].hi);
-        (model.trackable(mid[e]) == edges[e].prev ? edges[e].lo : edges[e].hi) = m;
-      }
-      tl.lines_of_sight += edges.size();
-    }
-  }
-  tl.trackable.resize(S);
-  tl.access.resize(S);
-  {
-    std::vector<std::vector<Interval>> spans(S);
-    std::vector<double> open(S, -1.0);
-    for (std::size_t k = 0; k < S; ++k)
-      if (track[k]) open[k] = 0.0;
-    for (const Edge& e : edges) {  // in time order per satellite
-      const double edge = 0.5 * (e.lo + e.hi);
-      if (!e.prev) open[e.sat] = edge;
-      else spans[e.sat].push_back({open[e.sat], edge});
-    }
-    for (std::size_t k = 0; k < S; ++k) {
-      if (track[(N - 1) * S + k]) spans[k].push_back({open[k], static_cast<double>(N - 1) * step_s});
-      tl.trackable[k] = IntervalSet(std::move(spans[k]));
-      tl.access[k] = tl.trackable[k].withMinDuration(model.link().receiver().min_track_duration_s);
-    }
-  }
-  tl.times.events_s = seconds(t0);
-
-  // 3. Metrics.
-  t0 = std::chrono::steady_clock::now();
-  Metrics& m = tl.metrics;
-  tl.visible_count.assign(N, 0);
-  for (Timeline::Row& r : tl.rows) {
-    r.visible = track[r.epoch * S + r.sat] && tl.access[r.sat].contains(r.epoch * step_s);
-    if (r.visible) ++tl.visible_count[r.epoch];
-  }
-  tl.cause.assign(N, EmptyCause::None);
-  int ge1 = 0, ge4 = 0, run = 0, max_run = 0;
-  double sum_visible = 0.0;
-  for (std::size_t i = 0; i < N; ++i) {
-    const int c = tl.visible_count[i];
-    sum_visible += c;
-    m.max_visible = std::max(m.max_visible, c);
-    if (c >= 1) ++ge1;
-    if (c >= 4) ++ge4;
-    if (c == 0) {
-      ++m.empty_epochs;
-      bool any_track = false, any_above = false;
-      for (std::size_t k = 0; k < S; ++k) {
-        any_track |= track[i * S + k] != 0;
-        any_above |= above[i * S + k] != 0;
-      }
-      tl.cause[i] = any_track ? EmptyCause::ShortTrack : any_above ? EmptyCause::Occulted : EmptyCause::LinkLimited;
-      if (tl.cause[i] == EmptyCause::ShortTrack) ++m.empty_short_track;
-      if (tl.cause[i] == EmptyCause::Occulted) ++m.empty_occulted;
-      if (tl.cause[i] == EmptyCause::LinkLimited) ++m.empty_link_limited;
-      if (run == 0) ++m.ecop_count;
-      max_run = std::max(max_run, ++run);
-    } else {
-      run = 0;
-    }
-  }
-  m.visible_ge1_percent = 100.0 * ge1 / static_cast<double>(N);
-  m.visible_ge4_percent = 100.0 * ge4 / static_cast<double>(N);
-  m.max_ecop_s = max_run * step_s;
-  m.mean_visible = sum_visible / static_cast<double>(N);
-  const double span = static_cast<double>(N - 1) * step_s;
-  const IntervalSet one = IntervalSet::atLeast(tl.access, 1), four = IntervalSet::atLeast(tl.access, 4);
-  m.visible_ge1_percent_exact = 100.0 * one.totalDuration_s() / span;
-  m.visible_ge4_percent_exact = 100.0 * four.totalDuration_s() / span;
-  const IntervalSet ecop = one.complement(0.0, span);
-  m.ecop_count_exact = static_cast<int>(ecop.size());
-  m.ecop_histogram.assign(5, 0);
-  for (const Interval& e : ecop.intervals()) {
-    m.max_ecop_exact_s = std::max(m.max_ecop_exact_s, e.duration_s());
-    const double min = e.duration_s() / 60.0;
-    ++m.ecop_histogram[min < 5 ? 0 : min < 15 ? 1 : min < 30 ? 2 : min < 60 ? 3 : 4];
-  }
-  m.mean_ecop_exact_s = ecop.empty() ? 0.0 : ecop.totalDuration_s() / static_cast<double>(ecop.size());
-  for (const IntervalSet& a : tl.access) m.access_intervals += static_cast<int>(a.size());
-  tl.times.metrics_s = seconds(t0);
   return tl;
 }
 

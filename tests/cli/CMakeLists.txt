@@ -1,15 +1,18 @@
-lnss_add_test(cli SOURCES test_cli.cpp LINKS nlohmann_json::nlohmann_json lnss::orbit)
-target_compile_definitions(test_cli PRIVATE LNSS_CLI="$<TARGET_FILE:lnss>")
-add_dependencies(test_cli lnss)
+# End-to-end tests of the `lnss` binary: every subcommand as a user runs it (exit codes,
+# messages, the files written, the DESIGN.md contract).
+function(lnss_add_cli_test name source)
+  lnss_add_test(${name} SOURCES ${source} LINKS nlohmann_json::nlohmann_json ${ARGN})
+  target_compile_definitions(test_${name} PRIVATE LNSS_CLI="$<TARGET_FILE:lnss>")
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(test_${name} lnss)
+endfunction()
 
-lnss_add_test(cli_replay SOURCES test_replay.cpp LINKS nlohmann_json::nlohmann_json LABELS validation)
-target_compile_definitions(test_cli_replay PRIVATE LNSS_CLI="$<TARGET_FILE:lnss>")
-add_dependencies(test_cli_replay lnss)
-
-lnss_add_test(visibility_cli SOURCES test_visibility_cli.cpp LINKS nlohmann_json::nlohmann_json)
-target_compile_definitions(test_visibility_cli PRIVATE LNSS_CLI="$<TARGET_FILE:lnss>")
-add_dependencies(test_visibility_cli lnss)
-
-lnss_add_test(cli_filter SOURCES test_cli_filter.cpp LINKS nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli_filter PRIVATE LNSS_CLI="$<TARGET_FILE:lnss>")
-add_dependencies(test_cli_filter lnss)
+lnss_add_cli_test(cli test_cli.cpp lnss::orbit)
+lnss_add_cli_test(cli_replay test_replay.cpp LABELS validation)
+lnss_add_cli_test(visibility_cli test_visibility_cli.cpp)
+lnss_add_cli_test(cli_filter test_cli_filter.cpp)
+# `lnss render`: the pictures, their lines of sight and their refusals.
+lnss_add_cli_test(render_cli test_render_cli.cpp)
+# `lnss study` (short spans): MPI vs serial, resume, failures, and the report opened in
+# headless Chromium.
+lnss_add_cli_test(study_cli test_study_cli.cpp)

@@ -73,6 +73,37 @@ TEST(Cli, EphemerisOfSceneSatellites) {
   EXPECT_GT(jn["position_m"][2].get<double>(), 0.0);  // southern family: perilune over the north
 }
 
+// DESIGN.md contract: --satellite is case-insensitive, and LNSS names a scene's only LNSS
+// satellite (the same state, to the bit, as its own name).
+TEST(Cli, SatelliteNamesAreCaseInsensitiveAndLnssNamesTheOnlyOne) {
+  const std::string llo = std::string(LNSS_SOURCE_DIR) + "/scenes/llo.toml";
+  const std::string tail = " --center moon --utc 2025-11-09T01:00:00";
+  const Result a = run("ephemeris --scene " + llo + " --satellite LLO" + tail);
+  const Result b = run("ephemeris --scene " + llo + " --satellite lnss" + tail);
+  const Result c = run("ephemeris --scene " + llo + " --satellite llo" + tail);
+  ASSERT_EQ(a.code, 0) << a.out;
+  ASSERT_EQ(b.code, 0) << b.out;
+  ASSERT_EQ(c.code, 0) << c.out;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["position_m"], nlohmann::json::parse(b.out)["position_m"]);
+  EXPECT_EQ(nlohmann::json::parse(a.out)["position_m"], nlohmann::json::parse(c.out)["position_m"]);
+  const Result g = run("ephemeris --scene " + kScene + " --satellite g13 --center earth --utc 2025-11-09T00:00:00");
+  EXPECT_EQ(g.code, 0) << g.out;
+  // In the four-satellite paper scene "LNSS" is ambiguous: refused, naming the choices.
+  const Result amb = run("ephemeris --scene " + kScene + " --satellite LNSS" + tail);
+  EXPECT_EQ(amb.code, 2) << amb.out;
+  EXPECT_NE(amb.out.find("ELFO"), std::string::npos) << amb.out;
+}
+
+// An unknown subcommand is named, with the list of commands (CLI11 alone says "A subcommand is
+// required").
+TEST(Cli, AnUnknownSubcommandIsNamedAndTheCommandsListed) {
+  const Result r = run("frobnicate --out x");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("unknown subcommand 'frobnicate'"), std::string::npos) << r.out;
+  for (const char* c : {"ephemeris", "visibility", "filter", "study", "render"})
+    EXPECT_NE(r.out.find(c), std::string::npos) << c << " missing from: " << r.out;
+}
+
 TEST(Cli, BadInputIsExitCode2WithAMessageNamingIt) {
   struct Case { std::string args, needle; };
   for (const Case& c : {Case{"ephemeris --body moon --utc 2026-02-30T00:00:00", "day"},

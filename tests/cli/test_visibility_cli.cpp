@@ -58,7 +58,7 @@ TEST(VisibilityCli, WritesTheContractFilesForAShortRun) {
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["gps_satellites"], 31);
   EXPECT_EQ(j["duration_s"], 21600.0);
-  EXPECT_EQ(j["schedule_format"], "lnss-schedule/1");
+  EXPECT_EQ(j["schedule_format"], "lnss-schedule/2");
   EXPECT_TRUE(j.contains("sensitivity_by_power_offset_db"));
   EXPECT_TRUE(j["provenance"].contains("files"));
   std::ifstream sched(out / "schedule.csv");

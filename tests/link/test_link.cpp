@@ -192,3 +192,25 @@ TEST(GpsAttitude, YawSteeringAnglesFollowTheDefinition) {
   const BodyAngles back = gpsBodyAngles(sat, sun, Eigen::Vector3d(4e7, 0, 0));
   EXPECT_NEAR(back.off_boresight_rad, M_PI, 1e-12);
 }
+
+// Oracle: a 1-D table with nulls placed by hand at 20 deg and 34 deg (linear interpolation
+// between 2-deg rows puts each local minimum exactly on its row), a shallow 3 dB dip at 6 deg
+// that is not a null (less than 10 dB below the peak), and no null at all in a monotone table.
+TEST(Antenna, BeamEdgesAreTheFirstTwoNulls) {
+  std::string t = "theta_deg,gain_dbi\n";
+  for (int a = 0; a <= 90; a += 2) {
+    double g = 12.0 - 0.1 * a;                 // a gentle slope
+    if (a == 6) g -= 3.0;                      // the dip that shapes Earth coverage
+    if (a == 20) g = -25.0;                    // first null
+    if (a == 34) g = -30.0;                    // second null
+    if (a > 20 && a < 34) g = 0.0;             // the first side lobe
+    if (a > 34) g = -8.0;
+    t += std::to_string(a) + "," + std::to_string(g) + "\n";
+  }
+  const BeamEdges e = beamEdges(*parsePattern(t, "nulls.csv"));
+  EXPECT_NEAR(e.main_lobe_deg, 20.0, 0.05);
+  EXPECT_NEAR(e.side_lobe_deg, 34.0, 0.05);
+  const BeamEdges none = beamEdges(*parsePattern(table1d(2.0, 90.0), "monotone.csv"));
+  EXPECT_EQ(none.main_lobe_deg, 0.0);
+  EXPECT_EQ(none.side_lobe_deg, 0.0);
+}

@@ -44,17 +44,17 @@ TEST(SceneFiles, PaperSceneHasTheCaseStudyNumbers) {
   EXPECT_EQ(s.scenario.duration, Duration::days(61.0));
   EXPECT_EQ(s.scenario.step, Duration::seconds(60.0));
   ASSERT_EQ(s.lnss.size(), 4u);
-  const LnssOrbitSettings* elfo = s.findLnss("ELFO");
-  ASSERT_NE(elfo, nullptr);
-  EXPECT_DOUBLE_EQ(elfo->semi_major_axis_m, 9750.5e3);
-  EXPECT_DOUBLE_EQ(elfo->eccentricity, 0.7);
-  EXPECT_NEAR(elfo->inclination_rad / units::kDegree, 63.5, 1e-12);
-  EXPECT_DOUBLE_EQ(s.findLnss("LLO")->semi_major_axis_m, 1837.4e3);  // 100 km above 1737.4 km
-  const LnssOrbitSettings* nrho = s.findLnss("NRHO");
-  EXPECT_EQ(nrho->frame, FrameId::EarthMoonRotating);
-  EXPECT_EQ(nrho->epoch.toIso8601(TimeScale::TDB, 5), "2025-11-08T23:22:07.10353");
+  ASSERT_NE(s.findLnss("ELFO"), nullptr);
+  const auto& elfo = std::get<KeplerianOrbit>(s.findLnss("ELFO")->orbit);
+  EXPECT_DOUBLE_EQ(elfo.semi_major_axis_m, 9750.5e3);
+  EXPECT_DOUBLE_EQ(elfo.eccentricity, 0.7);
+  EXPECT_NEAR(elfo.inclination_rad / units::kDegree, 63.5, 1e-12);
+  EXPECT_DOUBLE_EQ(std::get<KeplerianOrbit>(s.findLnss("LLO")->orbit).semi_major_axis_m, 1837.4e3);  // 100 km above 1737.4 km
+  const CartesianOrbit& nrho = std::get<NrhoOrbit>(s.findLnss("NRHO")->orbit).phase;
+  EXPECT_EQ(nrho.frame, FrameId::EarthMoonRotating);
+  EXPECT_EQ(nrho.epoch.toIso8601(TimeScale::TDB, 5), "2025-11-08T23:22:07.10353");
   // |r| = sqrt(125.952^2 + 120.961^2 + 4357.681^2) km = 4361.1786 km (DESIGN.md: 4361 km).
-  EXPECT_NEAR(nrho->position_m.norm(), 4361.1786e3, 0.1);
+  EXPECT_NEAR(nrho.position_m.norm(), 4361.1786e3, 0.1);
   EXPECT_EQ(s.constellation.expected_count, 31);
 }
 
@@ -118,6 +118,24 @@ TEST(SceneSchema, DuplicateLnssNamesAndGpsLikeNamesAreRefused) {
   EXPECT_EQ(parseError(minimal(g)).field(), "lnss.name");
 }
 
+TEST(SceneSchema, SatelliteNamesResolveCaseInsensitivelyAndLnssNamesTheOnlyOne) {
+  const SceneSettings paper = loadScene(kScenes + "/paper.toml");
+  EXPECT_EQ(paper.resolveLnss("elfo").name, "ELFO");
+  EXPECT_EQ(paper.resolveLnss("Nrho").name, "NRHO");
+  // "LNSS" means the only LNSS satellite; the paper scene has four, so it is refused, naming them.
+  try {
+    (void)paper.resolveLnss("LNSS", "--satellite");
+    ADD_FAILURE() << "LNSS accepted in a four-satellite scene";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "--satellite");
+    EXPECT_NE(std::string(e.what()).find("ELFO, NRHO, LLO, PCO"), std::string::npos) << e.what();
+  }
+  const SceneSettings one = loadScene(kScenes + "/llo.toml");
+  EXPECT_EQ(one.resolveLnss("lnss").name, "LLO");
+  EXPECT_EQ(one.resolveLnss("LNSS").name, "LLO");
+  EXPECT_THROW((void)one.resolveLnss("G13"), InputError);
+}
+
 TEST(SceneSchema, PropagationSectionAndNrhoOrbit) {
   const SceneSettings s = loadScene(kScenes + "/paper.toml");
   EXPECT_EQ(s.propagation.model, PropagationChoice::Model::Numerical);
@@ -125,14 +143,15 @@ TEST(SceneSchema, PropagationSectionAndNrhoOrbit) {
   EXPECT_TRUE(s.propagation.sun_third_body);
   EXPECT_FALSE(s.propagation.solar_radiation_pressure);
   EXPECT_EQ(s.propagation.output_step, Duration::seconds(60.0));
-  const LnssOrbitSettings* nrho = s.findLnss("NRHO");
-  ASSERT_NE(nrho, nullptr);
-  EXPECT_EQ(nrho->kind, LnssOrbitSettings::Kind::Nrho);
-  EXPECT_DOUBLE_EQ(nrho->perilune_radius_m, 4.5e6);
-  EXPECT_FALSE(nrho->hold_period_band);
+  ASSERT_NE(s.findLnss("NRHO"), nullptr);
+  ASSERT_TRUE(std::holds_alternative<NrhoOrbit>(s.findLnss("NRHO")->orbit));
+  const NrhoOrbit& nrho = std::get<NrhoOrbit>(s.findLnss("NRHO")->orbit);
+  EXPECT_DOUBLE_EQ(nrho.perilune_radius_m, 4.5e6);
+  EXPECT_FALSE(nrho.hold_period_band);
   const std::string held = "[[lnss]]\nname = \"N\"\norbit = \"nrho\"\nepoch = \"2025-11-09T00:00:00\"\n"
                            "frame = \"EarthMoonRotating\"\nposition_km = [0, 0, 4500]\nvelocity_kmps = [0, 1.4, 0]\n";
-  EXPECT_TRUE(parseScene(minimal(held + "hold_period_band = true\n"), "held.toml", ".").findLnss("N")->hold_period_band);
+  EXPECT_TRUE(std::get<NrhoOrbit>(parseScene(minimal(held + "hold_period_band = true\n"), "held.toml", ".").findLnss("N")->orbit)
+                  .hold_period_band);
   EXPECT_EQ(parseError(minimal(held + "hold_period_band = 1\n")).field(), "lnss[0].hold_period_band");
   // Bad values are named.
   EXPECT_EQ(parseError(minimal("[propagation]\ngravity_degree = 300\n")).field(), "propagation.gravity_degree");

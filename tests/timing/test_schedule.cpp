@@ -1,4 +1,4 @@
-// The lnss-schedule/1 reader: accepts the documented format, refuses everything else with an
+// The lnss-schedule reader (/2, and /1 which it extends): accepts the documented format, refuses everything else with an
 // InputError that names the file, line and column.
 #include <gtest/gtest.h>
 
@@ -50,6 +50,19 @@ TEST(Schedule, ReadsTheDocumentedFormat) {
   for (char c : kGood) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
   EXPECT_EQ(parseSchedule(crlf, "s.csv").rows.size(), 4u);
   EXPECT_TRUE(parseSchedule(kHeader, "s.csv").rows.empty());
+}
+
+// lnss-schedule/1 wrote t_s in the shortest form, an exponent for some values (1e+05); /2 writes
+// fixed notation. Both read to the same doubles; the format says which one a file is.
+TEST(Schedule, ReadsVersion1ExponentsAndVersion2FixedAlike) {
+  const std::string v1 = kHeader + row("2025-11-09T00:00:00.000Z", "0", "3") + row("2025-11-10T03:46:40.000Z", "1e+05", "3");
+  const std::string v2 = kHeader + row("2025-11-09T00:00:00.000Z", "0", "3") + row("2025-11-10T03:46:40.000Z", "100000", "3");
+  const Schedule a = parseSchedule(v1, "v1.csv"), b = parseSchedule(v2, "v2.csv");
+  EXPECT_EQ(a.format, "lnss-schedule/1");
+  EXPECT_EQ(b.format, "lnss-schedule/2");
+  ASSERT_EQ(a.rows.size(), 2u);
+  EXPECT_EQ(a.rows[1].t_s, 100000.0);
+  EXPECT_EQ(a.rows[1].t_s, b.rows[1].t_s);
 }
 
 TEST(Schedule, TrackingPlanKeepsVisibleRowsOnTheGrid) {

@@ -1,2 +1,3 @@
 lnss_add_test(visibility_intervals SOURCES test_intervals.cpp LINKS lnss::visibility)
-lnss_add_test(visibility SOURCES test_visibility.cpp LINKS lnss::visibility lnss::timing)
+# The timeline stages on an analytic line model (no scene, no mesh).
+lnss_add_test(visibility_stages SOURCES test_stages.cpp LINKS lnss::visibility)

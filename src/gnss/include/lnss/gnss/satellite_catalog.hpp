@@ -38,6 +38,16 @@ struct CatalogEntry {
 };
 
 //! Parses the table; throws InputError (file, line, field) on a malformed active row.
+//! One satellite of a run's GPS constellation: PRN, SVN, block and name as the scene's sources
+//! give them (the catalogue fills what a RINEX or SP3 file lacks).
+struct GpsSatellite {
+  int prn = 0;
+  int svn = 0;
+  GpsBlock block = GpsBlock::Unknown;
+  std::string name;
+  std::string id() const;  //!< "G01".."G32"
+};
+
 std::vector<CatalogEntry> parseSatelliteCatalog(std::string_view text, const std::string& file);
 std::vector<CatalogEntry> readSatelliteCatalog(const std::string& path);
 

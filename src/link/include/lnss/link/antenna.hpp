@@ -109,4 +109,14 @@ class ParabolicBeamPattern final : public AntennaPattern {
 std::unique_ptr<AntennaPattern> readPatternFile(const std::filesystem::path& path, double offset_db = 0.0);
 std::unique_ptr<AntennaPattern> parsePattern(const std::string& text, const std::string& name, double offset_db = 0.0);
 
+/*! The beam of a transmit pattern along azimuth 0 [deg off boresight]: the main lobe ends at
+ *  the first null, the first side lobe at the second. A null is a local minimum of the gain at
+ *  least 10 dB below the pattern's peak (the shallow dip near boresight that shapes the Earth
+ *  coverage is not one). 0.1 deg scan to 90 deg; a pattern without nulls gives 0 (no lobe). */
+struct BeamEdges {
+  double main_lobe_deg = 0.0;
+  double side_lobe_deg = 0.0;
+};
+BeamEdges beamEdges(const AntennaPattern& pattern);
+
 }  // namespace lnss::link

@@ -41,6 +41,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "lnss/frames/frames.hpp"
@@ -113,33 +114,51 @@ struct GpsAntennaChoice {
   double tx_power_offset_db = 0.0;            //!< shifts every block's power (sensitivity)
 };
 
-struct LnssOrbitSettings {
-  //! keplerian / cartesian: propagate that initial state; nrho: design the L2 southern NRHO
-  //! (CR3BP continuation, then ephemeris-model multiple shooting) phased on the given state.
-  //! oem: take the trajectory from a CCSDS OEM file (STK, GMAT, Orekit...), by OBJECT_NAME.
-  enum class Kind { Keplerian, Cartesian, Nrho, Oem } kind = Kind::Keplerian;
-  std::string name;
-  FrameId frame = FrameId::MoonME;  //!< reference plane (keplerian) or state frame (cartesian)
+//! Keplerian elements about the Moon, referred to `frame`'s axes frozen at `epoch`.
+struct KeplerianOrbit {
+  FrameId frame = FrameId::MoonME;    //!< reference plane: MoonME, MoonPA or MoonInertial
   Epoch epoch;
-  // Keplerian elements about the Moon.
   double semi_major_axis_m = 0.0;     //!< [m]
   double eccentricity = 0.0;          //!< [-]
   double inclination_rad = 0.0;       //!< [rad]
   double raan_rad = 0.0;              //!< [rad]
   double arg_periapsis_rad = 0.0;     //!< [rad]
   double mean_anomaly_rad = 0.0;      //!< [rad]
-  // Cartesian initial state.
+};
+
+//! A Moon-centred Cartesian state in `frame` at `epoch`.
+struct CartesianOrbit {
+  FrameId frame = FrameId::EarthMoonRotating;
+  Epoch epoch;
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    //!< [m]
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();  //!< [m/s]
-  // NRHO design.
+};
+
+//! The L2 southern NRHO, designed (CR3BP continuation, then ephemeris-model multiple shooting)
+//! and phased on a Cartesian state.
+struct NrhoOrbit {
+  CartesianOrbit phase;               //!< the state that phases the design
   double perilune_radius_m = 4.5e6;   //!< [m]
-  //! NRHO: hold every revolution's period in 6.8-7.2 d and perilune within 300 km of the
-  //! target instead of anchoring at the given state (it then only sets the phase guess; the
-  //! design moves the perilunes, 2.4 d for the paper's; orbit::NrhoSettings::hold_bands).
+  //! Hold every revolution's period in 6.8-7.2 d and perilune within 300 km of the target
+  //! instead of anchoring at `phase` (it then only sets the phase guess; the design moves the
+  //! perilunes, 2.4 d for the paper's; orbit::NrhoSettings::hold_bands).
   bool hold_period_band = false;
-  // OEM source.
-  std::filesystem::path oem_file;     //!< resolved, existing
-  std::string oem_object;             //!< OBJECT_NAME to take (empty: the only object)
+};
+
+//! A trajectory from a CCSDS OEM file (STK, GMAT, Orekit...), by OBJECT_NAME.
+struct OemOrbit {
+  std::filesystem::path file;         //!< resolved, existing
+  std::string object_name;            //!< OBJECT_NAME to take (empty: the only object)
+};
+
+//! How one LNSS satellite moves: one alternative per orbit kind of the scene schema. The only
+//! switch on it is pipeline::makeLnssOrbit.
+using OrbitSettings = std::variant<KeplerianOrbit, CartesianOrbit, NrhoOrbit, OemOrbit>;
+
+//! An [[lnss]] table: a named LNSS satellite and its orbit.
+struct LnssSatellite {
+  std::string name;
+  OrbitSettings orbit;
 };
 
 struct SceneSettings {
@@ -153,11 +172,16 @@ struct SceneSettings {
   ShapesChoice shapes;
   link::ReceiverSettings receiver;  //!< [receiver]; pattern_file resolved
   GpsAntennaChoice gps_antennas;    //!< [gps_antennas]
-  std::vector<LnssOrbitSettings> lnss;
+  std::vector<LnssSatellite> lnss;
 
   //! Collects every problem (not just the first) and throws one InputError listing them.
   void validate() const;
-  const LnssOrbitSettings* findLnss(std::string_view name) const;
+  //! The LNSS satellite of that exact name, or nullptr.
+  const LnssSatellite* findLnss(std::string_view name) const;
+  /*! The LNSS satellite a user means by `name`: the name compared case-insensitively, and
+   *  "LNSS" (any case) for the scene's only LNSS satellite (DESIGN.md CLI contract). Throws
+   *  InputError (field `field`) listing the scene's LNSS names when none matches. */
+  const LnssSatellite& resolveLnss(std::string_view name, const std::string& field = "satellite") const;
 };
 
 //! Reads, schema-checks and validates a scene. `data_dirs` are extra folders searched for

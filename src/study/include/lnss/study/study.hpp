@@ -29,8 +29,9 @@
 #include "lnss/timing/clock.hpp"
 #include "lnss/timing/run.hpp"
 
-namespace lnss {
-class Context;
+namespace lnss::pipeline {
+class Environment;
+struct BodyShapes;
 }
 
 namespace lnss::study {
@@ -78,8 +79,10 @@ class StudyRunner {
   nlohmann::json finish(const std::vector<nlohmann::json>& records, const std::function<void()>& before_report = {});
   //! Per-stage wall times of this process so far [s] (for study_log.json).
   nlohmann::json stageTimes() const;
-  //! The Context the study runs in (built from its scene).
-  const Context& context() const;
+  //! The Environment the study runs in (built from its scene).
+  const pipeline::Environment& environment() const;
+  //! The body meshes the study's lines of sight use (built on first use: runOrbits builds them).
+  const pipeline::BodyShapes& bodies();
   //! The LNSS trajectories (MoonInertial) this process propagated in runOrbits, by name,
   //! kept when the study draws its figures (the renders reuse them); else empty.
   const std::map<std::string, orbit::Trajectory>& trajectories() const;

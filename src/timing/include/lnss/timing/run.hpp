@@ -81,6 +81,9 @@ struct Spread {
   double max = 0.0;
 };
 
+//! Mean, sample standard deviation (two-pass), min and max of `values`; all 0 for none.
+Spread spread(const std::vector<double>& values);
+
 struct MonteCarloResult {
   std::vector<RunResult> runs;        //!< time series kept for the first run only
   Spread rms_bias_m, rms_drift_mps, lunar_uere_m;

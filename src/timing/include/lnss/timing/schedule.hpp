@@ -1,4 +1,4 @@
-// lnss/timing/schedule.hpp — the measurement schedule (lnss-schedule/1) and the filter's view.
+// lnss/timing/schedule.hpp — the measurement schedule (lnss-schedule/2, reads /1) and the filter's view.
 //
 // Concept: docs/schedule-format.md. One CSV row per grid epoch and GPS satellite whose line of
 // sight is not blocked; `visible` = 1 when the tracking rule holds, and only those rows are
@@ -24,7 +24,7 @@
 
 namespace lnss::timing {
 
-//! The header of lnss-schedule/1, the format's fingerprint.
+//! The header of lnss-schedule/1 and /2 (they differ only in how t_s is written).
 inline constexpr std::string_view kScheduleHeader =
     "utc,t_s,prn,block,visible,cn0_dbhz,range_m,range_rate_mps,off_boresight_deg,tx_azimuth_deg,"
     "rx_off_boresight_deg,tx_gain_dbi,rx_gain_dbi";
@@ -48,6 +48,9 @@ inline constexpr std::string_view kGpsBlocks[] = {"IIR", "IIR-M", "IIF", "III"};
 
 struct Schedule {
   std::string file;
+  //! lnss-schedule/2 (t_s in fixed notation), or /1 where a t_s has an exponent; the two share
+  //! their header and read alike.
+  std::string format = "lnss-schedule/2";
   std::optional<Epoch> start;  //!< scenario start (utc - t_s of the rows); empty for no rows
   std::vector<ScheduleRow> rows;
 };

@@ -10,8 +10,13 @@
 // the trackable spans lasting at least the minimum tracking duration (the paper's 40 s).
 // Metrics follow on the grid (as the paper) and exactly from the intervals.
 //
-//   VisibilityModel model(ctx, lnss_trajectory, link_budget, start, stop, settings);
-//   Timeline tl = computeTimeline(model, *ctx.makeOccluder(Context::OcclusionEngine::Embree), grid);
+// The module knows no scene: its inputs are narrow providers (the GPS orbit provider, the
+// ephemeris, the frame service, a Trajectory, a LinkBudget, an Occluder); lnss::pipeline
+// builds them from a scene (pipeline::observe).
+//
+//   auto tables = std::make_shared<const SharedTables>(sources, start, stop);
+//   VisibilityModel model(tables, lnss_trajectory, link_budget, settings);
+//   Timeline tl = computeTimeline(model, occluder, step_s, duration_s);
 //   tl.metrics.visible_ge1_percent ...
 #pragma once
 
@@ -23,7 +28,10 @@
 #include <string>
 #include <vector>
 
-#include "lnss/context/context.hpp"
+#include "lnss/ephem/ephemeris.hpp"
+#include "lnss/frames/frames.hpp"
+#include "lnss/gnss/orbit_provider.hpp"
+#include "lnss/gnss/satellite_catalog.hpp"
 #include "lnss/frames/rotation_table.hpp"
 #include "lnss/link/link_budget.hpp"
 #include "lnss/orbit/trajectory.hpp"
@@ -70,15 +78,25 @@ class UniformHermiteTable {
   std::vector<PosVel> n_;
 };
 
+//! What the shared tables are sampled from (references: used during construction only).
+struct TableSources {
+  const gnss::GpsOrbitProvider& gps_orbits;   //!< ECEF (ITRF) states by PRN
+  std::vector<gnss::GpsSatellite> satellites; //!< the constellation, in PRN order
+  const Ephemeris& ephemeris;                 //!< geocentric Moon and Sun
+  const FrameService& frames;                 //!< Earth and Moon attitudes
+  FrameId earth_fixed = FrameId::ITRF;        //!< the Earth mesh's frame (must be ITRF)
+  FrameId moon_fixed = FrameId::MoonME;       //!< the Moon mesh's frame
+};
+
 /*! What every LNSS orbit of a run shares, sampled once over [start, stop] (seconds from
  *  start): the GPS states (GCRF), the geocentric Moon and Sun, and the Earth and Moon attitudes
  *  (body-fixed -> GCRF). Immutable after construction; build it once and hand it to the
  *  VisibilityModel of each orbit. */
-struct EnvironmentTables {
-  EnvironmentTables(const Context& ctx, const Epoch& start, const Epoch& stop, double gps_node_step_s = 300.0);
+struct SharedTables {
+  SharedTables(const TableSources& sources, const Epoch& start, const Epoch& stop, double gps_node_step_s = 300.0);
   Epoch start, stop;
   double gps_node_step_s;
-  std::vector<GpsSatellite> sats;
+  std::vector<gnss::GpsSatellite> sats;
   std::vector<UniformHermiteTable> gps;  //!< GCRF
   UniformHermiteTable moon, sun;         //!< geocentric, GCRF
   RotationTable earth_rot, moon_rot;     //!< body-fixed -> GCRF, from their own origin (start - 1 h)
@@ -89,36 +107,53 @@ struct EnvironmentTables {
 
  private:
   struct Bodies;  // the Moon, Sun and attitude tables, built concurrently
-  EnvironmentTables(const Context& ctx, const Epoch& start, const Epoch& stop, double gps_node_step_s, Bodies&& b);
+  SharedTables(const TableSources& sources, const Epoch& start, const Epoch& stop, double gps_node_step_s, Bodies&& b);
+};
+
+/*! The narrow view of a line-of-sight model that the timeline stages need: lines and link
+ *  budgets of every satellite at a time, and the receiver's tracking rule. VisibilityModel is
+ *  the product's; tests drive the stages with analytic ones (no scene, no mesh). Evaluation
+ *  must be const and thread-safe. */
+class LineModel {
+ public:
+  virtual ~LineModel() = default;
+  virtual std::size_t satelliteCount() const = 0;
+  //! All satellites at origin + t_s without the Earth/Moon test; `poses` receives the body
+  //! poses for the occluder and `out[k].block` is None or GpsBody.
+  virtual void evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses) const = 0;
+  //! One satellite, likewise.
+  virtual LosSample evaluateLine(double t_s, std::size_t sat, shapes::EpochPoses& poses) const = 0;
+  virtual double cn0ThresholdDbhz() const = 0;     //!< [dB-Hz] trackable above it
+  virtual double minTrackDuration_s() const = 0;   //!< [s] an access lasts at least this long
+  virtual double refineTolerance_s() const = 0;    //!< [s] event edges to this width
+  //! trackable = unblocked and C/N0 above the threshold.
+  bool trackable(const LosSample& s) const { return s.block == Block::None && s.link.cn0_dbhz > cn0ThresholdDbhz(); }
 };
 
 //! One LNSS orbit's lines of sight: the shared tables, the LNSS trajectory, and the link
 //! budget. Evaluation is const (thread-safe); the Occluder passed in carries the poses.
-class VisibilityModel {
+class VisibilityModel final : public LineModel {
  public:
-  VisibilityModel(const Context& ctx, const orbit::Trajectory& lnss_mci, const link::LinkBudget& link,
-                  const Epoch& start, const Epoch& stop, VisibilitySettings settings = {});
-  //! With tables already built (several orbits, one run); [env->start, env->stop] is the run.
-  VisibilityModel(std::shared_ptr<const EnvironmentTables> env, const orbit::Trajectory& lnss_mci,
+  //! With the run's shared tables; [tables->start, tables->stop] is the run.
+  VisibilityModel(std::shared_ptr<const SharedTables> tables, const orbit::Trajectory& lnss_mci,
                   const link::LinkBudget& link, VisibilitySettings settings = {});
-  std::size_t satelliteCount() const { return env_->sats.size(); }
-  const std::vector<GpsSatellite>& satellites() const { return env_->sats; }
+  std::size_t satelliteCount() const override { return env_->sats.size(); }
+  const std::vector<gnss::GpsSatellite>& satellites() const { return env_->sats; }
   const Epoch& origin() const { return env_->start; }
   const link::LinkBudget& link() const { return link_; }
   const VisibilitySettings& settings() const { return settings_; }
   //! All satellites at reception time origin + t_s, without the Earth/Moon test; `poses`
   //! receives the body poses for it and `out[k].block` is None or GpsBody. Thread-safe.
-  void evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses) const;
+  void evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses) const override;
   //! All satellites at reception time origin + t_s (poses the occluder once).
   void evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const;
   //! One satellite (poses the occluder).
   LosSample evaluateOne(double t_s, std::size_t sat, shapes::Occluder& occ) const;
   //! One satellite without the Earth/Moon test (block None or GpsBody) and its poses; thread-safe.
-  LosSample evaluateLine(double t_s, std::size_t sat, shapes::EpochPoses& poses) const;
-  //! trackable = unblocked and C/N0 above the receiver threshold.
-  bool trackable(const LosSample& s) const {
-    return s.block == Block::None && s.link.cn0_dbhz > link_.receiver().cn0_threshold_dbhz;
-  }
+  LosSample evaluateLine(double t_s, std::size_t sat, shapes::EpochPoses& poses) const override;
+  double cn0ThresholdDbhz() const override { return link_.receiver().cn0_threshold_dbhz; }
+  double minTrackDuration_s() const override { return link_.receiver().min_track_duration_s; }
+  double refineTolerance_s() const override { return settings_.refine_tolerance_s; }
   PosVel lnssGcrf(double t_s) const;
   PosVel gpsGcrf(std::size_t sat, double t_s) const;
 
@@ -127,7 +162,7 @@ class VisibilityModel {
   LosSample line(double t_s, std::size_t sat, const PosVel& lnss, const Eigen::Vector3d& sun_m,
                  shapes::Occluder* occ_single) const;
   Eigen::Vector3d sunAt(double t_s) const;
-  std::shared_ptr<const EnvironmentTables> env_;
+  std::shared_ptr<const SharedTables> env_;
   const orbit::Trajectory& lnss_;  //!< MoonInertial
   const link::LinkBudget& link_;
   VisibilitySettings settings_;
@@ -165,7 +200,7 @@ struct Timeline {
   double step_s = 60.0;
   int epochs = 0;
   double duration_s = 0.0;
-  std::vector<GpsSatellite> sats;
+  std::vector<gnss::GpsSatellite> sats;
   //! What the schedule carries of one line (80-byte rows: a 61-day run keeps ~1.4 M).
   struct RowTerms {
     double cn0_dbhz = 0.0, range_m = 0.0, range_rate_mps = 0.0;
@@ -189,12 +224,8 @@ struct Timeline {
   std::size_t lines_of_sight = 0;        //!< evaluated (grid + refinement)
 };
 
-/*! Writes DIR/schedule.csv (docs/schedule-format.md), DIR/intervals.csv, DIR/timeline.csv
- *  and DIR/summary.json, each through a temporary name and a rename. `provenance` goes into
- *  the summary as is. Returns the summary. */
-nlohmann::json writeOutputs(const Timeline& tl, const std::filesystem::path& dir, const nlohmann::json& provenance);
 //! DIR/intervals.csv, DIR/timeline.csv and (with_schedule) DIR/schedule.csv, streamed, each
-//! through a temporary name and a rename: writeOutputs without the summary. DIR must exist.
+//! through a temporary name and a rename (the summary: pipeline::writeObservation). DIR must exist.
 void writeTimelineFiles(const Timeline& tl, const std::filesystem::path& dir, bool with_schedule);
 /*! One schedule.csv row (the timing module's row type: the file's units and columns), each
  *  value quantized to its column's resolution (docs/schedule-format.md), so that writing it and
@@ -207,20 +238,69 @@ double quantize(double v, int decimals);
 //! schedule-range values (how schedule.csv writes its columns).
 void appendFixed(std::string& out, double v, int decimals);
 
-//! Rewrites DIR/summary.json atomically.
-void writeSummary(const nlohmann::json& summary, const std::filesystem::path& dir);
 std::string scheduleCsv(const Timeline& tl);
 std::string intervalsCsv(const Timeline& tl);
 std::string timelineCsv(const Timeline& tl);
+//! The timeline's grid, metrics, counts and stage times (the core of every visibility summary).
 nlohmann::json summaryJson(const Timeline& tl);
-inline constexpr const char* kScheduleFormat = "lnss-schedule/1";
+//! The schedule format written: /2 is /1 with every t_s in fixed notation (never `1e+05`); the
+//! header is the same, and the reader takes both (timing::parseSchedule).
+inline constexpr const char* kScheduleFormat = "lnss-schedule/2";
 
 //! Which lines of sight a Timeline keeps as rows: every unblocked one (schedule.csv), or only
 //! those trackable on the grid, the superset of the visible ones (a study's filter input).
 enum class TimelineRows { Unblocked, Trackable };
 
-//! Runs the grid [0, duration] every step (both ends included), refines, applies the
-//! tracking rule and computes the metrics.
+// ---- the timeline in stages ------------------------------------------------------------------
+// 1. scanGrid: every grid epoch, all satellites: lines and link budgets in parallel, one
+//    occlusion batch per chunk of epochs; what is trackable and above the threshold per epoch.
+// 2. findEdges + refineEdges: every change of the trackable state between two grid epochs,
+//    narrowed by bisection to the model's tolerance (all edges halve together, one occlusion
+//    batch per halving).
+// 3. accessIntervals: the trackable spans per satellite from the edges, and the access intervals
+//    (those lasting the minimum tracking duration).
+// 4. computeMetrics: the visible flag of each row, counts per epoch, the causes of empty
+//    epochs and the grid and exact metrics.
+
+//! Stage 1's result: per epoch i and satellite k, index i * sats + k.
+struct GridScan {
+  std::size_t epochs = 0, sats = 0;
+  double step_s = 60.0;
+  std::vector<std::uint8_t> trackable;        //!< unblocked and above the threshold
+  std::vector<std::uint8_t> above;            //!< above the threshold and not through the GPS bus
+  std::vector<std::uint8_t> unblocked_count;  //!< per epoch
+  std::vector<Timeline::Row> rows;            //!< as Timeline::rows (visible not yet set)
+  std::size_t lines_of_sight = 0;
+};
+GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, std::size_t epochs, TimelineRows rows);
+
+//! A change of one satellite's trackable state inside [lo_s, hi_s].
+struct EdgeBracket {
+  std::size_t sat = 0;
+  double lo_s = 0.0, hi_s = 0.0;
+  bool before = false;  //!< the state at lo_s (the state at hi_s is !before)
+  double edge_s() const { return 0.5 * (lo_s + hi_s); }
+};
+//! Every change between consecutive grid epochs, by satellite, then time.
+std::vector<EdgeBracket> findEdges(const GridScan& scan);
+//! Bisects every bracket to the model's refine tolerance; returns the lines of sight evaluated.
+std::size_t refineEdges(const LineModel& model, shapes::Occluder& occ, std::vector<EdgeBracket>& edges);
+
+//! Per satellite: the trackable spans on [0, (epochs - 1) step] from the refined edges, and the
+//! access intervals among them (at least `min_track_s` long).
+void accessIntervals(const GridScan& scan, const std::vector<EdgeBracket>& edges, double min_track_s,
+                     std::vector<IntervalSet>& trackable, std::vector<IntervalSet>& access);
+
+//! Stage 4 on a timeline whose rows, trackable and access sets are filled: sets rows[].visible,
+//! visible_count, cause and metrics.
+void computeMetrics(const GridScan& scan, Timeline& tl);
+
+//! All four stages on a grid [0, duration] every step (both ends included); start and sats are
+//! left for the caller (computeTimeline fills them from a VisibilityModel).
+Timeline assembleTimeline(const LineModel& model, shapes::Occluder& occ, double step_s, double duration_s,
+                          TimelineRows rows = TimelineRows::Unblocked);
+
+//! The timeline of a VisibilityModel: assembleTimeline with the model's origin and satellites.
 Timeline computeTimeline(const VisibilityModel& model, shapes::Occluder& occ, double step_s, double duration_s,
                          TimelineRows rows = TimelineRows::Unblocked);
 

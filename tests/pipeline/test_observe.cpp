@@ -1,4 +1,5 @@
-// The visibility timeline on the paper's scenes, over short spans: event edges against a
+// The observe stage: the visibility timeline on the paper's scenes (pipeline::Environment,
+// real meshes), over short spans: event edges against a
 // brute-force 1 ms scan, light time and range rate against their definitions, the tracking
 // rule, grid vs exact metrics, the attitude tables against the frame service, and the
 // schedule written and read back exactly.
@@ -14,6 +15,8 @@
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/timing/schedule.hpp"
+#include "lnss/pipeline/body_shapes.hpp"
+#include "lnss/pipeline/environment.hpp"
 #include "lnss/visibility/visibility.hpp"
 
 using namespace lnss;
@@ -23,22 +26,29 @@ namespace {
 
 struct VisRun {
   scene::SceneSettings scene;
-  std::unique_ptr<Context> ctx;
+  std::unique_ptr<pipeline::Environment> ctx;
+  std::unique_ptr<pipeline::BodyShapes> bodies;
   std::unique_ptr<orbit::Trajectory> traj;
   std::unique_ptr<VisibilityModel> model;
   std::unique_ptr<shapes::Occluder> occ;
   Timeline tl;
 };
 
-VisRun make(const std::string& name, double hours, Context::OcclusionEngine engine = Context::OcclusionEngine::Embree) {
+TableSources sources(const VisRun& r) {
+  return {r.ctx->gpsOrbits(), r.ctx->gps(), r.ctx->ephemeris(), r.ctx->frames(), r.bodies->earth.frame, r.bodies->moon.frame};
+}
+
+VisRun make(const std::string& name, double hours, pipeline::OcclusionEngine engine = pipeline::OcclusionEngine::Embree) {
   VisRun r;
   r.scene = scene::loadScene(std::string(LNSS_SOURCE_DIR) + "/scenes/" + name + ".toml");
   r.scene.scenario.duration = Duration::hours(hours);
-  r.ctx = std::make_unique<Context>(r.scene);
+  r.ctx = std::make_unique<pipeline::Environment>(r.scene);
+  r.bodies = std::make_unique<pipeline::BodyShapes>(pipeline::buildBodyShapes(r.scene));
   const Epoch a = r.scene.scenario.start, b = a + r.scene.scenario.duration;
-  r.traj = std::make_unique<orbit::Trajectory>(r.ctx->lnssTrajectory(r.scene.lnss.front(), a, b, Duration::seconds(60)));
-  r.model = std::make_unique<VisibilityModel>(*r.ctx, *r.traj, r.ctx->linkBudget(), a, b);
-  r.occ = r.ctx->makeOccluder(engine);
+  r.traj = std::make_unique<orbit::Trajectory>(r.ctx->lnss(r.scene.lnss.front().name).propagate(a, b, Duration::seconds(60)));
+  r.model = std::make_unique<VisibilityModel>(std::make_shared<const SharedTables>(sources(r), a, b), *r.traj,
+                                              r.ctx->linkBudget());
+  r.occ = pipeline::makeOccluder(engine, *r.bodies);
   r.tl = computeTimeline(*r.model, *r.occ, 60.0, hours * 3600.0);
   return r;
 }
@@ -187,13 +197,13 @@ TEST(Visibility, TrackableRowsKeepEveryVisibleRow) {
   }
 }
 
-// Oracle: the Context's ephemeris at the midpoints between table nodes (where the cubic
+// Oracle: the Environment's ephemeris at the midpoints between table nodes (where the cubic
 // Hermite error peaks). The Moon table (1800 s nodes) must stay within 5 mm, 1/50 of the GPS
 // tables' 0.25 m. Measured 2.75 mm (0.45 mm with 600 s nodes, 1.38 mm with 1200 s: the error
 // grows ~h, not h^4, so ERFA's velocity is not exactly the derivative of its position).
 TEST(Visibility, MoonTableReproducesTheEphemeris) {
   VisRun& r = llo();
-  const EnvironmentTables env(*r.ctx, r.tl.start, r.tl.start + Duration::days(2), 300.0);
+  const SharedTables env(sources(r), r.tl.start, r.tl.start + Duration::days(2), 300.0);
   double worst_m = 0;
   for (double t = 900.0; t < 2 * 86400.0; t += 1800.0) {
     const PosVel want = r.ctx->bodyState(Body::Moon, Body::Earth, r.tl.start + Duration::seconds(t));
@@ -213,12 +223,12 @@ TEST(Visibility, MoonTableReproducesTheEphemeris) {
 // being read an hour off (their nodes start an hour before the run).
 TEST(Visibility, GpsTablesReproduceTheProvider) {
   VisRun& r = llo();
-  const EnvironmentTables env(*r.ctx, r.tl.start, r.tl.start + Duration::days(2));
+  const SharedTables env(sources(r), r.tl.start, r.tl.start + Duration::days(2));
   // The Earth and Moon attitudes themselves, against the frame service at the same epochs.
   for (double t : {0.0, 4321.0, 86400.0}) {
     const Epoch e = r.tl.start + Duration::seconds(t);
     EXPECT_LT((env.earthRotation(t) - r.ctx->frames().rotation(FrameId::ITRF, FrameId::GCRF, e)).norm(), 1e-8);
-    EXPECT_LT((env.moonRotation(t) - r.ctx->frames().rotation(r.ctx->moonMesh().frame, FrameId::GCRF, e)).norm(), 1e-8);
+    EXPECT_LT((env.moonRotation(t) - r.ctx->frames().rotation(r.bodies->moon.frame, FrameId::GCRF, e)).norm(), 1e-8);
   }
   const Eigen::Vector3d w(0, 0, 7.292115e-5);
   double worst_m = 0, worst_mps = 0;
@@ -287,7 +297,7 @@ TEST(Visibility, FixedDecimalWriterMatchesToChars) {
 // < 0.3 s of LLO motion per edge), so the exact coverage agrees to 0.05 %.
 TEST(Visibility, AnalyticAndEmbreeEnginesAgree) {
   VisRun& e = llo();
-  VisRun a = make("llo", 12.0, Context::OcclusionEngine::Analytic);
+  VisRun a = make("llo", 12.0, pipeline::OcclusionEngine::Analytic);
   EXPECT_NEAR(a.tl.metrics.visible_ge1_percent_exact, e.tl.metrics.visible_ge1_percent_exact, 0.05);
   EXPECT_NEAR(a.tl.metrics.visible_ge4_percent_exact, e.tl.metrics.visible_ge4_percent_exact, 0.05);
   EXPECT_EQ(a.tl.metrics.access_intervals, e.tl.metrics.access_intervals);

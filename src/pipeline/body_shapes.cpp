@@ -1,0 +1,76 @@
+#include "lnss/pipeline/body_shapes.hpp"
+
+#include "lnss/core/error.hpp"
+#include "lnss/shapes/analytic_occluder.hpp"
+#include "lnss/shapes/builders.hpp"
+#include "lnss/shapes/cgal_occluder.hpp"
+#include "lnss/shapes/dem.hpp"
+#include "lnss/shapes/embree_occluder.hpp"
+#include "lnss/shapes/mesh_check.hpp"
+#include "lnss/shapes/mesh_io.hpp"
+
+namespace lnss::pipeline {
+
+BodyShapes buildBodyShapes(const scene::SceneSettings& scene) {
+  const scene::ShapesChoice& sh = scene.shapes;
+  BodyShapes b;
+  b.earth_grazing_altitude_m = sh.earth_grazing_altitude_m;
+  b.earth = shapes::tessellateEllipsoid(shapes::kWgs84A_m, shapes::kWgs84B_m, sh.earth_mesh_level, FrameId::ITRF,
+                                        sh.earth_grazing_altitude_m);
+  switch (sh.moon) {
+    case scene::ShapesChoice::Moon::Sphere:
+      b.moon = shapes::tessellateSphere(shapes::kMoonMeanRadius_m, sh.moon_mesh_level, FrameId::MoonME);
+      break;
+    case scene::ShapesChoice::Moon::Dem: {
+      b.files.push_back(loadedFile("moon_dem_label", sh.moon_dem));
+      const shapes::Dem dem = shapes::readPds3Dem(sh.moon_dem);
+      b.moon = shapes::demToMesh(dem, sh.moon_dem_decimation, FrameId::MoonME);
+      break;
+    }
+    case scene::ShapesChoice::Moon::Mesh: {
+      b.files.push_back(loadedFile("moon_mesh", sh.moon_mesh));
+      shapes::MeshImportSettings mi;
+      mi.unit_m = sh.moon_mesh_unit_m;
+      mi.frame = sh.moon_mesh_frame;
+      b.moon = shapes::importMesh(sh.moon_mesh, mi);
+      break;
+    }
+  }
+  for (auto [mesh, radius_m] : {std::pair{&b.earth, shapes::kWgs84A_m}, std::pair{&b.moon, shapes::kMoonMeanRadius_m}}) {
+    const shapes::MeshReport rep = shapes::checkMesh(*mesh, /*repair=*/true, radius_m);
+    for (const std::string& r : rep.repairs) b.repairs.push_back(mesh->name + ": " + r);
+  }
+  return b;
+}
+
+nlohmann::json BodyShapes::provenance() const {
+  return {{"earth", earth.name + ", " + std::to_string(earth.size()) + " triangles"},
+          {"moon", moon.name + ", " + std::to_string(moon.size()) + " triangles"},
+          {"earth_grazing_altitude_m", earth_grazing_altitude_m},
+          {"mesh_repairs", repairs},
+          {"files", toJson(files)}};
+}
+
+OcclusionEngine occlusionEngineFromString(std::string_view name) {
+  if (name == "analytic") return OcclusionEngine::Analytic;
+  if (name == "embree") return OcclusionEngine::Embree;
+  if (name == "cgal") return OcclusionEngine::Cgal;
+  throw UsageError("--engine: expected embree, analytic or cgal, got '" + std::string(name) + "'");
+}
+
+std::unique_ptr<shapes::Occluder> makeOccluder(OcclusionEngine engine, const BodyShapes& bodies) {
+  switch (engine) {
+    case OcclusionEngine::Analytic: {
+      shapes::AnalyticOccluderSettings a;
+      a.earth_inflation_m = bodies.earth_grazing_altitude_m;
+      return std::make_unique<shapes::AnalyticOccluder>(a);
+    }
+    case OcclusionEngine::Embree:
+      return std::make_unique<shapes::EmbreeOccluder>(bodies.earth, bodies.moon, shapes::EmbreeOccluderSettings{});
+    case OcclusionEngine::Cgal:
+      return std::make_unique<shapes::CgalAabbOccluder>(bodies.earth, bodies.moon);
+  }
+  throw UsageError("makeOccluder: unknown engine");
+}
+
+}  // namespace lnss::pipeline

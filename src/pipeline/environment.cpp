@@ -1,0 +1,319 @@
+#include "lnss/pipeline/environment.hpp"
+
+#include "lnss/core/units.hpp"
+
+#include <openssl/evp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "lnss/core/error.hpp"
+#include "lnss/gnss/almanac.hpp"
+#include "lnss/gnss/rinex_nav.hpp"
+#include "lnss/gnss/sp3.hpp"
+#include "lnss/gnss/tle.hpp"
+#include "lnss/gnss/tle_constellation.hpp"
+
+#ifndef LNSS_VERSION
+#define LNSS_VERSION "0.0.0"
+#endif
+
+namespace lnss::pipeline {
+namespace {
+
+// Provider wrapper that hides PRNs the scene excludes or that fail the health filter.
+class FilteredOrbits final : public gnss::GpsOrbitProvider {
+ public:
+  FilteredOrbits(std::unique_ptr<gnss::GpsOrbitProvider> inner, std::vector<int> keep)
+      : inner_(std::move(inner)), keep_(std::move(keep)) {}
+  PosVel stateEcef(int prn, const Epoch& t) const override {
+    require(prn);
+    return inner_->stateEcef(prn, t);
+  }
+  void statesEcef(std::span<const int> prns, const Epoch& t, std::span<PosVel> out) const override {
+    for (const int prn : prns) require(prn);
+    inner_->statesEcef(prns, t, out);
+  }
+  std::vector<int> prns() const override { return keep_; }
+
+ private:
+  void require(int prn) const {
+    if (!std::binary_search(keep_.begin(), keep_.end(), prn))
+      throw CoverageError("the scene's GPS constellation", "G" + std::to_string(prn), "PRN excluded");
+  }
+  std::unique_ptr<gnss::GpsOrbitProvider> inner_;
+  std::vector<int> keep_;
+};
+
+}  // namespace
+
+std::string sha256File(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "a readable file", "cannot open it to checksum");
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
+  std::vector<char> buf(1 << 16);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    if (in.gcount() > 0) EVP_DigestUpdate(ctx, buf.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  EVP_DigestFinal_ex(ctx, md, &n);
+  EVP_MD_CTX_free(ctx);
+  std::string hex;
+  char b[3];
+  for (unsigned int i = 0; i < n; ++i) {
+    std::snprintf(b, sizeof b, "%02x", md[i]);
+    hex += b;
+  }
+  return hex;
+}
+
+LoadedFile loadedFile(const std::string& role, const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  return {role, path.string(), sha256File(path.string()), ec ? 0 : size};
+}
+
+nlohmann::json toJson(const std::vector<LoadedFile>& files) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const LoadedFile& f : files)
+    out.push_back({{"role", f.role}, {"path", f.path}, {"sha256", f.sha256}, {"size_bytes", f.size_bytes}});
+  return out;
+}
+
+Environment::~Environment() = default;
+
+void Environment::record(const std::string& role, const std::filesystem::path& path) {
+  files_.push_back(loadedFile(role, path));
+}
+
+Environment::Environment(const scene::SceneSettings& scene) : scene_(scene) {
+  scene_.validate();
+  if (!scene_.file.empty() && std::filesystem::is_regular_file(scene_.file)) record("scene", scene_.file);
+
+  EphemerisSettings es;
+  es.backend = scene_.ephemeris.backend == scene::EphemerisChoice::Backend::SwissEph
+                   ? EphemerisSettings::Backend::SwissEph
+                   : EphemerisSettings::Backend::Erfa;
+  es.swiss_ephemeris_dir = scene_.ephemeris.swiss_ephemeris_dir.string();
+  ephemeris_ = makeEphemeris(es);
+  if (es.backend == EphemerisSettings::Backend::SwissEph) {
+    for (const char* f : {"semo_18.se1", "sepl_18.se1"}) record("ephemeris", scene_.ephemeris.swiss_ephemeris_dir / f);
+  }
+  body_states_ = std::make_unique<EphemerisBodyStates>(*ephemeris_);
+  frames_ = std::make_unique<FrameService>(*body_states_, scene_.earth_orientation);
+
+  // ---- GPS constellation -------------------------------------------------------------------
+  const scene::ConstellationSettings& cs = scene_.constellation;
+  using Src = scene::ConstellationSettings::Source;
+  const std::string file = cs.file.string();
+  record("constellation", cs.file);
+  std::map<int, gnss::GpsSatellite> sats;
+  std::vector<gnss::CatalogEntry> catalog;
+  if (!cs.satellite_catalog.empty()) {
+    record("satellite_catalog", cs.satellite_catalog);
+    catalog = gnss::readSatelliteCatalog(cs.satellite_catalog.string());
+  }
+  auto fromCatalog = [&](int prn, gnss::GpsSatellite& s) {
+    for (const gnss::CatalogEntry& e : catalog) {
+      if (e.prn == prn) {
+        s.svn = s.svn ? s.svn : e.svn;
+        if (s.block == gnss::GpsBlock::Unknown) s.block = e.block;
+        if (s.name.empty()) s.name = e.name;
+      }
+    }
+  };
+  // Sources without block information (RINEX, SP3) take it from the catalogue, if any.
+  auto adoptPrns = [&](const gnss::GpsOrbitProvider& p) {
+    for (int prn : p.prns()) {
+      gnss::GpsSatellite s{prn, 0, gnss::GpsBlock::Unknown, {}};
+      fromCatalog(prn, s);
+      sats[prn] = s;
+    }
+  };
+  std::unique_ptr<gnss::GpsOrbitProvider> orbits;
+  switch (cs.source) {
+    case Src::Tle: {
+      auto tle = std::make_unique<gnss::TleConstellation>(gnss::readTleFile(cs.file), catalog, scene_.earth_orientation);
+      for (int prn : tle->prns()) {
+        const gnss::CatalogEntry& e = tle->entry(prn);
+        sats[prn] = {prn, e.svn, e.block, e.name};
+      }
+      orbits = std::move(tle);
+      constellation_model_ = "TLE + SGP4/SDP4 (TEME -> ITRF via GMST82), propagated from each TLE epoch";
+      break;
+    }
+    case Src::Yuma:
+    case Src::Sem: {
+      gnss::AlmanacReadOptions opt;
+      opt.week_reference = scene_.scenario.start;
+      opt.healthy_only = cs.healthy_only;
+      auto recs = gnss::readAlmanac(file, cs.source == Src::Yuma ? gnss::AlmanacFormat::Yuma : gnss::AlmanacFormat::Sem, opt);
+      for (const gnss::AlmanacRecord& r : recs) {
+        gnss::GpsSatellite s{r.prn, r.svn, gnss::blockFromSemConfig(r.config_code), {}};
+        fromCatalog(r.prn, s);
+        sats[r.prn] = s;
+      }
+      orbits = std::make_unique<gnss::AlmanacConstellation>(std::move(recs));
+      constellation_model_ = "GPS almanac, IS-GPS-200 Table 20-IV almanac orbit";
+      break;
+    }
+    case Src::Rinex: {
+      gnss::RinexNavFile nav = gnss::readRinexNav(file);
+      gnss::BroadcastConstellationOptions opt;
+      opt.healthy_only = cs.healthy_only;
+      auto bc = std::make_unique<gnss::BroadcastConstellation>(std::move(nav.ephemerides), opt);
+      adoptPrns(*bc);
+      orbits = std::move(bc);
+      constellation_model_ = "RINEX broadcast ephemeris, IS-GPS-200 Table 20-IV";
+      break;
+    }
+    case Src::Sp3: {
+      auto sp3 = std::make_unique<gnss::Sp3Table>(gnss::readSp3(file));
+      adoptPrns(*sp3);
+      orbits = std::move(sp3);
+      constellation_model_ = "SP3 precise orbit, Lagrange interpolation";
+      break;
+    }
+  }
+  std::vector<int> keep;
+  for (const auto& [prn, s] : sats) {
+    if (std::find(cs.exclude_prns.begin(), cs.exclude_prns.end(), prn) != cs.exclude_prns.end()) continue;
+    keep.push_back(prn);
+    gps_.push_back(s);
+  }
+  if (cs.expected_count && static_cast<int>(gps_.size()) != *cs.expected_count) {
+    throw InputError(scene_.file.string(), 0, "constellation.expected_count",
+                     std::to_string(*cs.expected_count) + " GPS satellites",
+                     "the constellation file gives " + std::to_string(gps_.size()));
+  }
+  gps_orbits_ = std::make_unique<FilteredOrbits>(std::move(orbits), std::move(keep));
+
+  // ---- LNSS orbit inputs: read (and so check) every file before any long computation -----
+  const scene::PropagationChoice& p = scene_.propagation;
+  orbit::ForceModelSettings fs;
+  fs.gravity_file = p.gravity_file;
+  if (p.gravity_degree) fs.degree = *p.gravity_degree;
+  fs.order = p.gravity_order.value_or(fs.degree);
+  fs.earth = p.earth_third_body;
+  fs.sun = p.sun_third_body;
+  fs.srp = p.solar_radiation_pressure;
+  fs.srp_area_m2 = p.srp_area_m2;
+  fs.mass_kg = p.mass_kg;
+  fs.cr = p.reflectivity_cr;
+  fs.validate();
+  orbit::GravityField field = fs.gravity_file.empty() ? orbit::defaultLunarGravity()
+                                                      : orbit::readGravityFile(fs.gravity_file);
+  if (!fs.gravity_file.empty()) record("gravity_field", fs.gravity_file);
+  if (fs.degree > field.degree || fs.order > field.order) {
+    throw InputError(scene_.file.string(), 0, "propagation.gravity_degree",
+                     "a degree/order the field has (" + std::to_string(field.degree) + "x" +
+                         std::to_string(field.order) + ")",
+                     "got " + std::to_string(fs.degree) + "x" + std::to_string(fs.order));
+  }
+  gravity_ = field.truncated(fs.degree, fs.order);
+  // ---- link budget: GPS transmit antennas per block and the LNSS receiver -----------------
+  const scene::GpsAntennaChoice& ga = scene_.gps_antennas;
+  link::GpsTransmitters tx;
+  if (ga.model_file.empty()) {
+    tx = link::defaultGpsTransmitters();
+  } else {
+    record("gps_antenna_model", ga.model_file);
+    tx = link::readGpsTransmitters(ga.model_file);
+  }
+  for (const auto& [block, o] : ga.overrides) {
+    record("gps_antenna_pattern:" + block, o.pattern_file);
+    const int idx = block == "IIR" ? 0 : block == "IIR-M" ? 1 : block == "IIF" ? 2 : 3;
+    tx.blocks[idx].pattern = link::readPatternFile(o.pattern_file, o.offset_db);
+    tx.sources[idx] = o.pattern_file.string();
+  }
+  for (link::Transmitter& t : tx.blocks) t.tx_power_dbw += ga.tx_power_offset_db;
+  const link::ReceiverSettings& rs = scene_.receiver;
+  std::shared_ptr<const link::AntennaPattern> rx;
+  if (!rs.pattern_file.empty()) {
+    record("receiver_pattern", rs.pattern_file);
+    rx = link::readPatternFile(rs.pattern_file);
+  } else {
+    rx = std::make_shared<link::ParabolicBeamPattern>(rs.boresight_gain_dbi, rs.beamwidth_3db_deg * units::kDegree,
+                                                      rs.sidelobe_floor_dbi, scene_.file.string() + " [receiver]");
+  }
+  link_ = std::make_unique<link::LinkBudget>(std::move(tx), std::move(rx), rs);
+
+  // ---- LNSS orbits: an OEM file is read (and so checked) here ------------------------------
+  orbit::PropagatorSettings ps;
+  ps.abs_tol_m = p.abs_tol_m;
+  ps.rel_tol = p.rel_tol;
+  dynamics_ = std::make_unique<const OrbitDynamics>(OrbitDynamics{
+      *ephemeris_, *frames_, gravity_, fs, ps, p.model == scene::PropagationChoice::Model::TwoBody, scene_.file.string()});
+  for (const scene::LnssSatellite& o : scene_.lnss) {
+    if (const auto* oem = std::get_if<scene::OemOrbit>(&o.orbit)) record("oem:" + o.name, oem->file);
+    orbits_.push_back(makeLnssOrbit(o, *dynamics_));
+  }
+}
+
+const LnssOrbit& Environment::lnss(std::string_view name) const {
+  for (const auto& o : orbits_)
+    if (o->name() == name) return *o;
+  std::string known;
+  for (const auto& o : orbits_) known += (known.empty() ? "" : ", ") + o->name();
+  throw InputError(scene_.file.string(), 0, "satellite", "an LNSS satellite of the scene: " + known,
+                   "got '" + std::string(name) + "'");
+}
+
+StateVector computeState(const Environment& env, std::string_view name, const Epoch& t, FrameId frame) {
+  if (name.size() == 3 && (name[0] == 'G' || name[0] == 'g') && std::isdigit(static_cast<unsigned char>(name[1])) &&
+      std::isdigit(static_cast<unsigned char>(name[2]))) {
+    const int prn = (name[1] - '0') * 10 + (name[2] - '0');
+    for (const gnss::GpsSatellite& s : env.gps())
+      if (s.prn == prn)
+        return env.frames().convert(StateVector{t, FrameId::ITRF, env.gpsOrbits().stateEcef(prn, t)}, frame);
+  }
+  const scene::SceneSettings& sc = env.scene();
+  const scene::LnssSatellite* sat = nullptr;
+  try {
+    sat = &sc.resolveLnss(name);
+  } catch (const InputError&) {
+    std::string known;
+    for (const auto& o : sc.lnss) known += (known.empty() ? "" : ", ") + o.name;
+    for (const gnss::GpsSatellite& s : env.gps()) known += (known.empty() ? "" : ", ") + s.id();
+    throw InputError(sc.file.string(), 0, "satellite", "a satellite of the scene: " + known, "got '" + std::string(name) + "'");
+  }
+  const PosVel mci = env.lnss(sat->name).propagateTo(t);
+  return env.frames().convert(StateVector{t, FrameId::MoonInertial, mci}, frame);
+}
+
+nlohmann::json Environment::provenance() const {
+  const EopSettings& eop = scene_.earth_orientation;
+  return {{"lnss_version", LNSS_VERSION},
+          {"scene", scene_.file.string()},
+          {"files", toJson(files_)},
+          {"ephemeris", std::string(ephemeris_->name())},
+          {"constellation", constellation_model_},
+          {"lnss_orbit_models", [&] {
+             nlohmann::json m = nlohmann::json::object();
+             for (const auto& o : orbits_) m[o->name()] = o->model();
+             return m;
+           }()},
+          {"link", [&] {
+             const link::ReceiverSettings& r = link_->receiver();
+             nlohmann::json blocks = nlohmann::json::object();
+             const char* names[4] = {"IIR", "IIR-M", "IIF", "III"};
+             for (int i = 0; i < 4; ++i)
+               blocks[names[i]] = {{"tx_power_dbw", link_->transmitters().blocks[i].tx_power_dbw},
+                                   {"pattern", link_->transmitters().blocks[i].pattern->describe()}};
+             return nlohmann::json{{"gps_blocks", blocks},
+                                   {"receiver_pattern", link_->receivePattern().describe()},
+                                   {"system_noise_temperature_k", r.system_noise_temperature_k},
+                                   {"losses_db", r.losses_db},
+                                   {"cn0_threshold_dbhz", r.cn0_threshold_dbhz},
+                                   {"min_track_duration_s", r.min_track_duration_s}};
+           }()},
+          {"earth_orientation", {{"ut1_minus_utc_s", eop.ut1_minus_utc_s},
+                                 {"xp_rad", eop.xp_rad}, {"yp_rad", eop.yp_rad}}}};
+}
+
+}  // namespace lnss::pipeline

@@ -1,0 +1,67 @@
+// lnss/pipeline/estimate.hpp — the "estimate" stage: the timing filter over one orbit's
+// measurement plan, for one clock and update rate, and its record.
+//
+//   const timing::TrackingPlan plan = trackingPlanOf(observation.timeline);   // or readPlan()
+//   EstimateSettings es;  es.filter.m = 5;
+//   const Estimate e = estimate(plan, timing::builtinClock("CSAC"), es);
+//   e.toJson()["rms_bias_us"] ...
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "lnss/timing/clock.hpp"
+#include "lnss/timing/measurement.hpp"
+#include "lnss/timing/run.hpp"
+#include "lnss/timing/schedule.hpp"
+#include "lnss/visibility/visibility.hpp"
+
+namespace lnss::pipeline {
+
+struct EstimateSettings {
+  timing::MeasurementSettings measurement;  //!< DLL/FLL, SIS and ephemeris errors
+  timing::FilterSettings filter;            //!< m, truth, initial uncertainty, UERE budget
+  std::uint64_t seed = 1;                   //!< run i uses seed + i
+  std::size_t runs = 1;                     //!< Monte Carlo runs
+  double t_pred_s = 60.0;                   //!< [s] the plan's step (for the record)
+  void validate() const;                    //!< InputError naming every bad field
+};
+
+struct Estimate {
+  timing::ClockModel clock;
+  EstimateSettings settings;
+  timing::MonteCarloResult result;  //!< result.runs.front(): the first run (its series if recorded)
+  std::size_t steps = 0;
+  /*! The record of `lnss filter` (summary.json) and of every study case: rms_bias_us,
+   *  rms_drift_ns_per_s, lunar_uere_m, rms_bias_m, rms_drift_mps (Monte Carlo means),
+   *  max_abs_bias_us (max over runs), mean_nees (mean over runs), updates, measurements,
+   *  clock, m, seed, runs, true_clock, monte_carlo spreads, first_run, the spans, the clock
+   *  model and every setting. */
+  nlohmann::json toJson() const;
+  //! The first run's series as CSV (t_s, errors, 3-sigma, NEES, satellites used), every k-th step.
+  std::string timeseriesCsv(std::size_t every = 1) const;
+};
+
+Estimate estimate(const timing::TrackingPlan& plan, const timing::ClockModel& clock, const EstimateSettings& settings);
+
+//! The filter's measurement plan straight from a timeline: the visible rows exactly as
+//! schedule.csv holds them (visibility::scheduleRow), so a study case and `lnss filter` on the
+//! written schedule see the same numbers.
+timing::TrackingPlan trackingPlanOf(const visibility::Timeline& timeline);
+
+//! A schedule file read into a plan, with where its span came from.
+struct PlannedSchedule {
+  timing::Schedule schedule;
+  timing::TrackingPlan plan;
+  std::string span_source;  //!< "--duration-s", the summary.json beside it, or its last row
+  double step_s = 60.0;
+  nlohmann::json provenance() const;  //!< file, SHA-256, format, row counts, start, span source
+};
+/*! Reads `schedule` (lnss-schedule/2 or /1, strict) and plans it over `duration_s` (> 0), else the
+ *  duration_s of the summary.json beside it (`lnss visibility` writes one), else its last row's
+ *  t_s; `step_s` is T_pred. InputError naming the file and field on bad input. */
+PlannedSchedule readPlan(const std::filesystem::path& schedule, double duration_s, double step_s);
+
+}  // namespace lnss::pipeline

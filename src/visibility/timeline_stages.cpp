@@ -1,0 +1,258 @@
+// The timeline in four stages (visibility.hpp): scan the grid, refine the edges, the access
+// intervals, the metrics. Each stage sees the model only through LineModel.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "lnss/core/error.hpp"
+#include "lnss/visibility/visibility.hpp"
+
+namespace lnss::visibility {
+namespace {
+
+double seconds(std::chrono::steady_clock::time_point a) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+}
+
+Block blockOf(shapes::Blocker b, Block otherwise) {
+  if (b == shapes::Blocker::Earth) return Block::Earth;
+  if (b == shapes::Blocker::Moon) return Block::Moon;
+  return otherwise;
+}
+
+}  // namespace
+
+GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, std::size_t N, TimelineRows which_rows) {
+  GridScan g;
+  const std::size_t S = model.satelliteCount();
+  g.epochs = N;
+  g.sats = S;
+  g.step_s = step_s;
+  const double thr = model.cn0ThresholdDbhz();
+  g.trackable.assign(N * S, 0);
+  g.above.assign(N * S, 0);
+  g.unblocked_count.assign(N, 0);
+  // In chunks of epochs: lines and link budgets in parallel (TBB), then one occlusion batch per
+  // chunk (the engines thread it themselves).
+  constexpr std::size_t kChunk = 2048;
+  std::vector<LosSample> buf(kChunk * S);
+  std::vector<shapes::EpochPoses> poses(kChunk);
+  std::vector<shapes::Segment> segs;
+  std::vector<std::uint32_t> pose_index, line_index;
+  std::vector<shapes::Blocker> blockers;
+  for (std::size_t c0 = 0; c0 < N; c0 += kChunk) {
+    const std::size_t n = std::min(kChunk, N - c0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t j = r.begin(); j != r.end(); ++j)
+        model.evaluateLines(static_cast<double>(c0 + j) * step_s, std::span<LosSample>(&buf[j * S], S), poses[j]);
+    });
+    // The chunk's bookkeeping in parallel too (per-epoch counts, then prefix offsets), so that
+    // only the occlusion batch itself is one call.
+    std::vector<std::size_t> nseg(n + 1, 0), nrow(n + 1, 0);
+    const auto perEpoch = [&](auto&& f) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t j = r.begin(); j != r.end(); ++j) f(j);
+      });
+    };
+    perEpoch([&](std::size_t j) {
+      for (std::size_t k = 0; k < S; ++k) nseg[j + 1] += buf[j * S + k].block == Block::None;
+    });
+    for (std::size_t j = 0; j < n; ++j) nseg[j + 1] += nseg[j];
+    segs.resize(nseg[n]);
+    pose_index.resize(nseg[n]);
+    line_index.resize(nseg[n]);
+    perEpoch([&](std::size_t j) {
+      std::size_t q = nseg[j];
+      for (std::size_t k = 0; k < S; ++k) {
+        const LosSample& b = buf[j * S + k];
+        if (b.block != Block::None) continue;
+        segs[q] = {b.gps_m, b.lnss_m};
+        pose_index[q] = static_cast<std::uint32_t>(j);
+        line_index[q++] = static_cast<std::uint32_t>(j * S + k);
+      }
+    });
+    blockers.assign(segs.size(), shapes::Blocker::None);
+    occ.occludedPosed(segs, pose_index, std::span<const shapes::EpochPoses>(poses.data(), n), blockers);
+    perEpoch([&](std::size_t j) {
+      const std::size_t i = c0 + j;
+      for (std::size_t q = nseg[j]; q < nseg[j + 1]; ++q) buf[line_index[q]].block = blockOf(blockers[q], Block::None);
+      for (std::size_t k = 0; k < S; ++k) {
+        const LosSample& s = buf[j * S + k];
+        g.above[i * S + k] = s.link.cn0_dbhz > thr && s.block != Block::GpsBody;
+        if (s.block != Block::None) continue;
+        g.trackable[i * S + k] = s.link.cn0_dbhz > thr;
+        ++g.unblocked_count[i];
+        nrow[j + 1] += which_rows == TimelineRows::Unblocked || g.trackable[i * S + k];
+      }
+    });
+    for (std::size_t j = 0; j < n; ++j) nrow[j + 1] += nrow[j];
+    const std::size_t base = g.rows.size();
+    g.rows.resize(base + nrow[n]);
+    perEpoch([&](std::size_t j) {
+      const std::size_t i = c0 + j;
+      std::size_t q = base + nrow[j];
+      for (std::size_t k = 0; k < S; ++k) {
+        const LosSample& s = buf[j * S + k];
+        if (s.block != Block::None || !(which_rows == TimelineRows::Unblocked || g.trackable[i * S + k])) continue;
+        g.rows[q++] = {static_cast<int>(i), static_cast<int>(k), false,
+                       {s.link.cn0_dbhz, s.range_m, s.range_rate_mps, s.tx_off_boresight_rad, s.tx_azimuth_rad,
+                        s.rx_off_boresight_rad, s.link.tx_gain_dbi, s.link.rx_gain_dbi}};
+      }
+    });
+    // Room for the rest of the rows at the rate of the chunks so far (one reallocation, not a
+    // doubling of a ~200 MB vector near the end).
+    if (c0 == 0 && n < N) g.rows.reserve(g.rows.size() * (N + n - 1) / n * 21 / 20 + S);
+  }
+  g.lines_of_sight = N * S;
+  return g;
+}
+
+std::vector<EdgeBracket> findEdges(const GridScan& g) {
+  const std::size_t S = g.sats, N = g.epochs;
+  std::vector<EdgeBracket> edges;
+  for (std::size_t k = 0; k < S; ++k)
+    for (std::size_t i = 1; i < N; ++i)
+      if (g.trackable[i * S + k] != g.trackable[(i - 1) * S + k])
+        edges.push_back({k, static_cast<double>(i - 1) * g.step_s, static_cast<double>(i) * g.step_s,
+                         g.trackable[(i - 1) * S + k] != 0});
+  return edges;
+}
+
+std::size_t refineEdges(const LineModel& model, shapes::Occluder& occ, std::vector<EdgeBracket>& edges) {
+  const double tol = model.refineTolerance_s();
+  std::size_t lines = 0;
+  std::vector<LosSample> mid(edges.size());
+  std::vector<shapes::EpochPoses> mposes(edges.size());
+  std::vector<shapes::Segment> segs;
+  std::vector<std::uint32_t> idx;
+  std::vector<shapes::Blocker> blockers;
+  // Every edge starts one grid step wide, so all halve together: each step evaluates every
+  // midpoint in parallel and sends their lines to the occluder in one batch.
+  while (!edges.empty() && edges.front().hi_s - edges.front().lo_s > tol) {
+    tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t e) {
+      mid[e] = model.evaluateLine(edges[e].edge_s(), edges[e].sat, mposes[e]);
+    });
+    segs.clear();
+    idx.clear();
+    for (std::size_t e = 0; e < edges.size(); ++e)
+      if (mid[e].block == Block::None) {
+        segs.push_back({mid[e].gps_m, mid[e].lnss_m});
+        idx.push_back(static_cast<std::uint32_t>(e));
+      }
+    blockers.assign(segs.size(), shapes::Blocker::None);
+    occ.occludedPosed(segs, idx, mposes, blockers);
+    for (std::size_t q = 0; q < segs.size(); ++q) mid[idx[q]].block = blockOf(blockers[q], mid[idx[q]].block);
+    for (EdgeBracket& e : edges) {
+      const double m = e.edge_s();
+      (model.trackable(mid[static_cast<std::size_t>(&e - edges.data())]) == e.before ? e.lo_s : e.hi_s) = m;
+    }
+    lines += edges.size();
+  }
+  return lines;
+}
+
+void accessIntervals(const GridScan& g, const std::vector<EdgeBracket>& edges, double min_track_s,
+                     std::vector<IntervalSet>& trackable, std::vector<IntervalSet>& access) {
+  const std::size_t S = g.sats, N = g.epochs;
+  trackable.assign(S, IntervalSet());
+  access.assign(S, IntervalSet());
+  std::vector<std::vector<Interval>> spans(S);
+  std::vector<double> open(S, -1.0);
+  for (std::size_t k = 0; k < S; ++k)
+    if (g.trackable[k]) open[k] = 0.0;
+  for (const EdgeBracket& e : edges) {  // in time order per satellite
+    if (!e.before) open[e.sat] = e.edge_s();
+    else spans[e.sat].push_back({open[e.sat], e.edge_s()});
+  }
+  for (std::size_t k = 0; k < S; ++k) {
+    if (g.trackable[(N - 1) * S + k]) spans[k].push_back({open[k], static_cast<double>(N - 1) * g.step_s});
+    trackable[k] = IntervalSet(std::move(spans[k]));
+    access[k] = trackable[k].withMinDuration(min_track_s);
+  }
+}
+
+void computeMetrics(const GridScan& g, Timeline& tl) {
+  const std::size_t S = g.sats, N = g.epochs;
+  const double step_s = g.step_s;
+  Metrics& m = tl.metrics;
+  m = Metrics{};
+  tl.visible_count.assign(N, 0);
+  for (Timeline::Row& r : tl.rows) {
+    r.visible = g.trackable[r.epoch * S + r.sat] && tl.access[r.sat].contains(r.epoch * step_s);
+    if (r.visible) ++tl.visible_count[r.epoch];
+  }
+  tl.cause.assign(N, EmptyCause::None);
+  int ge1 = 0, ge4 = 0, run = 0, max_run = 0;
+  double sum_visible = 0.0;
+  for (std::size_t i = 0; i < N; ++i) {
+    const int c = tl.visible_count[i];
+    sum_visible += c;
+    m.max_visible = std::max(m.max_visible, c);
+    if (c >= 1) ++ge1;
+    if (c >= 4) ++ge4;
+    if (c == 0) {
+      ++m.empty_epochs;
+      bool any_track = false, any_above = false;
+      for (std::size_t k = 0; k < S; ++k) {
+        any_track |= g.trackable[i * S + k] != 0;
+        any_above |= g.above[i * S + k] != 0;
+      }
+      tl.cause[i] = any_track ? EmptyCause::ShortTrack : any_above ? EmptyCause::Occulted : EmptyCause::LinkLimited;
+      if (tl.cause[i] == EmptyCause::ShortTrack) ++m.empty_short_track;
+      if (tl.cause[i] == EmptyCause::Occulted) ++m.empty_occulted;
+      if (tl.cause[i] == EmptyCause::LinkLimited) ++m.empty_link_limited;
+      if (run == 0) ++m.ecop_count;
+      max_run = std::max(max_run, ++run);
+    } else {
+      run = 0;
+    }
+  }
+  m.visible_ge1_percent = 100.0 * ge1 / static_cast<double>(N);
+  m.visible_ge4_percent = 100.0 * ge4 / static_cast<double>(N);
+  m.max_ecop_s = max_run * step_s;
+  m.mean_visible = sum_visible / static_cast<double>(N);
+  const double span = static_cast<double>(N - 1) * step_s;
+  const IntervalSet one = IntervalSet::atLeast(tl.access, 1), four = IntervalSet::atLeast(tl.access, 4);
+  m.visible_ge1_percent_exact = 100.0 * one.totalDuration_s() / span;
+  m.visible_ge4_percent_exact = 100.0 * four.totalDuration_s() / span;
+  const IntervalSet ecop = one.complement(0.0, span);
+  m.ecop_count_exact = static_cast<int>(ecop.size());
+  m.ecop_histogram.assign(5, 0);
+  for (const Interval& e : ecop.intervals()) {
+    m.max_ecop_exact_s = std::max(m.max_ecop_exact_s, e.duration_s());
+    const double min = e.duration_s() / 60.0;
+    ++m.ecop_histogram[min < 5 ? 0 : min < 15 ? 1 : min < 30 ? 2 : min < 60 ? 3 : 4];
+  }
+  m.mean_ecop_exact_s = ecop.empty() ? 0.0 : ecop.totalDuration_s() / static_cast<double>(ecop.size());
+  for (const IntervalSet& a : tl.access) m.access_intervals += static_cast<int>(a.size());
+}
+
+Timeline assembleTimeline(const LineModel& model, shapes::Occluder& occ, double step_s, double duration_s,
+                          TimelineRows rows) {
+  if (!(step_s > 0) || !(duration_s > 0))
+    throw InputError("scenario", 0, !(step_s > 0) ? "step_s" : "duration_days", "a positive value",
+                     "a zero-length span has no timeline");
+  Timeline tl;
+  tl.step_s = step_s;
+  tl.duration_s = duration_s;
+  tl.epochs = static_cast<int>(std::floor(duration_s / step_s + 1e-9)) + 1;
+  auto t0 = std::chrono::steady_clock::now();
+  GridScan scan = scanGrid(model, occ, step_s, static_cast<std::size_t>(tl.epochs), rows);
+  tl.rows = std::move(scan.rows);
+  tl.unblocked_count = scan.unblocked_count;
+  tl.lines_of_sight = scan.lines_of_sight;
+  tl.times.geometry_s = seconds(t0);
+  t0 = std::chrono::steady_clock::now();
+  std::vector<EdgeBracket> edges = findEdges(scan);
+  tl.lines_of_sight += refineEdges(model, occ, edges);
+  accessIntervals(scan, edges, model.minTrackDuration_s(), tl.trackable, tl.access);
+  tl.times.events_s = seconds(t0);
+  t0 = std::chrono::steady_clock::now();
+  computeMetrics(scan, tl);
+  tl.times.metrics_s = seconds(t0);
+  return tl;
+}
+
+}  // namespace lnss::visibility
