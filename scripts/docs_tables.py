@@ -1,0 +1,445 @@
+#!/usr/bin/env python3
+"""The study's tables in the documents, generated from a study results.json.
+
+The README and docs/*.md hold regions between markers
+
+    <!-- BEGIN generated:NAME -->
+    ... (never edited by hand) ...
+    <!-- END generated:NAME -->
+
+whose text this script derives from a `lnss study` results.json (ours) and from the paper's
+published figures, which it parses from src/study/include/lnss/study/report.hpp
+(kPaperVisibility, kPaperTiming, kPaperOrbits), so they have one source.
+
+    python3 scripts/docs_tables.py --write   # rewrite every region from the results
+    python3 scripts/docs_tables.py --check   # exit 1 naming each document and region that
+                                             # disagrees, and each relative link that is broken
+
+--results defaults to tests/data/study/paper_results.json (the default study, committed);
+--docs FILE... limits the run to those documents (tests use it on doctored copies).
+Python 3 standard library only.
+"""
+
+import argparse
+import difflib
+import functools
+import json
+import math
+import os
+import re
+import sys
+import tempfile
+import unicodedata
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_RESULTS = "tests/data/study/paper_results.json"
+PAPER_HEADER = "src/study/include/lnss/study/report.hpp"
+
+BEGIN_RE = re.compile(r"^<!-- BEGIN generated:([A-Za-z0-9_-]+) -->\s*$")
+END_RE = re.compile(r"^<!-- END generated:([A-Za-z0-9_-]+) -->\s*$")
+
+
+class DocsError(Exception):
+    """A problem that stops the run (bad input, malformed markers)."""
+
+
+# --------------------------------------------------------------------------------------------
+# The paper's figures, parsed from the C++ header that the study's own tables.md uses.
+
+def _declaration(text, name, path):
+    m = re.search(re.escape(name) + r"\[\]\s*=\s*\{(.*?)\};", text, re.S)
+    if not m:
+        raise DocsError(f"{path}: no '{name}[] = {{...}};' declaration")
+    return m.group(1)
+
+
+def parse_paper(path):
+    """Returns {'orbits': [...], 'visibility': {orbit: {...}}, 'timing': {clock: {...}}}.
+
+    Numbers are kept as the literal text of the header (the paper's printed figures) and as
+    floats; the first is what the documents show."""
+    text = Path(path).read_text(encoding="utf-8")
+    num = r"([-+0-9.eE]+)"
+    orbits = re.findall(r'"([^"]+)"', _declaration(text, "kPaperOrbits", path))
+    vis = {}
+    for m in re.finditer(r'\{\s*"([^"]+)"\s*,\s*' + num + r"\s*,\s*" + num + r"\s*,\s*" + num + r"\s*\}",
+                         _declaration(text, "kPaperVisibility", path)):
+        vis[m.group(1)] = {k: (m.group(i), float(m.group(i)))
+                           for i, k in ((2, "max_ecop_s"), (3, "ge1_percent"), (4, "ge4_percent"))}
+    timing = {}
+    for m in re.finditer(r'\{\s*"([^"]+)"\s*,\s*\{([^}]*)\}\s*,\s*\{([^}]*)\}\s*\}',
+                         _declaration(text, "kPaperTiming", path)):
+        bias = [s.strip() for s in m.group(2).split(",")]
+        drift = [s.strip() for s in m.group(3).split(",")]
+        if len(bias) != len(orbits) or len(drift) != len(orbits):
+            raise DocsError(f"{path}: kPaperTiming '{m.group(1)}' has not one value per orbit of kPaperOrbits")
+        timing[m.group(1)] = {"bias_us": {o: (b, float(b)) for o, b in zip(orbits, bias)},
+                              "drift_ns_per_s": {o: (d, float(d)) for o, d in zip(orbits, drift)}}
+    if len(orbits) != 4 or len(vis) != 4 or len(timing) != 5:
+        raise DocsError(f"{path}: expected 4 orbits, 4 visibility rows and 5 clocks, parsed "
+                        f"{len(orbits)}, {len(vis)}, {len(timing)}")
+    return {"orbits": orbits, "visibility": vis, "timing": timing}
+
+
+# --------------------------------------------------------------------------------------------
+# Number formats.
+
+def sig3(v):
+    """Three significant digits, scientific below 1e-3 (as the study's tables.md switches)."""
+    if v == 0:
+        return "0"
+    if abs(v) < 1e-3 or abs(v) >= 1e6:
+        return f"{v:.2e}"
+    decimals = max(0, 2 - math.floor(math.log10(abs(v))))
+    return f"{v:.{decimals}f}"
+
+
+def fixed(v, decimals):
+    return f"{v:.{decimals}f}"
+
+
+def span(lo, hi, fmt):
+    a, b = fmt(lo), fmt(hi)
+    return a if a == b else f"{a}–{b}"
+
+
+def table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(out) + "\n"
+
+
+# --------------------------------------------------------------------------------------------
+# The results.json, indexed.
+
+class Results:
+    def __init__(self, path):
+        try:
+            self.data = json.loads(Path(path).read_text(encoding="utf-8"))
+        except (OSError, ValueError) as e:
+            raise DocsError(f"{path}: cannot read a results.json ({e})")
+        self.path = path
+        try:
+            s = self.data["settings"]
+            self.orbits, self.clocks, self.ms = list(s["orbits"]), list(s["clocks"]), list(s["m"])
+            self.cases = self.data["cases"]
+            self.agg = {(a["orbit"], a["clock"], a["m"]): a for a in self.data["aggregates"]}
+        except (KeyError, TypeError) as e:
+            raise DocsError(f"{path}: not a lnss study results.json (missing {e})")
+        if self.data.get("failures"):
+            raise DocsError(f"{path}: {len(self.data['failures'])} failed cases; the docs need a complete study")
+        # Visibility is per orbit: every case of an orbit carries the same figures.
+        self.vis = {}
+        for c in self.cases:
+            v = {k: c[k] for k in ("visible_ge1_percent", "visible_ge4_percent", "max_ecop_s")}
+            if self.vis.setdefault(c["orbit"], v) != v:
+                raise DocsError(f"{path}: cases of {c['orbit']} disagree on the visibility figures")
+
+    def mean(self, orbit, clock, m, metric):
+        a = self.agg.get((orbit, clock, m))
+        if a is None:
+            raise DocsError(f"{self.path}: no aggregate for {orbit} / {clock} / m = {m}")
+        return a[metric]["mean"]
+
+    def need_m(self, m):
+        if m not in self.ms:
+            raise DocsError(f"{self.path}: the study has no m = {m} cases")
+
+
+# --------------------------------------------------------------------------------------------
+# The generated regions: name -> function(results, paper) -> Markdown text.
+
+def gen_study(r, p):
+    s = r.data["settings"]
+    seeds = f"seed {s['first_seed']}" if s["seeds"] == 1 else f"{s['seeds']} seeds from {s['first_seed']}"
+    grid = ", ".join(r.orbits) + " x " + ", ".join(r.clocks) + " x m = " + ", ".join(str(m) for m in r.ms)
+    return (f"Results: `{r.data['scene']}`, {len(r.cases)} cases ({grid}; {seeds}; {s['truth']} true clock), "
+            f"{s['duration_s'] / 86400.0:g} days from {s['start_utc']} UTC in {s['step_s']:g} s steps; "
+            f"lnss {r.data['lnss_version']}.\n")
+
+
+def signed(v, decimals):
+    """+1.25 / −0.30 (a typographic minus, as in the prose)."""
+    s = f"{v:+.{decimals}f}"
+    return "±0" if float(s) == 0 else s.replace("-", "−")
+
+
+def gen_visibility(r, p):
+    rows = []
+    for o in r.orbits:
+        v, pv = r.vis[o], p["visibility"].get(o)
+        row = [o]
+        for ours_key, paper_key, decimals in (("max_ecop_s", "max_ecop_s", 0),
+                                              ("visible_ge1_percent", "ge1_percent", 2),
+                                              ("visible_ge4_percent", "ge4_percent", 2)):
+            ours = v[ours_key]
+            if pv:
+                text, theirs = pv[paper_key]
+                row.append(f"{text} / **{fixed(ours, decimals)}** ({signed(ours - theirs, decimals)})")
+            else:
+                row.append(f"– / **{fixed(ours, decimals)}**")
+        rows.append(row)
+    return table(["orbit", "max ECOP [s] paper / ours", "≥ 1 visible [%] paper / ours",
+                  "≥ 4 visible [%] paper / ours"], rows)
+
+
+def gen_timing_m5(r, p):
+    r.need_m(5)
+    rows = []
+    for c in r.clocks:
+        pt = p["timing"].get(c)
+        for metric, label in (("rms_bias_us", "bias [µs]"), ("rms_drift_ns_per_s", "drift [ns/s]")):
+            row = [c if metric == "rms_bias_us" else "", label]
+            key = "bias_us" if metric == "rms_bias_us" else "drift_ns_per_s"
+            for o in r.orbits:
+                theirs = pt[key][o][0] if pt and o in pt[key] else "–"
+                row.append(f"{theirs} / **{sig3(r.mean(o, c, 5, metric))}**")
+            rows.append(row)
+    return table(["clock", "error"] + [f"{o} paper / ours" for o in r.orbits], rows)
+
+
+def _ratio_text(ratios):
+    lo, hi = min(ratios), max(ratios)
+    one = lambda x: f"{x:.1f}" if x < 10 else f"{x:.0f}"
+    if lo >= 1:
+        return f"{span(lo, hi, one)}× smaller"
+    if hi <= 1:
+        return f"{span(1 / hi, 1 / lo, one)}× larger"
+    return f"{span(lo, hi, lambda x: f'{x:.2f}')} (paper / ours)"
+
+
+def gen_timing_ratios(r, p):
+    r.need_m(5)
+    rows = []
+    for c in r.clocks:
+        pt = p["timing"].get(c)
+        if not pt:
+            continue
+        row = [c]
+        for metric, key in (("rms_bias_us", "bias_us"), ("rms_drift_ns_per_s", "drift_ns_per_s")):
+            ratios = [pt[key][o][1] / r.mean(o, c, 5, metric) for o in r.orbits if o in pt[key]]
+            row.append(_ratio_text(ratios))
+        rows.append(row)
+    return table(["clock", "bias: ours vs the paper", "drift: ours vs the paper"], rows)
+
+
+def gen_uere(r, p):
+    rows = [[o, c] + [fixed(r.mean(o, c, m, "lunar_uere_m"), 2) for m in r.ms] for o in r.orbits for c in r.clocks]
+    return table(["orbit", "clock"] + [f"m = {m}" for m in r.ms], rows)
+
+
+def _uere_extremes(r):
+    vals = [(r.mean(o, c, m, "lunar_uere_m"), o, c, m) for o in r.orbits for c in r.clocks for m in r.ms]
+    return min(vals), max(vals)
+
+
+def gen_uere_summary(r, p):
+    lo, hi = _uere_extremes(r)
+    return (f"Ours: {fixed(lo[0], 2)}–{fixed(hi[0], 2)} m over every orbit, clock and m "
+            f"(largest: {hi[1]} + {hi[2]} at m = {hi[3]}).\n")
+
+
+def gen_headline(r, p):
+    r.need_m(5)
+    rows = []
+    for o in r.orbits:
+        v = r.vis[o]
+        bias = [(r.mean(o, c, 5, "rms_bias_us") * 1e3, c) for c in r.clocks]
+        uere = [r.mean(o, c, m, "lunar_uere_m") for c in r.clocks for m in r.ms]
+        rows.append([o, f"{fixed(v['visible_ge1_percent'], 2)} % / {fixed(v['visible_ge4_percent'], 2)} %",
+                     f"{v['max_ecop_s'] / 60:.0f} min",
+                     f"{sig3(max(bias)[0])} ns ({max(bias)[1]}) – {sig3(min(bias)[0])} ns ({min(bias)[1]})",
+                     span(min(uere), max(uere), lambda x: fixed(x, 2)) + " m"])
+    return table(["orbit", "time with ≥ 1 / ≥ 4 GPS satellites tracked", "longest outage",
+                  "RMS clock-bias error at m = 5, worst – best clock", "lunar UERE, every clock and m"], rows)
+
+
+GENERATORS = {
+    "study": gen_study,
+    "visibility": gen_visibility,
+    "timing-m5": gen_timing_m5,
+    "timing-ratios": gen_timing_ratios,
+    "uere": gen_uere,
+    "uere-summary": gen_uere_summary,
+    "headline": gen_headline,
+}
+
+
+# --------------------------------------------------------------------------------------------
+# Documents: regions and links.
+
+def regions(lines, doc):
+    """Yields (name, first content line index, END line index) for each marked region."""
+    i = 0
+    while i < len(lines):
+        m = BEGIN_RE.match(lines[i])
+        if END_RE.match(lines[i]):
+            raise DocsError(f"{doc}:{i + 1}: END marker without a BEGIN")
+        if m:
+            name = m.group(1)
+            for j in range(i + 1, len(lines)):
+                if BEGIN_RE.match(lines[j]):
+                    raise DocsError(f"{doc}:{j + 1}: BEGIN inside region '{name}' (opened on line {i + 1})")
+                e = END_RE.match(lines[j])
+                if e:
+                    if e.group(1) != name:
+                        raise DocsError(f"{doc}:{j + 1}: END generated:{e.group(1)} closes region '{name}'")
+                    yield name, i + 1, j
+                    i = j
+                    break
+            else:
+                raise DocsError(f"{doc}:{i + 1}: region '{name}' has no END marker")
+        i += 1
+
+
+def rewrite(text, doc, generated):
+    """The document with every region replaced, the regions that changed (name, BEGIN line,
+    old text) and the names of all its regions."""
+    lines = text.splitlines(keepends=True)
+    out, changed, names, at = [], [], set(), 0
+    for name, first, end in list(regions(lines, doc)):
+        names.add(name)
+        if name not in generated:
+            raise DocsError(f"{doc}:{first}: unknown region 'generated:{name}' "
+                            f"(known: {', '.join(sorted(generated))})")
+        old = "".join(lines[first:end])
+        if old != generated[name]:
+            changed.append((name, first, old))
+        out += lines[at:first]
+        out.append(generated[name])
+        at = end
+    out += lines[at:]
+    return "".join(out), changed, names
+
+
+def slug(heading, seen):
+    """GitHub's anchor for a heading."""
+    s = re.sub(r"<[^>]+>", "", heading).strip().lower()
+    s = "".join(ch for ch in s if ch in " -_" or unicodedata.category(ch)[0] in "LN")
+    s = s.replace(" ", "-")
+    n = seen.get(s, 0)
+    seen[s] = n + 1
+    return s if n == 0 else f"{s}-{n}"
+
+
+def outside_code(text):
+    """The text with fenced code blocks and inline code spans blanked out."""
+    text = re.sub(r"^```.*?^```[^\n]*$", lambda m: "\n" * m.group(0).count("\n"), text, flags=re.S | re.M)
+    return re.sub(r"`[^`\n]*`", "", text)
+
+
+@functools.lru_cache(maxsize=None)
+def anchors(path):
+    seen, out = {}, set()
+    for line in outside_code(path.read_text(encoding="utf-8")).splitlines():
+        m = re.match(r"^#{1,6}\s+(.*?)\s*#*\s*$", line)
+        if m:
+            out.add(slug(m.group(1), seen))
+    return out
+
+
+LINK_RE = re.compile(r"\[(?:[^\]\[]|\[[^\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
+
+
+def broken_links(path):
+    problems = []
+    text = outside_code(path.read_text(encoding="utf-8"))
+    for lineno, line in enumerate(text.splitlines(), 1):
+        for m in LINK_RE.finditer(line):
+            target = m.group(1)
+            if re.match(r"^[a-z][a-z0-9+.-]*:", target, re.I):  # http:, https:, mailto: ...
+                continue
+            file_part, _, frag = target.partition("#")
+            dest = (path.parent / file_part).resolve() if file_part else path.resolve()
+            if not dest.exists():
+                problems.append(f"{path}:{lineno}: link target '{target}' does not exist")
+            elif frag and dest.suffix == ".md" and frag not in anchors(dest):
+                problems.append(f"{path}:{lineno}: link '{target}': no heading with anchor '#{frag}' in {dest.name}")
+    return problems
+
+
+def default_docs(root):
+    return [root / "README.md"] + sorted((root / "docs").rglob("*.md"))
+
+
+def display(path, root):
+    try:
+        return str(Path(path).resolve().relative_to(root.resolve()))
+    except ValueError:
+        return str(path)
+
+
+def write_atomically(path, text):
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name + ".")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+        os.chmod(tmp, path.stat().st_mode & 0o777)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    mode = ap.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--write", action="store_true", help="rewrite every generated region")
+    mode.add_argument("--check", action="store_true",
+                      help="exit 1 if a region disagrees with the results or a relative link is broken")
+    ap.add_argument("--results", default=DEFAULT_RESULTS, help=f"a lnss study results.json (default {DEFAULT_RESULTS})")
+    ap.add_argument("--root", default=str(ROOT), help="the repository (default: this script's)")
+    ap.add_argument("--paper", default=None, help=f"the header with the paper's figures (default ROOT/{PAPER_HEADER})")
+    ap.add_argument("--docs", nargs="+", default=None, help="only these documents (default README.md and docs/**/*.md)")
+    ap.add_argument("--no-links", action="store_true", help="skip the link check")
+    a = ap.parse_args(argv)
+
+    root = Path(a.root)
+    results_path = Path(a.results) if Path(a.results).is_absolute() else root / a.results
+    paper_path = Path(a.paper) if a.paper else root / PAPER_HEADER
+    docs = [Path(d) for d in a.docs] if a.docs else default_docs(root)
+    try:
+        results, paper = Results(results_path), parse_paper(paper_path)
+        generated = {name: f(results, paper) for name, f in GENERATORS.items()}
+        problems, used = [], set()
+        for doc in docs:
+            shown = display(doc, root)
+            try:
+                text = doc.read_text(encoding="utf-8")
+            except OSError as e:
+                raise DocsError(f"{shown}: cannot read ({e.strerror})")
+            new, changed, names = rewrite(text, shown, generated)
+            used |= names
+            if a.write:
+                if new != text:
+                    write_atomically(doc, new)
+                    print(f"{shown}: rewrote {', '.join(n for n, _, _ in changed)}")
+                continue
+            for name, line, old in changed:
+                diff = difflib.unified_diff(old.splitlines(), generated[name].splitlines(), "document", "results",
+                                            lineterm="", n=0)
+                problems.append(f"{shown}:{line}: region 'generated:{name}' disagrees with "
+                                f"{display(results_path, root)}:\n    " + "\n    ".join(list(diff)[2:12]))
+            if not a.no_links:
+                problems += broken_links(doc)
+        if a.check and not a.docs:
+            for name in sorted(set(GENERATORS) - used):
+                problems.append(f"region 'generated:{name}' appears in no document")
+    except DocsError as e:
+        print(f"docs_tables: {e}", file=sys.stderr)
+        return 2
+    if a.check:
+        for p in problems:
+            print(p, file=sys.stderr)
+        if problems:
+            print(f"docs_tables: {len(problems)} problem(s). Regenerate the tables with "
+                  f"`python3 scripts/docs_tables.py --write --results {display(results_path, root)}`; "
+                  f"fix links by hand", file=sys.stderr)
+            return 1
+        print(f"docs_tables: {len(docs)} documents agree with {display(results_path, root)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
