@@ -86,11 +86,12 @@ def parse_paper(path):
 # Number formats.
 
 def sig3(v):
-    """Three significant digits, scientific below 1e-3 (as the study's tables.md switches)."""
+    """Three significant digits; scientific below 1e-3 (where the study's tables.md switches too)."""
     if v == 0:
         return "0"
     if abs(v) < 1e-3 or abs(v) >= 1e6:
-        return f"{v:.2e}"
+        mantissa, exponent = f"{v:.2e}".split("e")
+        return f"{mantissa}e{int(exponent)}"  # 8.96e-4, as the paper's 6.4347e-5
     decimals = max(0, 2 - math.floor(math.log10(abs(v))))
     return f"{v:.{decimals}f}"
 
