@@ -1,5 +1,5 @@
 // Speed of the foundation's hot paths: time-scale conversion, frame transforms, ephemerides,
-// SGP4 and the Context's per-satellite state. Figures are quoted in the README.
+// SGP4 and a GPS satellite's state through the pipeline. Figures are quoted in docs/performance.md.
 #include <benchmark/benchmark.h>
 
 #include "lnss/pipeline/environment.hpp"

@@ -1,5 +1,5 @@
 # Off-screen rendering (OSMesa, llvmpipe): a pure drawing layer. It takes plain data (meshes,
-# poses, polylines, markers, cameras) and never the Context, so tests and benchmarks can feed it
+# poses, polylines, markers, cameras) and never the pipeline's Environment, so tests and benchmarks can feed it
 # synthetic scenes. FreeType draws the text, libpng writes and reads PNG, stb_image decodes the
 # JPEG texture maps.
 find_package(PkgConfig REQUIRED)
