@@ -16,6 +16,7 @@
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/scene/scene.hpp"
+#include "lnss/render/views.hpp"
 #include "lnss/study/study.hpp"
 #include "subcommand.hpp"
 
@@ -163,7 +164,7 @@ class StudyCommand final : public Subcommand {
       renders = std::thread([&] {
         const auto tr = std::chrono::steady_clock::now();
         try {  // pictures never cost the study its results (each failing one is already reported)
-          writeStudyRenders(s, orbits_, fs::path(out_) / "renders", 1280, 720, &runner.environment(), &runner.bodies(),
+          render::writeStudyRenders(s, orbits_, fs::path(out_) / "renders", 1280, 720, &runner.environment(), &runner.bodies(),
                             &runner.trajectories());
         } catch (const std::exception& e) {
           std::cerr << "lnss study: renders not drawn: " << e.what() << "\n";

@@ -3,19 +3,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <filesystem>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
-namespace lnss::pipeline {
-class Environment;
-struct BodyShapes;
-}
-namespace lnss::orbit {
-class Trajectory;
-}
 namespace lnss::scene {
 struct SceneSettings;
 }
@@ -43,17 +34,4 @@ std::unique_ptr<Subcommand> makeStudyCommand();
 std::unique_ptr<Subcommand> makeFilterCommand();
 //! `lnss render` (render_command.cpp): PNG snapshots, orbit plots, time-lapses.
 std::unique_ptr<Subcommand> makeRenderCommand();
-//! The study's pictures (render_command.cpp) at the scene's start into `dir`: orbits.png,
-//! nrho_rotating.png (if the scene has an NRHO), gps_shell.png and snapshot_<ORBIT>.png for each
-//! of `orbits` (empty: every LNSS of the scene). Returns the files written; a picture that fails
-//! is reported on stderr and left out.
-//! `env` / `bodies` / `tracks` (optional): the study's own Environment, meshes and 61-day
-//! trajectories, used instead of building and propagating them again when they cover what a
-//! picture needs.
-std::vector<std::filesystem::path> writeStudyRenders(const scene::SceneSettings& s, const std::vector<std::string>& orbits,
-                                                     const std::filesystem::path& dir, int width, int height,
-                                                     const pipeline::Environment* env = nullptr,
-                                                     const pipeline::BodyShapes* bodies = nullptr,
-                                                     const std::map<std::string, orbit::Trajectory>* tracks = nullptr);
-
 }  // namespace lnss::cli
