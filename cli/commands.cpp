@@ -12,6 +12,7 @@
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/pipeline/body_shapes.hpp"
 #include "lnss/pipeline/environment.hpp"
+#include "lnss/pipeline/products.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
@@ -204,63 +205,9 @@ int Commands::runStates() {
   if (states_opt_.step_s > 0) s.scenario.step = Duration::seconds(states_opt_.step_s);
   if (states_opt_.duration_days > 0) s.scenario.duration = Duration::days(states_opt_.duration_days);
   const pipeline::Environment env(s);
-  const fs::path out_dir(states_opt_.out);
-  fs::create_directories(out_dir);
-  const TimeGrid grid = TimeGrid::inclusive(s.scenario.start, s.scenario.stop(), s.scenario.step);
-
-  std::string bodies = "utc,body,center,frame,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n";
-  std::string gps = "utc,prn,block,frame,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n";
-  std::string lnss = "utc,satellite,frame,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n";
-  char buf[320];
-  auto row = [&](std::string& dst, const std::string& head, const PosVel& pv) {
-    std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.7f,%.7f,%.7f\n", pv.position_m.x(),
-                  pv.position_m.y(), pv.position_m.z(), pv.velocity_mps.x(), pv.velocity_mps.y(),
-                  pv.velocity_mps.z());
-    dst += head;
-    dst += buf;
-  };
-  // Each LNSS trajectory is built once over the span, then sampled.
-  std::vector<orbit::Trajectory> lnss_traj;
-  for (const scene::LnssSatellite& o : s.lnss)
-    lnss_traj.push_back(env.lnss(o.name).propagate(s.scenario.start, s.scenario.stop(), s.scenario.step));
-  for (std::int64_t i = 0; i < grid.count; ++i) {
-    const Epoch t = grid.at(i);
-    const std::string utc = t.toIso8601(TimeScale::UTC, 3);
-    row(bodies, utc + ",Sun,Earth,GCRF", env.bodyState(Body::Sun, Body::Earth, t));
-    row(bodies, utc + ",Moon,Earth,GCRF", env.bodyState(Body::Moon, Body::Earth, t));
-    // One ITRF -> GCRF transform per epoch, shared by all satellites.
-    const FrameTransform itrf_to_gcrf = env.frames().transform(FrameId::ITRF, FrameId::GCRF, t);
-    for (const gnss::GpsSatellite& g : env.gps()) {
-      row(gps, utc + "," + g.id() + "," + std::string(gnss::toString(g.block)) + ",GCRF",
-          itrf_to_gcrf.apply(env.gpsOrbits().stateEcef(g.prn, t)));
-    }
-    for (std::size_t k = 0; k < s.lnss.size(); ++k) {
-      row(lnss, utc + "," + s.lnss[k].name + ",MoonInertial", lnss_traj[k].state(t));
-    }
-  }
-  json summary;
-  summary["scene"] = s.file.string();
-  summary["start_utc"] = s.scenario.start.toIso8601(TimeScale::UTC, 3);
-  summary["step_s"] = s.scenario.step.toSeconds();
-  summary["duration_s"] = s.scenario.duration.toSeconds();
-  summary["epochs"] = grid.count;
-  summary["gps_satellites"] = env.gps().size();
-  json blocks = json::object();
-  for (const gnss::GpsSatellite& g : env.gps()) blocks[std::string(gnss::toString(g.block))] = blocks.value(std::string(gnss::toString(g.block)), 0) + 1;
-  summary["gps_blocks"] = blocks;
-  json sats = json::array();
-  for (const gnss::GpsSatellite& g : env.gps()) sats.push_back({{"prn", g.id()}, {"svn", g.svn}, {"block", gnss::toString(g.block)}, {"name", g.name}});
-  summary["gps"] = sats;
-  json l = json::array();
-  for (const auto& o : s.lnss) l.push_back(o.name);
-  summary["lnss_satellites"] = l;
-  summary["provenance"] = env.provenance();
-  writeFileAtomically(out_dir / "bodies.csv", bodies);
-  writeFileAtomically(out_dir / "gps.csv", gps);
-  writeFileAtomically(out_dir / "lnss.csv", lnss);
-  writeFileAtomically(out_dir / "summary.json", summary.dump(2) + "\n");
-  std::cerr << "lnss states: " << grid.count << " epochs x " << env.gps().size() << " GPS + "
-            << s.lnss.size() << " LNSS satellites -> " << out_dir.string() << "\n";
+  const json summary = pipeline::writeStates(env, pipeline::RunSpan::of(s), states_opt_.out);
+  std::cerr << "lnss states: " << summary["epochs"] << " epochs x " << env.gps().size() << " GPS + " << s.lnss.size()
+            << " LNSS satellites -> " << states_opt_.out << "\n";
   return 0;
 }
 
@@ -268,44 +215,13 @@ int Commands::runOrbit() {
   scene::SceneSettings s = scene::loadScene(orbit_opt_.scene, toPaths(orbit_opt_.data_dirs));
   if (orbit_opt_.duration_days > 0) s.scenario.duration = Duration::days(orbit_opt_.duration_days);
   const Duration step = orbit_opt_.step_s > 0 ? Duration::seconds(orbit_opt_.step_s) : s.propagation.output_step;
-  std::vector<const scene::LnssSatellite*> chosen;
-  if (!orbit_opt_.satellite.empty()) {
-    chosen.push_back(&s.resolveLnss(orbit_opt_.satellite));
-  } else {
-    for (const auto& o : s.lnss) chosen.push_back(&o);
-  }
-  if (chosen.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite");
+  std::vector<std::string> names;
+  if (!orbit_opt_.satellite.empty()) names.push_back(s.resolveLnss(orbit_opt_.satellite).name);
+  else for (const auto& o : s.lnss) names.push_back(o.name);
+  if (names.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite");
   const pipeline::Environment env(s);
-  const TimeScale ts = timeScaleFromString(orbit_opt_.time_system);
-  std::vector<orbit::OemSegment> segments;
-  json summary;
-  summary["scene"] = s.file.string();
-  summary["oem"] = orbit_opt_.out;
-  summary["start_utc"] = s.scenario.start.toIso8601(TimeScale::UTC, 3);
-  summary["duration_s"] = s.scenario.duration.toSeconds();
-  summary["step_s"] = step.toSeconds();
-  json sats = json::array();
-  constexpr double kMoonMeanRadius_m = 1737.4e3;
-  for (const scene::LnssSatellite* o : chosen) {
-    const pipeline::LnssOrbit& lo = env.lnss(o->name);
-    const orbit::Trajectory traj = lo.propagate(s.scenario.start, s.scenario.stop(), step);
-    double rmin = 1e300, rmax = 0.0;
-    for (const auto& n : traj.nodes()) {
-      rmin = std::min(rmin, n.pv.position_m.norm());
-      rmax = std::max(rmax, n.pv.position_m.norm());
-    }
-    sats.push_back({{"name", o->name}, {"model", lo.model()}, {"samples", traj.size()},
-                    {"min_radius_km", rmin / 1e3}, {"max_radius_km", rmax / 1e3},
-                    {"min_altitude_km", (rmin - kMoonMeanRadius_m) / 1e3},
-                    {"max_altitude_km", (rmax - kMoonMeanRadius_m) / 1e3}});
-    segments.push_back(orbit::oemSegmentFrom(traj, {o->name, "LNSS-" + o->name}, ts));
-    segments.back().metadata.comments.push_back("Propagated by lnss: " + lo.model());
-  }
-  summary["satellites"] = sats;
-  summary["provenance"] = env.provenance();
-  std::vector<std::string> comments{"Scene: " + s.file.string(), "Ephemeris: " + std::string(env.ephemeris().name())};
-  const orbit::OemFile oem = orbit::makeOem(std::move(segments), "lnss " LNSS_VERSION, nowUtc(), comments);
-  orbit::writeOem(orbit_opt_.out, oem);
+  const json summary = pipeline::writeOrbits(env, names, pipeline::RunSpan::of(s), step,
+                                             timeScaleFromString(orbit_opt_.time_system), orbit_opt_.out, nowUtc());
   std::cout << summary.dump(2) << "\n";
   return 0;
 }

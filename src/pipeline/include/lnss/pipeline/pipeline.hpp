@@ -24,6 +24,8 @@
 //   7. Estimate.               estimate(trackingPlanOf(obs.timeline), clock, settings): the timing
 //                              filter; Estimate::toJson() is the record of `lnss filter` and of a
 //                              study case (estimate.hpp).
+//   Files for other tools.     writeStates (CSV state tables) and writeOrbits (CCSDS OEM):
+//                              products.hpp.
 //
 //   const scene::SceneSettings s = scene::loadScene("scenes/elfo.toml");
 //   const pipeline::Environment env(s);
@@ -42,3 +44,4 @@
 #include "lnss/pipeline/estimate.hpp"
 #include "lnss/pipeline/lnss_orbit.hpp"
 #include "lnss/pipeline/observe.hpp"
+#include "lnss/pipeline/products.hpp"
