@@ -91,31 +91,27 @@ void Environment::record(const std::string& role, const std::filesystem::path& p
   files_.push_back(loadedFile(role, path));
 }
 
-Environment::Environment(const scene::SceneSettings& scene) : scene_(scene) {
-  scene_.validate();
-  if (!scene_.file.empty() && std::filesystem::is_regular_file(scene_.file)) record("scene", scene_.file);
+namespace {
 
-  EphemerisSettings es;
-  es.backend = scene_.ephemeris.backend == scene::EphemerisChoice::Backend::SwissEph
-                   ? EphemerisSettings::Backend::SwissEph
-                   : EphemerisSettings::Backend::Erfa;
-  es.swiss_ephemeris_dir = scene_.ephemeris.swiss_ephemeris_dir.string();
-  ephemeris_ = makeEphemeris(es);
-  if (es.backend == EphemerisSettings::Backend::SwissEph) {
-    for (const char* f : {"semo_18.se1", "sepl_18.se1"}) record("ephemeris", scene_.ephemeris.swiss_ephemeris_dir / f);
-  }
-  body_states_ = std::make_unique<EphemerisBodyStates>(*ephemeris_);
-  frames_ = std::make_unique<FrameService>(*body_states_, scene_.earth_orientation);
+// The files a factory read, for the provenance.
+using Recorder = std::vector<LoadedFile>;
 
-  // ---- GPS constellation -------------------------------------------------------------------
-  const scene::ConstellationSettings& cs = scene_.constellation;
+// ---- GPS constellation: [constellation] -> an orbit provider and its satellites ------------------
+struct Constellation {
+  std::unique_ptr<gnss::GpsOrbitProvider> orbits;  //!< filtered to the kept PRNs
+  std::vector<gnss::GpsSatellite> satellites;      //!< in PRN order
+  std::string model;
+};
+
+Constellation makeConstellation(const scene::SceneSettings& scene, Recorder& files) {
+  const scene::ConstellationSettings& cs = scene.constellation;
   using Src = scene::ConstellationSettings::Source;
   const std::string file = cs.file.string();
-  record("constellation", cs.file);
+  files.push_back(loadedFile("constellation", cs.file));
   std::map<int, gnss::GpsSatellite> sats;
   std::vector<gnss::CatalogEntry> catalog;
   if (!cs.satellite_catalog.empty()) {
-    record("satellite_catalog", cs.satellite_catalog);
+    files.push_back(loadedFile("satellite_catalog", cs.satellite_catalog));
     catalog = gnss::readSatelliteCatalog(cs.satellite_catalog.string());
   }
   auto fromCatalog = [&](int prn, gnss::GpsSatellite& s) {
@@ -135,22 +131,23 @@ Environment::Environment(const scene::SceneSettings& scene) : scene_(scene) {
       sats[prn] = s;
     }
   };
+  Constellation c;
   std::unique_ptr<gnss::GpsOrbitProvider> orbits;
   switch (cs.source) {
     case Src::Tle: {
-      auto tle = std::make_unique<gnss::TleConstellation>(gnss::readTleFile(cs.file), catalog, scene_.earth_orientation);
+      auto tle = std::make_unique<gnss::TleConstellation>(gnss::readTleFile(cs.file), catalog, scene.earth_orientation);
       for (int prn : tle->prns()) {
         const gnss::CatalogEntry& e = tle->entry(prn);
         sats[prn] = {prn, e.svn, e.block, e.name};
       }
       orbits = std::move(tle);
-      constellation_model_ = "TLE + SGP4/SDP4 (TEME -> ITRF via GMST82), propagated from each TLE epoch";
+      c.model = "TLE + SGP4/SDP4 (TEME -> ITRF via GMST82), propagated from each TLE epoch";
       break;
     }
     case Src::Yuma:
     case Src::Sem: {
       gnss::AlmanacReadOptions opt;
-      opt.week_reference = scene_.scenario.start;
+      opt.week_reference = scene.scenario.start;
       opt.healthy_only = cs.healthy_only;
       auto recs = gnss::readAlmanac(file, cs.source == Src::Yuma ? gnss::AlmanacFormat::Yuma : gnss::AlmanacFormat::Sem, opt);
       for (const gnss::AlmanacRecord& r : recs) {
@@ -159,7 +156,7 @@ Environment::Environment(const scene::SceneSettings& scene) : scene_(scene) {
         sats[r.prn] = s;
       }
       orbits = std::make_unique<gnss::AlmanacConstellation>(std::move(recs));
-      constellation_model_ = "GPS almanac, IS-GPS-200 Table 20-IV almanac orbit";
+      c.model = "GPS almanac, IS-GPS-200 Table 20-IV almanac orbit";
       break;
     }
     case Src::Rinex: {
@@ -169,14 +166,14 @@ Environment::Environment(const scene::SceneSettings& scene) : scene_(scene) {
       auto bc = std::make_unique<gnss::BroadcastConstellation>(std::move(nav.ephemerides), opt);
       adoptPrns(*bc);
       orbits = std::move(bc);
-      constellation_model_ = "RINEX broadcast ephemeris, IS-GPS-200 Table 20-IV";
+      c.model = "RINEX broadcast ephemeris, IS-GPS-200 Table 20-IV";
       break;
     }
     case Src::Sp3: {
       auto sp3 = std::make_unique<gnss::Sp3Table>(gnss::readSp3(file));
       adoptPrns(*sp3);
       orbits = std::move(sp3);
-      constellation_model_ = "SP3 precise orbit, Lagrange interpolation";
+      c.model = "SP3 precise orbit, Lagrange interpolation";
       break;
     }
   }
@@ -184,17 +181,19 @@ Environment::Environment(const scene::SceneSettings& scene) : scene_(scene) {
   for (const auto& [prn, s] : sats) {
     if (std::find(cs.exclude_prns.begin(), cs.exclude_prns.end(), prn) != cs.exclude_prns.end()) continue;
     keep.push_back(prn);
-    gps_.push_back(s);
+    c.satellites.push_back(s);
   }
-  if (cs.expected_count && static_cast<int>(gps_.size()) != *cs.expected_count) {
-    throw InputError(scene_.file.string(), 0, "constellation.expected_count",
+  if (cs.expected_count && static_cast<int>(c.satellites.size()) != *cs.expected_count) {
+    throw InputError(scene.file.string(), 0, "constellation.expected_count",
                      std::to_string(*cs.expected_count) + " GPS satellites",
-                     "the constellation file gives " + std::to_string(gps_.size()));
+                     "the constellation file gives " + std::to_string(c.satellites.size()));
   }
-  gps_orbits_ = std::make_unique<FilteredOrbits>(std::move(orbits), std::move(keep));
+  c.orbits = std::make_unique<FilteredOrbits>(std::move(orbits), std::move(keep));
+  return c;
+}
 
-  // ---- LNSS orbit inputs: read (and so check) every file before any long computation -----
-  const scene::PropagationChoice& p = scene_.propagation;
+// ---- [propagation] -> the force-model settings and the (truncated) lunar gravity field ---------
+orbit::ForceModelSettings forceModelSettings(const scene::PropagationChoice& p) {
   orbit::ForceModelSettings fs;
   fs.gravity_file = p.gravity_file;
   if (p.gravity_degree) fs.degree = *p.gravity_degree;
@@ -206,49 +205,79 @@ Environment::Environment(const scene::SceneSettings& scene) : scene_(scene) {
   fs.mass_kg = p.mass_kg;
   fs.cr = p.reflectivity_cr;
   fs.validate();
-  orbit::GravityField field = fs.gravity_file.empty() ? orbit::defaultLunarGravity()
-                                                      : orbit::readGravityFile(fs.gravity_file);
-  if (!fs.gravity_file.empty()) record("gravity_field", fs.gravity_file);
+  return fs;
+}
+
+orbit::GravityField makeGravity(const orbit::ForceModelSettings& fs, const std::string& scene_file, Recorder& files) {
+  orbit::GravityField field = fs.gravity_file.empty() ? orbit::defaultLunarGravity() : orbit::readGravityFile(fs.gravity_file);
+  if (!fs.gravity_file.empty()) files.push_back(loadedFile("gravity_field", fs.gravity_file));
   if (fs.degree > field.degree || fs.order > field.order) {
-    throw InputError(scene_.file.string(), 0, "propagation.gravity_degree",
-                     "a degree/order the field has (" + std::to_string(field.degree) + "x" +
-                         std::to_string(field.order) + ")",
+    throw InputError(scene_file, 0, "propagation.gravity_degree",
+                     "a degree/order the field has (" + std::to_string(field.degree) + "x" + std::to_string(field.order) + ")",
                      "got " + std::to_string(fs.degree) + "x" + std::to_string(fs.order));
   }
-  gravity_ = field.truncated(fs.degree, fs.order);
-  // ---- link budget: GPS transmit antennas per block and the LNSS receiver -----------------
-  const scene::GpsAntennaChoice& ga = scene_.gps_antennas;
+  return field.truncated(fs.degree, fs.order);
+}
+
+// ---- [gps_antennas] + [receiver] -> the link budget -------------------------------------------
+std::unique_ptr<link::LinkBudget> makeLinkBudget(const scene::SceneSettings& scene, Recorder& files) {
+  const scene::GpsAntennaChoice& ga = scene.gps_antennas;
   link::GpsTransmitters tx;
   if (ga.model_file.empty()) {
     tx = link::defaultGpsTransmitters();
   } else {
-    record("gps_antenna_model", ga.model_file);
+    files.push_back(loadedFile("gps_antenna_model", ga.model_file));
     tx = link::readGpsTransmitters(ga.model_file);
   }
   for (const auto& [block, o] : ga.overrides) {
-    record("gps_antenna_pattern:" + block, o.pattern_file);
+    files.push_back(loadedFile("gps_antenna_pattern:" + block, o.pattern_file));
     const int idx = block == "IIR" ? 0 : block == "IIR-M" ? 1 : block == "IIF" ? 2 : 3;
     tx.blocks[idx].pattern = link::readPatternFile(o.pattern_file, o.offset_db);
     tx.sources[idx] = o.pattern_file.string();
   }
   for (link::Transmitter& t : tx.blocks) t.tx_power_dbw += ga.tx_power_offset_db;
-  const link::ReceiverSettings& rs = scene_.receiver;
+  const link::ReceiverSettings& rs = scene.receiver;
   std::shared_ptr<const link::AntennaPattern> rx;
   if (!rs.pattern_file.empty()) {
-    record("receiver_pattern", rs.pattern_file);
+    files.push_back(loadedFile("receiver_pattern", rs.pattern_file));
     rx = link::readPatternFile(rs.pattern_file);
   } else {
     rx = std::make_shared<link::ParabolicBeamPattern>(rs.boresight_gain_dbi, rs.beamwidth_3db_deg * units::kDegree,
-                                                      rs.sidelobe_floor_dbi, scene_.file.string() + " [receiver]");
+                                                      rs.sidelobe_floor_dbi, scene.file.string() + " [receiver]");
   }
-  link_ = std::make_unique<link::LinkBudget>(std::move(tx), std::move(rx), rs);
+  return std::make_unique<link::LinkBudget>(std::move(tx), std::move(rx), rs);
+}
 
-  // ---- LNSS orbits: an OEM file is read (and so checked) here ------------------------------
+}  // namespace
+
+Environment::Environment(const scene::SceneSettings& scene) : scene_(scene) {
+  scene_.validate();
+  if (!scene_.file.empty() && std::filesystem::is_regular_file(scene_.file)) record("scene", scene_.file);
+  // Ephemeris and frames.
+  EphemerisSettings es;
+  es.backend = scene_.ephemeris.backend == scene::EphemerisChoice::Backend::SwissEph ? EphemerisSettings::Backend::SwissEph
+                                                                                       : EphemerisSettings::Backend::Erfa;
+  es.swiss_ephemeris_dir = scene_.ephemeris.swiss_ephemeris_dir.string();
+  ephemeris_ = makeEphemeris(es);
+  if (es.backend == EphemerisSettings::Backend::SwissEph)
+    for (const char* f : {"semo_18.se1", "sepl_18.se1"}) record("ephemeris", scene_.ephemeris.swiss_ephemeris_dir / f);
+  body_states_ = std::make_unique<EphemerisBodyStates>(*ephemeris_);
+  frames_ = std::make_unique<FrameService>(*body_states_, scene_.earth_orientation);
+  // Every input file is read (and so checked) here, before any long computation.
+  Constellation c = makeConstellation(scene_, files_);
+  gps_orbits_ = std::move(c.orbits);
+  gps_ = std::move(c.satellites);
+  constellation_model_ = std::move(c.model);
+  const orbit::ForceModelSettings fs = forceModelSettings(scene_.propagation);
+  gravity_ = makeGravity(fs, scene_.file.string(), files_);
+  link_ = makeLinkBudget(scene_, files_);
+  // The LNSS orbits (an OEM file is read here).
   orbit::PropagatorSettings ps;
-  ps.abs_tol_m = p.abs_tol_m;
-  ps.rel_tol = p.rel_tol;
+  ps.abs_tol_m = scene_.propagation.abs_tol_m;
+  ps.rel_tol = scene_.propagation.rel_tol;
   dynamics_ = std::make_unique<const OrbitDynamics>(OrbitDynamics{
-      *ephemeris_, *frames_, gravity_, fs, ps, p.model == scene::PropagationChoice::Model::TwoBody, scene_.file.string()});
+      *ephemeris_, *frames_, gravity_, fs, ps, scene_.propagation.model == scene::PropagationChoice::Model::TwoBody,
+      scene_.file.string()});
   for (const scene::LnssSatellite& o : scene_.lnss) {
     if (const auto* oem = std::get_if<scene::OemOrbit>(&o.orbit)) record("oem:" + o.name, oem->file);
     orbits_.push_back(makeLnssOrbit(o, *dynamics_));
