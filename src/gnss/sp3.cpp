@@ -8,10 +8,12 @@
 #include "lnss/gnss/sp3.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/interpolation.hpp"
 #include "lnss/core/units.hpp"
 #include "orbit_text.hpp"
 
@@ -252,20 +254,13 @@ Sp3File readSp3(const std::string& path) { return parseSp3(detail::readWholeFile
 PosVel lagrangeInterpolate(std::span<const double> nodes_s, std::span<const Eigen::Vector3d> values,
                            double t_s) {
   const std::size_t n = std::min(nodes_s.size(), values.size());
+  if (n > interp::kMaxLagrangePoints) throw UsageError("lagrangeInterpolate: more than 33 nodes");
+  std::array<double, interp::kMaxLagrangePoints> l, dl;
+  interp::lagrangeBasis(nodes_s.first(n), t_s, l, dl);
   PosVel out;
   for (std::size_t j = 0; j < n; ++j) {
-    // L_j(t) = Π_{m≠j} (t - t_m)/(t_j - t_m);  L_j'(t) = Σ_{k≠j} 1/(t_j - t_k) Π_{m≠j,k} (...).
-    double basis = 1.0;
-    double derivative = 0.0;
-    for (std::size_t m = 0; m < n; ++m) {
-      if (m == j) continue;
-      const double denominator = nodes_s[j] - nodes_s[m];
-      // Product rule, updated one factor at a time: (p f)' = p' f + p f'.
-      derivative = derivative * (t_s - nodes_s[m]) / denominator + basis / denominator;
-      basis *= (t_s - nodes_s[m]) / denominator;
-    }
-    out.position_m += basis * values[j];
-    out.velocity_mps += derivative * values[j];
+    out.position_m += l[j] * values[j];
+    out.velocity_mps += dl[j] * values[j];
   }
   return out;
 }
@@ -331,9 +326,10 @@ PosVel Sp3Table::stateEcef(std::string_view sat, const Epoch& t) const {
   // Evaluate in a scaled time (node spacing ~1) centred on the window, for conditioning.
   const double centre_s = s.t_s[first + points / 2];
   const double scale_s = interval_s_ > 0.0 ? interval_s_ : 1.0;
-  std::vector<double> tau(points);
+  std::array<double, interp::kMaxLagrangePoints> tau;
   for (std::size_t k = 0; k < points; ++k) tau[k] = (s.t_s[first + k] - centre_s) / scale_s;
-  PosVel out = lagrangeInterpolate(tau, std::span(s.r_m).subspan(first, points), (t_s - centre_s) / scale_s);
+  PosVel out = lagrangeInterpolate(std::span<const double>(tau.data(), points), std::span(s.r_m).subspan(first, points),
+                                   (t_s - centre_s) / scale_s);
   out.velocity_mps /= scale_s;
   return out;
 }

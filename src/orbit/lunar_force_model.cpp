@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/interpolation.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/frames/frames.hpp"
@@ -94,14 +95,12 @@ void LunarForceModel::HermiteTable::eval(double t_s, double* out) const {
   const double u = (t_s - start_s) / step_s;
   const double kf = std::clamp(std::floor(u), 0.0, static_cast<double>(nodes - 2));
   const std::size_t k = static_cast<std::size_t>(kf);
-  const double s = u - kf, s2 = s * s, s3 = s2 * s;
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = (s3 - 2 * s2 + s) * step_s, h01 = -2 * s3 + 3 * s2,
-               h11 = (s3 - s2) * step_s;
+  const interp::CubicWeights w = interp::cubicHermite(u - kf, step_s).value;
   const double* y0 = &y[k * width];
   const double* y1 = y0 + width;
   const double* d0 = &ydot[k * width];
   const double* d1 = d0 + width;
-  for (int i = 0; i < width; ++i) out[i] = h00 * y0[i] + h10 * d0[i] + h01 * y1[i] + h11 * d1[i];
+  for (int i = 0; i < width; ++i) out[i] = interp::apply(w, y0[i], d0[i], y1[i], d1[i]);
 }
 
 LunarForceModel::LunarForceModel(const ForceModelSettings& settings, const Ephemeris& ephemeris,

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/interpolation.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/ephem/central_bodies.hpp"
 
@@ -485,14 +486,10 @@ Vector3d EphemerisPointMassModel::interpolate(const std::vector<PosVel>& table,
                             " TDB");
   }
   const auto i = static_cast<std::size_t>(std::clamp(std::floor(u), 0.0, n_last - 1.0));
-  const double s = u - static_cast<double>(i), s2 = s * s, s3 = s2 * s;
-  // Cubic Hermite basis on [t_i, t_i+1].
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
-               h11 = s3 - s2;
   const PosVel& a = table[i];
   const PosVel& b = table[i + 1];
-  return h00 * a.position_m + h10 * step_s_ * a.velocity_mps + h01 * b.position_m +
-         h11 * step_s_ * b.velocity_mps;
+  return interp::apply(interp::cubicHermite(u - static_cast<double>(i), step_s_).value, a.position_m,
+                       a.velocity_mps, b.position_m, b.velocity_mps);
 }
 
 Vector3d EphemerisPointMassModel::earthFromMoon_m(double dt_s) const {

@@ -2,10 +2,12 @@
 #include "lnss/orbit/trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/interpolation.hpp"
 
 namespace lnss::orbit {
 
@@ -111,43 +113,22 @@ PosVel Trajectory::hermite(std::size_t i, const Epoch& t, Eigen::Vector3d* acc_m
   const Node& n1 = nodes_[i + 1];
   const double h_s = (n1.epoch - n0.epoch).toSeconds();
   const double s = (t - n0.epoch).toSeconds() / h_s;  // in [0, 1]
-  const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
   const Eigen::Vector3d& p0 = n0.pv.position_m;
   const Eigen::Vector3d& p1 = n1.pv.position_m;
   const Eigen::Vector3d& v0 = n0.pv.velocity_mps;
   const Eigen::Vector3d& v1 = n1.pv.velocity_mps;
-  // Basis polynomials in s on [0, 1]; derivative terms carry powers of h so that each given
-  // quantity is multiplied by exactly 1 (and the others by exactly 0) at the nodes: the nodes
-  // are reproduced bit for bit.
-  PosVel out;
+  // The kernels reproduce the nodes bit for bit (interpolation.hpp).
   if (n0.acceleration_mps2 && n1.acceleration_mps2) {
     // Quintic Hermite: matches p, p', p'' at both ends.
     const Eigen::Vector3d& a0 = *n0.acceleration_mps2;
     const Eigen::Vector3d& a1 = *n1.acceleration_mps2;
-    const double H0 = 1 - 10 * s3 + 15 * s4 - 6 * s5, H5 = 10 * s3 - 15 * s4 + 6 * s5;
-    const double H1 = s - 6 * s3 + 8 * s4 - 3 * s5, H4 = -4 * s3 + 7 * s4 - 3 * s5;
-    const double H2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5, H3 = 0.5 * s3 - s4 + 0.5 * s5;
-    const double D0 = -30 * s2 + 60 * s3 - 30 * s4, D5 = -D0;
-    const double D1 = 1 - 18 * s2 + 32 * s3 - 15 * s4, D4 = -12 * s2 + 28 * s3 - 15 * s4;
-    const double D2 = s - 4.5 * s2 + 6 * s3 - 2.5 * s4, D3 = 1.5 * s2 - 4 * s3 + 2.5 * s4;
-    out.position_m = H0 * p0 + H5 * p1 + h_s * (H1 * v0 + H4 * v1) + (h_s * h_s) * (H2 * a0 + H3 * a1);
-    out.velocity_mps = (D0 * p0 + D5 * p1) / h_s + (D1 * v0 + D4 * v1) + h_s * (D2 * a0 + D3 * a1);
-    if (acc_mps2 != nullptr) {
-      const double E0 = -60 * s + 180 * s2 - 120 * s3, E5 = -E0;
-      const double E1 = -36 * s + 96 * s2 - 60 * s3, E4 = -24 * s + 84 * s2 - 60 * s3;
-      const double E2 = 1 - 9 * s + 18 * s2 - 10 * s3, E3 = 3 * s - 12 * s2 + 10 * s3;
-      *acc_mps2 = (E0 * p0 + E5 * p1) / (h_s * h_s) + (E1 * v0 + E4 * v1) / h_s + (E2 * a0 + E3 * a1);
-    }
-    return out;
+    const interp::QuinticHermite w = interp::quinticHermite(s, h_s);
+    if (acc_mps2 != nullptr) *acc_mps2 = interp::apply(w.second, p0, v0, a0, p1, v1, a1);
+    return {interp::apply(w.value, p0, v0, a0, p1, v1, a1), interp::apply(w.derivative, p0, v0, a0, p1, v1, a1)};
   }
   // Cubic Hermite: matches p and p' at both ends.
-  const double h00 = 2 * s3 - 3 * s2 + 1, h01 = -2 * s3 + 3 * s2;
-  const double h10 = s3 - 2 * s2 + s, h11 = s3 - s2;
-  const double d00 = 6 * s2 - 6 * s, d01 = -d00;
-  const double d10 = 3 * s2 - 4 * s + 1, d11 = 3 * s2 - 2 * s;
-  out.position_m = h00 * p0 + h01 * p1 + h_s * (h10 * v0 + h11 * v1);
-  out.velocity_mps = (d00 * p0 + d01 * p1) / h_s + (d10 * v0 + d11 * v1);
-  return out;
+  const interp::CubicHermite w = interp::cubicHermite(s, h_s);
+  return {interp::apply(w.value, p0, v0, p1, v1), interp::apply(w.derivative, p0, v0, p1, v1)};
 }
 
 PosVel Trajectory::lagrange(std::size_t i, const Epoch& t) const {
@@ -158,18 +139,13 @@ PosVel Trajectory::lagrange(std::size_t i, const Epoch& t) const {
   const std::ptrdiff_t last_start = static_cast<std::ptrdiff_t>(nodes_.size() - npts);
   const std::size_t start = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(centred, 0, last_start));
   const Epoch& ref = nodes_[i].epoch;  // local time origin, keeps offsets small
-  const double tau_s = (t - ref).toSeconds();
+  std::array<double, interp::kMaxLagrangePoints> x, l;  // lagrange_degree <= 32
+  for (std::size_t j = 0; j < npts; ++j) x[j] = (nodes_[start + j].epoch - ref).toSeconds();
+  interp::lagrangeBasis(std::span<const double>(x.data(), npts), (t - ref).toSeconds(), l);
   PosVel out;
-  for (std::size_t j = start; j < start + npts; ++j) {
-    const double tj_s = (nodes_[j].epoch - ref).toSeconds();
-    double w = 1.0;
-    for (std::size_t k = start; k < start + npts; ++k) {
-      if (k == j) continue;
-      const double tk_s = (nodes_[k].epoch - ref).toSeconds();
-      w *= (tau_s - tk_s) / (tj_s - tk_s);
-    }
-    out.position_m += w * nodes_[j].pv.position_m;
-    out.velocity_mps += w * nodes_[j].pv.velocity_mps;
+  for (std::size_t j = 0; j < npts; ++j) {
+    out.position_m += l[j] * nodes_[start + j].pv.position_m;
+    out.velocity_mps += l[j] * nodes_[start + j].pv.velocity_mps;
   }
   return out;
 }

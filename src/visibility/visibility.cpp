@@ -10,6 +10,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/interpolation.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/link/attitude.hpp"
 #include "lnss/orbit/kepler.hpp"
@@ -160,14 +161,11 @@ UniformHermiteTable::UniformHermiteTable(double t0_s, double step_s, std::vector
 PosVel UniformHermiteTable::at(double t_s) const {
   const double x = (t_s - t0_s_) / h_s_;
   const std::size_t i = static_cast<std::size_t>(std::clamp(std::floor(x), 0.0, static_cast<double>(n_.size() - 2)));
-  const double s = x - static_cast<double>(i), s2 = s * s, s3 = s2 * s;
   const PosVel& a = n_[i];
   const PosVel& b = n_[i + 1];
-  // Cubic Hermite basis on [0, 1] (the same polynomial as orbit::Trajectory's cubic case).
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -d00, d11 = 3 * s2 - 2 * s;
-  return {h00 * a.position_m + (h10 * h_s_) * a.velocity_mps + h01 * b.position_m + (h11 * h_s_) * b.velocity_mps,
-          (d00 / h_s_) * a.position_m + d10 * a.velocity_mps + (d01 / h_s_) * b.position_m + d11 * b.velocity_mps};
+  const interp::CubicHermite w = interp::cubicHermite(x - static_cast<double>(i), h_s_);
+  return {interp::apply(w.value, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps),
+          interp::apply(w.derivative, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps)};
 }
 
 PosVel VisibilityModel::lnssGcrf(double t_s) const {

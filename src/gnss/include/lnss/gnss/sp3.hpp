@@ -67,7 +67,8 @@ Sp3File readSp3(const std::string& path);
 
 /*! Lagrange interpolation of `values` (3-vectors) tabulated at `nodes_s` (distinct, any order,
  *  seconds from any origin) at `t_s`: returns the polynomial's value and its time derivative.
- *  Given: n >= 1 nodes; returned position in the unit of `values`, velocity per second. */
+ *  Given: 1 <= n <= 33 nodes (UsageError beyond); returned position in the unit of `values`,
+ *  velocity per second. The basis is interp::lagrangeBasis (lnss/core/interpolation.hpp). */
 PosVel lagrangeInterpolate(std::span<const double> nodes_s,
                            std::span<const Eigen::Vector3d> values, double t_s);
 
