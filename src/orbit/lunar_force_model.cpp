@@ -46,29 +46,6 @@ double visibleFraction(const Vector3d& s_m, const Vector3d& d_m, double body_rad
 
 }  // namespace
 
-void LunarForceModel::differentiateNodes(HermiteTable& t, std::size_t nodes) {
-  const double h = t.step_s;
-  const int w = t.width;
-  auto y = [&](std::size_t k, int i) { return t.y[k * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)]; };
-  for (std::size_t k = 0; k < nodes; ++k) {
-    for (int i = 0; i < w; ++i) {
-      double d = 0;
-      if (k >= 2 && k + 2 < nodes) {
-        d = (y(k - 2, i) - 8 * y(k - 1, i) + 8 * y(k + 1, i) - y(k + 2, i)) / (12 * h);
-      } else if (k < 2) {  // one-sided 5-point formulas at the start (inside the 1-day margin)
-        const std::size_t b = 0;
-        d = k == 0 ? (-25 * y(b, i) + 48 * y(b + 1, i) - 36 * y(b + 2, i) + 16 * y(b + 3, i) - 3 * y(b + 4, i)) / (12 * h)
-                   : (-3 * y(b, i) - 10 * y(b + 1, i) + 18 * y(b + 2, i) - 6 * y(b + 3, i) + y(b + 4, i)) / (12 * h);
-      } else {  // and mirrored at the end
-        const std::size_t e = nodes - 1;
-        d = k == e ? (25 * y(e, i) - 48 * y(e - 1, i) + 36 * y(e - 2, i) - 16 * y(e - 3, i) + 3 * y(e - 4, i)) / (12 * h)
-                   : (3 * y(e, i) + 10 * y(e - 1, i) - 18 * y(e - 2, i) + 6 * y(e - 3, i) - y(e - 4, i)) / (12 * h);
-      }
-      t.ydot[k * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)] = d;
-    }
-  }
-}
-
 void ForceModelSettings::validate() const {
   std::vector<InputError> e;
   if (degree < 0) e.emplace_back(kSettingsFile, 0, "degree", "an integer >= 0", "got " + std::to_string(degree));
@@ -90,17 +67,18 @@ void ForceModelSettings::validate() const {
   if (!e.empty()) throw InputError::combine(e);
 }
 
-void LunarForceModel::HermiteTable::eval(double t_s, double* out) const {
-  const std::size_t nodes = y.size() / static_cast<std::size_t>(width);
-  const double u = (t_s - start_s) / step_s;
-  const double kf = std::clamp(std::floor(u), 0.0, static_cast<double>(nodes - 2));
-  const std::size_t k = static_cast<std::size_t>(kf);
-  const interp::CubicWeights w = interp::cubicHermite(u - kf, step_s).value;
-  const double* y0 = &y[k * width];
-  const double* y1 = y0 + width;
-  const double* d0 = &ydot[k * width];
-  const double* d1 = d0 + width;
-  for (int i = 0; i < width; ++i) out[i] = interp::apply(w, y0[i], d0[i], y1[i], d1[i]);
+void LunarForceModel::RotationTable::eval(double t_s, double* out) const {
+  if (!grid.covers(t_s)) {
+    const auto at = [&](double s) { return (t0 + Duration::seconds(s)).toIso8601(TimeScale::TDB, 3) + " TDB"; };
+    throw CoverageError("the force model's ICRF -> MoonPA attitude table", at(t_s), at(grid.first) + " .. " + at(grid.last()));
+  }
+  const interp::GridPoint g = grid.locate(t_s);
+  const interp::CubicWeights w = interp::cubicHermite(g.s, grid.step).value;
+  const double* y0 = &y[g.interval * 9];
+  const double* y1 = y0 + 9;
+  const double* d0 = &ydot[g.interval * 9];
+  const double* d1 = d0 + 9;
+  for (int i = 0; i < 9; ++i) out[i] = interp::apply(w, y0[i], d0[i], y1[i], d1[i]);
 }
 
 LunarForceModel::LunarForceModel(const ForceModelSettings& settings, const Ephemeris& ephemeris,
@@ -112,32 +90,23 @@ LunarForceModel::LunarForceModel(const ForceModelSettings& settings, GravityFiel
     : settings_(settings),
       t0_(t0),
       gravity_((settings.validate(), field.truncated(settings.degree, settings.order))) {
+  // The Earth and Sun tables (body_state_table.hpp: node velocities from differenced
+  // positions, CoverageError outside the nodes) and the attitude table share one grid: nodes
+  // every table_step_s over the span and one day either side (the integrator's stages and
+  // the propagation's end steps stay inside).
   const double span_s = (t1 - t0).toSeconds();
   const double margin_s = units::kDay;
   const double h = settings_.table_step_s;
-  const double lo = std::min(0.0, span_s) - margin_s, hi = std::max(0.0, span_s) + margin_s;
-  const std::size_t nodes = static_cast<std::size_t>(std::ceil((hi - lo) / h)) + 1;
-  for (HermiteTable* t : {&earth_, &sun_}) {
-    t->start_s = lo;
-    t->step_s = h;
-    t->width = 3;
-    t->y.resize(3 * nodes);
-    t->ydot.resize(3 * nodes);
-  }
-  rotation_.start_s = lo;
-  rotation_.step_s = h;
-  rotation_.width = 9;
+  earth_ = BodyStateTable(ephemeris, Body::Earth, Body::Moon, t0, 0.0, span_s, margin_s, h);
+  sun_ = BodyStateTable(ephemeris, Body::Sun, Body::Moon, t0, 0.0, span_s, margin_s, h);
+  rotation_.t0 = t0;
+  rotation_.grid = earth_.grid();
+  const std::size_t nodes = rotation_.grid.nodes;
   rotation_.y.resize(9 * nodes);
   rotation_.ydot.resize(9 * nodes);
   const Matrix3d P = moonMeToPa();
   for (std::size_t k = 0; k < nodes; ++k) {
-    const Epoch t = t0 + Duration::seconds(lo + static_cast<double>(k) * h);
-    const PosVel e = ephemeris.state(Body::Earth, Body::Moon, t);
-    const PosVel s = ephemeris.state(Body::Sun, Body::Moon, t);
-    for (int i = 0; i < 3; ++i) {
-      earth_.y[3 * k + i] = e.position_m[i];
-      sun_.y[3 * k + i] = s.position_m[i];
-    }
+    const Epoch t = t0 + Duration::seconds(rotation_.grid.first + static_cast<double>(k) * h);
     Matrix3d R, Rdot;  // ICRF -> MoonME
     icrfToMoonMe(t, R, Rdot);
     const Matrix3d Rpa = P * R, Rpadot = P * Rdot;
@@ -146,11 +115,6 @@ LunarForceModel::LunarForceModel(const ForceModelSettings& settings, GravityFiel
       rotation_.ydot[9 * k + i] = Rpadot.data()[i];
     }
   }
-  // Node derivatives from the node positions (5-point differences, error h^4/30 |x^(5)|:
-  // 3e-7 m/s for the Earth at h = 1 h), not from the ephemeris velocities: ERFA's Moon98
-  // velocity differs from the derivative of its own position by ~3 mm/s, which through the
-  // Hermite basis (max 0.148 h) would put ~1 m errors between the nodes.
-  for (HermiteTable* t : {&earth_, &sun_}) differentiateNodes(*t, nodes);
   if (settings_.srp) {
     const double p_Npm2 = kSolarIrradiance1Au_Wpm2 / units::kSpeedOfLight_mps;
     srp_k_ = p_Npm2 * units::kAstronomicalUnit * units::kAstronomicalUnit * settings_.cr *
@@ -158,17 +122,9 @@ LunarForceModel::LunarForceModel(const ForceModelSettings& settings, GravityFiel
   }
 }
 
-Vector3d LunarForceModel::earthFromMoon_m(double dt_s) const {
-  Vector3d r;
-  earth_.eval(dt_s, r.data());
-  return r;
-}
+Vector3d LunarForceModel::earthFromMoon_m(double dt_s) const { return earth_.position_m(dt_s); }
 
-Vector3d LunarForceModel::sunFromMoon_m(double dt_s) const {
-  Vector3d r;
-  sun_.eval(dt_s, r.data());
-  return r;
-}
+Vector3d LunarForceModel::sunFromMoon_m(double dt_s) const { return sun_.position_m(dt_s); }
 
 Matrix3d LunarForceModel::rotationPaFromInertial(double dt_s) const {
   Matrix3d R;

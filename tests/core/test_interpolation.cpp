@@ -204,3 +204,26 @@ TEST(LagrangeBasis, IsTheKroneckerDeltaAtTheNodes) {
   interp::lagrangeBasis(kNodes, 0.37, l2);
   EXPECT_EQ(l, l2);
 }
+
+// Oracle: the definition t_k = first + k step, exact in binary for these numbers. A node starts
+// its interval (s = 0) except the last, which ends the last interval (s = 1); beyond the ends the
+// end intervals extend (s outside [0, 1]) and covers() is false; an empty grid covers nothing.
+TEST(UniformGrid, LocatesIntervalsAndCoversOnlyItsNodes) {
+  const interp::UniformGrid g{-600.0, 300.0, 5};  // nodes -600 .. 600
+  EXPECT_EQ(g.last(), 600.0);
+  EXPECT_TRUE(g.covers(-600.0));
+  EXPECT_TRUE(g.covers(600.0));
+  EXPECT_FALSE(g.covers(600.5));
+  EXPECT_FALSE(g.covers(-600.5));
+  EXPECT_FALSE(g.covers(std::nan("")));
+  EXPECT_FALSE(interp::UniformGrid{}.covers(0.0));
+  const interp::GridPoint a = g.locate(-300.0), b = g.locate(75.0), c = g.locate(600.0), d = g.locate(750.0);
+  EXPECT_EQ(a.interval, 1u);
+  EXPECT_EQ(a.s, 0.0);
+  EXPECT_EQ(b.interval, 2u);
+  EXPECT_EQ(b.s, 0.25);
+  EXPECT_EQ(c.interval, 3u);
+  EXPECT_EQ(c.s, 1.0);
+  EXPECT_EQ(d.interval, 3u);
+  EXPECT_EQ(d.s, 1.5);
+}

@@ -70,6 +70,24 @@ TEST(LunarForceModel, RotationMatchesFrameService) {
   EXPECT_LT((f.rotationPaFromInertial(10 * 86400.0) - R).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// Oracle: the coverage rule of BodyStateTable, which every table of the model follows: the
+// span plus one day either side is served, past it CoverageError (before: silent extrapolation
+// of the end interval). Even with the Earth and Sun off, the attitude table refuses.
+TEST(LunarForceModel, ThrowsOutsideTheSpanAndItsOneDayMargin) {
+  const ErfaEphemeris eph;
+  ForceModelSettings s;
+  s.degree = s.order = 2;
+  const LunarForceModel f(s, eph, kT0, kT0 + Duration::days(2));
+  const Vector3d r(2.0e6, 0.0, 0.0), v = Vector3d::Zero();
+  EXPECT_NO_THROW(f.acceleration(-86400.0, r, v));
+  EXPECT_NO_THROW(f.acceleration(3 * 86400.0, r, v));
+  EXPECT_THROW(f.acceleration(-86400.0 - 1.0, r, v), CoverageError);
+  EXPECT_THROW(f.acceleration(3 * 86400.0 + 1.0, r, v), CoverageError);
+  s.earth = s.sun = false;
+  const LunarForceModel g(s, eph, kT0, kT0 + Duration::days(2));
+  EXPECT_THROW(g.acceleration(3 * 86400.0 + 1.0, r, v), CoverageError);
+}
+
 TEST(LunarForceModel, EarthThirdBodyAtNrhoApoluneMatchesDirectDifference) {
   // An NRHO-like apolune: 70,000 km over the lunar south pole. The Earth term is the model
   // with Earth minus the model without; the oracle is GM_E (d/|d|^3 - r_E/|r_E|^3) with r_E

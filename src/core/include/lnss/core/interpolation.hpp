@@ -25,8 +25,13 @@
 //   Eigen::Vector3d v = interp::apply(b.derivative, r0, v0, r1, v1);
 //   double l[4];
 //   interp::lagrangeBasis(std::span<const double>(x, 4), t, l);   // sum_j l[j] y_j
+//   const interp::UniformGrid g{t0_s, h_s, n};                      // a table's nodes
+//   if (!g.covers(t)) throw CoverageError(...);                    // the table's rule
+//   const auto [i, s] = g.locate(t);                               // interval i, s in [0, 1]
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <span>
 
@@ -54,6 +59,29 @@ struct CubicHermite {
 //! The quintic Hermite interpolant's value, first- and second-derivative rows.
 struct QuinticHermite {
   QuinticWeights value, derivative, second;
+};
+
+//! Where t falls on a uniform grid: interval [t_i, t_i+1] and s = (t - t_i) / step.
+struct GridPoint {
+  std::size_t interval;
+  double s;
+};
+
+//! The nodes t_k = first + k step (k = 0 .. nodes - 1, nodes >= 2) of a uniform table.
+struct UniformGrid {
+  double first = 0.0;     //!< t_0
+  double step = 1.0;      //!< > 0
+  std::size_t nodes = 0;  //!< >= 2 for locate()
+
+  double last() const { return first + step * static_cast<double>(nodes - 1); }
+  //! t_0 <= t <= t_{n-1} (false for NaN and for a grid of fewer than 2 nodes).
+  bool covers(double t) const { return nodes >= 2 && t >= first && t <= last(); }
+  //! The interval holding t (the first or last one beyond the ends, s then outside [0, 1]).
+  GridPoint locate(double t) const {
+    const double u = (t - first) / step;
+    const double i = std::clamp(std::floor(u), 0.0, static_cast<double>(nodes - 2));
+    return {static_cast<std::size_t>(i), u - i};
+  }
 };
 
 /*! Cubic Hermite basis on [0, h].

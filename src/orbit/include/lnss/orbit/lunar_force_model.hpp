@@ -4,9 +4,9 @@
 // Concept: settings -> object. ForceModelSettings is a plain struct (from a scene or a test)
 // that validates itself; LunarForceModel is built from it, an Ephemeris and a span [t0, t1]
 // and is immutable afterwards. At construction it tabulates, at table_step_s nodes over the
-// span (plus one day either side), the Earth-from-Moon and Sun-from-Moon positions (node
-// derivatives by 5-point differences of the node positions) and the ICRF -> MoonPA rotation
-// and its rate, and acceleration() only evaluates
+// span (plus one day either side), the Earth-from-Moon and Sun-from-Moon states (BodyStateTable:
+// node velocities from differenced positions) and the ICRF -> MoonPA rotation and its rate,
+// and acceleration() only evaluates
 // cubic Hermite interpolants: no ephemeris call, no Epoch or time-scale conversion per call.
 //
 // Conventions: as ForceModel — MoonInertial (Moon-centred, ICRF axes), SI, dt_s seconds since
@@ -14,7 +14,8 @@
 // MoonPA (R_PA_I from the frames module: icrfToMoonMe then moonMeToPa). GM values: the Moon's
 // comes with the field (GL0660B: 4902.80031 km^3/s^2), Earth and Sun are DE430/DE431
 // (Folkner et al. 2014, Table 8): 398600.435436 and 132712440041.939400 km^3/s^2.
-// Outside the tabulated span the interpolants extrapolate the end interval (they never throw).
+// Outside the tabulated span (the span plus one day either side) every table throws
+// CoverageError, as BodyStateTable does.
 //
 //   ForceModelSettings fs;                       // built-in GL0660B 50x50, Earth, Sun
 //   fs.validate();
@@ -27,6 +28,8 @@
 
 #include <Eigen/Core>
 
+#include "lnss/core/interpolation.hpp"
+#include "lnss/ephem/body_state_table.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/orbit/force_model.hpp"
 #include "lnss/orbit/gravity_field.hpp"
@@ -94,17 +97,18 @@ class LunarForceModel final : public ForceModel {
   const ForceModelSettings& settings() const { return settings_; }
 
  private:
-  struct HermiteTable {
-    double start_s = 0, step_s = 0;
-    std::vector<double> y, ydot;  // `width` values per node
-    int width = 0;
-    void eval(double t_s, double* out) const;
+  //! R_PI and its analytic rate on the grid of the body tables, 9 values per node.
+  struct RotationTable {
+    Epoch t0;
+    interp::UniformGrid grid;
+    std::vector<double> y, ydot;
+    void eval(double t_s, double* out) const;  //!< CoverageError outside the grid
   };
-  static void differentiateNodes(HermiteTable& t, std::size_t nodes);
   ForceModelSettings settings_;
   Epoch t0_;
   SphericalHarmonics gravity_;
-  HermiteTable earth_, sun_, rotation_;
+  BodyStateTable earth_, sun_;  //!< Earth and Sun relative to the Moon
+  RotationTable rotation_;
   double srp_k_ = 0;  // P(1 au) * au^2 * Cr * A / m  [m^3/s^2]
 };
 
