@@ -10,7 +10,6 @@
 #include <Eigen/Dense>
 
 #include "lnss/core/error.hpp"
-#include "lnss/core/interpolation.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/ephem/central_bodies.hpp"
 
@@ -455,49 +454,17 @@ int holdBands(const EphemerisPointMassModel& m, std::vector<Patch>& p, const std
 EphemerisPointMassModel::EphemerisPointMassModel(const Ephemeris& eph, const Epoch& reference,
                                                  const Epoch& first, const Epoch& last,
                                                  const Duration& table_step, const Gm& gm)
-    : reference_(reference),
-      first_dt_s_((first - reference).toSeconds()),
-      step_s_(table_step.toSeconds()),
-      gm_(gm) {
-  if (!(step_s_ > 0.0) || !(last > first)) {
+    : reference_(reference), gm_(gm) {
+  if (!(table_step.toSeconds() > 0.0) || !(last > first)) {
     throw InputError("", 0, "EphemerisPointMassModel", "a positive table step and last > first");
   }
-  const auto n = static_cast<std::int64_t>(std::ceil((last - first).toSeconds() / step_s_)) + 1;
-  earth_.reserve(static_cast<std::size_t>(n));
-  sun_.reserve(static_cast<std::size_t>(n));
-  for (std::int64_t i = 0; i < n; ++i) {
-    const Epoch t = first + table_step * i;
-    earth_.push_back(eph.state(Body::Earth, Body::Moon, t));
-    sun_.push_back(eph.state(Body::Sun, Body::Moon, t));
-  }
+  const double first_s = (first - reference).toSeconds(), last_s = (last - reference).toSeconds();
+  earth_ = BodyStateTable(eph, Body::Earth, Body::Moon, reference, first_s, last_s, 0.0, table_step.toSeconds());
+  sun_ = BodyStateTable(eph, Body::Sun, Body::Moon, reference, first_s, last_s, 0.0, table_step.toSeconds());
 }
 
-Vector3d EphemerisPointMassModel::interpolate(const std::vector<PosVel>& table,
-                                              double dt_s) const {
-  const double u = (dt_s - first_dt_s_) / step_s_;
-  const double n_last = static_cast<double>(table.size() - 1);
-  if (!(u >= -1e-9 && u <= n_last + 1e-9)) {
-    throw CoverageError("the NRHO point-mass ephemeris table",
-                        (reference_ + Duration::seconds(dt_s)).toIso8601(TimeScale::TDB, 3) +
-                            " TDB",
-                        (reference_ + Duration::seconds(first_dt_s_)).toIso8601(TimeScale::TDB, 0) +
-                            " .. " +
-                            (reference_ + Duration::seconds(lastDt_s())).toIso8601(TimeScale::TDB, 0) +
-                            " TDB");
-  }
-  const auto i = static_cast<std::size_t>(std::clamp(std::floor(u), 0.0, n_last - 1.0));
-  const PosVel& a = table[i];
-  const PosVel& b = table[i + 1];
-  return interp::apply(interp::cubicHermite(u - static_cast<double>(i), step_s_).value, a.position_m,
-                       a.velocity_mps, b.position_m, b.velocity_mps);
-}
-
-Vector3d EphemerisPointMassModel::earthFromMoon_m(double dt_s) const {
-  return interpolate(earth_, dt_s);
-}
-Vector3d EphemerisPointMassModel::sunFromMoon_m(double dt_s) const {
-  return interpolate(sun_, dt_s);
-}
+Vector3d EphemerisPointMassModel::earthFromMoon_m(double dt_s) const { return earth_.position_m(dt_s); }
+Vector3d EphemerisPointMassModel::sunFromMoon_m(double dt_s) const { return sun_.position_m(dt_s); }
 
 Vector3d EphemerisPointMassModel::acceleration(double dt_s, const Vector3d& r_m,
                                                const Vector3d& /*v_mps*/) const {

@@ -63,14 +63,16 @@ TEST(NrhoSettings, BadSettingsAreInputErrors) {
 }
 
 TEST(EphemerisPointMassModel, TableReproducesTheEphemeris) {
-  // Cubic Hermite on a 1 h grid; measured ~1 m on the Earth (ERFA's Moon has short-period
-  // terms the l (w h)^4 / 384 estimate ignores); 5 m = 1.3e-8 relative, < 1e-12 m/s^2 in
-  // the Earth's pull on the orbiter.
+  // A BodyStateTable on a 1 h grid (differenced node velocities): 1.5 cm on the Earth and
+  // 1.9 cm on the Sun at worst over 61 days (tests/ephem; ERFA's Moon has short-period terms
+  // the l (w h)^4 / 384 = 8 mm estimate ignores). Bound 0.1 m = 2.6e-10 relative. (With
+  // ERFA's own velocities at the nodes this was ~1 m: eraMoon98's velocity is 3 mm/s off the
+  // derivative of its position.)
   for (double d : {0.3, 10.77, 33.1, 60.5}) {
     const Epoch t = settings().start + Duration::days(d);
     const double dt = (t - model().referenceEpoch()).toSeconds();
-    EXPECT_LT((model().earthFromMoon_m(dt) - eph().state(Body::Earth, Body::Moon, t).position_m).norm(), 5.0);
-    EXPECT_LT((model().sunFromMoon_m(dt) - eph().state(Body::Sun, Body::Moon, t).position_m).norm(), 5.0);
+    EXPECT_LT((model().earthFromMoon_m(dt) - eph().state(Body::Earth, Body::Moon, t).position_m).norm(), 0.1);
+    EXPECT_LT((model().sunFromMoon_m(dt) - eph().state(Body::Sun, Body::Moon, t).position_m).norm(), 0.1);
   }
   EXPECT_THROW(model().earthFromMoon_m(model().lastDt_s() + 3600.0), CoverageError);
 }

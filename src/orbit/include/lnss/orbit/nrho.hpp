@@ -14,7 +14,7 @@
 //     (Moon-centred, x along Earth->Moon, z along the Moon's orbital angular momentum).
 //   * Dynamics (EphemerisPointMassModel): a = -GM_M r/|r|^3 + third-body terms of the Earth
 //     and the Sun (thirdBodyAcceleration, force_model.hpp), body positions from the Ephemeris
-//     (TDB argument) through an explicit cubic-Hermite table built once at construction.
+//     (TDB argument) through a BodyStateTable built once at construction.
 //   * Initial guess: the CR3BP orbit repeated, its phase set so that the CR3BP point nearest to
 //     the phasing state falls on the phasing state's epoch (CR3BP time -> epoch through t*);
 //     each patch point is dimensionalised (r_rot = l rho, v_rot = ldot rho + l n rho' with
@@ -43,6 +43,7 @@
 
 #include <Eigen/Core>
 
+#include "lnss/ephem/body_state_table.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
 #include "lnss/orbit/cr3bp.hpp"
@@ -53,11 +54,11 @@ namespace lnss::orbit {
 
 /*! Moon, Earth and Sun point masses, positions from an Ephemeris (MoonInertial, SI).
  *
- *  The Earth and Sun positions relative to the Moon are sampled once, at construction, every
- *  `table_step` over [first, last] (position and velocity from Ephemeris::state), and
- *  interpolated by cubic Hermite polynomials. With a 1 h step the interpolation error is
- *  ~1 cm on the Earth (l (w h)^4 / 384 with w = 2.66e-6 rad/s), 1e-11 relative, far below
- *  the 6 km of the ERFA Moon. Epochs outside [first, last] throw CoverageError. */
+ *  The Earth and Sun positions relative to the Moon are tabulated once, at construction, every
+ *  `table_step` over [first, last] (BodyStateTable: node velocities from differenced
+ *  positions, cubic Hermite between nodes). With a 1 h step the table stays within 1.5 cm
+ *  (Earth) and 1.9 cm (Sun) of the ERFA positions (tests/ephem), 5e-11 relative, far below the
+ *  6 km of the ERFA Moon. Epochs outside the table's nodes throw CoverageError. */
 class EphemerisPointMassModel final : public ForceModel {
  public:
   struct Gm {
@@ -78,17 +79,14 @@ class EphemerisPointMassModel final : public ForceModel {
   Eigen::Vector3d earthFromMoon_m(double dt_s) const;
   Eigen::Vector3d sunFromMoon_m(double dt_s) const;
   //! Seconds since the reference epoch covered by the table.
-  double firstDt_s() const { return first_dt_s_; }
-  double lastDt_s() const { return first_dt_s_ + step_s_ * static_cast<double>(earth_.size() - 1); }
+  double firstDt_s() const { return earth_.firstNode_s(); }
+  double lastDt_s() const { return earth_.lastNode_s(); }
 
  private:
-  Eigen::Vector3d interpolate(const std::vector<PosVel>& table, double dt_s) const;
   Epoch reference_;
-  double first_dt_s_;  //!< [s] first table epoch - reference
-  double step_s_;      //!< [s]
   Gm gm_;
-  std::vector<PosVel> earth_;  //!< Earth relative to the Moon at the table epochs
-  std::vector<PosVel> sun_;    //!< Sun relative to the Moon at the table epochs
+  BodyStateTable earth_;  //!< Earth relative to the Moon
+  BodyStateTable sun_;    //!< Sun relative to the Moon
 };
 
 //! The paper's NRHO state (Bhamidipati et al., after Williams et al. 2017): EarthMoonRotating,
