@@ -27,14 +27,6 @@ double seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
 
-// Geocentric Moon or Sun states every step_s over [t0_s, t1_s] (seconds from `origin`).
-UniformHermiteTable bodyTable(const Context& ctx, Body body, const Epoch& origin, double t0_s, double t1_s, double step_s) {
-  const int n = static_cast<int>(std::ceil((t1_s - t0_s) / step_s)) + 1;
-  std::vector<PosVel> nodes(static_cast<std::size_t>(n) + 1);
-  tbb::parallel_for(0, n + 1, [&](int i) { nodes[i] = ctx.bodyState(body, Body::Earth, origin + Duration::seconds(t0_s + step_s * i)); });
-  return UniformHermiteTable(t0_s, step_s, std::move(nodes));
-}
-
 }  // namespace
 
 void VisibilitySettings::validate() const {
@@ -66,7 +58,7 @@ std::string_view toString(EmptyCause c) {
 }
 
 struct EnvironmentTables::Bodies {
-  UniformHermiteTable moon, sun;
+  BodyStateTable moon, sun;
   std::optional<RotationTable> earth_rot, moon_rot;
   std::vector<std::vector<PosVel>> gps_ecef;  //!< [node][satellite], at t0 + h i
   Bodies(const Context& ctx, const Epoch& start, const Epoch& stop, double t0, double h, int n) {
@@ -84,8 +76,10 @@ struct EnvironmentTables::Bodies {
         [&] { earth_rot.emplace(ctx.frames(), ctx.earthMesh().frame, FrameId::GCRF, a, b, Duration::hours(1)); },
         [&] { moon_rot.emplace(ctx.frames(), ctx.moonMesh().frame, FrameId::GCRF, a, b, Duration::hours(1)); },
         [&] {
-          moon = bodyTable(ctx, Body::Moon, start, -3600.0, span_s + 3600.0, 1800.0);
-          sun = bodyTable(ctx, Body::Sun, start, -7200.0, span_s + 7200.0, 3600.0);
+          // Margins of two nodes: the Sun is read 1.3 s before reception, and the run's span
+          // stays off the one-sided differences at the end nodes (body_state_table.hpp).
+          moon = BodyStateTable(ctx.ephemeris(), Body::Moon, Body::Earth, start, 0.0, span_s, 3600.0, 1800.0);
+          sun = BodyStateTable(ctx.ephemeris(), Body::Sun, Body::Earth, start, 0.0, span_s, 7200.0, 3600.0);
         },
         [&] {
           tbb::parallel_for(0, n + 1, [&](int i) {
@@ -169,7 +163,7 @@ PosVel UniformHermiteTable::at(double t_s) const {
 }
 
 PosVel VisibilityModel::lnssGcrf(double t_s) const {
-  return lnss_.state(env_->start + Duration::seconds(t_s)) + env_->moon.at(t_s);
+  return lnss_.state(env_->start + Duration::seconds(t_s)) + env_->moon.state(t_s);
 }
 
 PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const { return env_->gps[sat].at(t_s); }
@@ -179,13 +173,13 @@ shapes::EpochPoses VisibilityModel::poses(double t_s, const PosVel& lnss) const 
   // reception (the lines pass the Moon within ~0.2 s of it; it turns by < 1 mm meanwhile).
   const double te = t_s - (settings_.light_time ? lnss.position_m.norm() / kC : 0.0);
   return {shapes::BodyPose{env_->earthRotation(te), Eigen::Vector3d::Zero()},
-          shapes::BodyPose{env_->moonRotation(t_s), env_->moon.at(t_s).position_m}};
+          shapes::BodyPose{env_->moonRotation(t_s), env_->moon.position_m(t_s)}};
 }
 
 Eigen::Vector3d VisibilityModel::sunAt(double t_s) const {
   // For the yaw-steering azimuth only: taken once per epoch ~1.3 s before reception (the Sun
   // direction seen from a GPS satellite turns by 1e-5 rad per second at most).
-  return env_->sun.at(t_s - 1.3).position_m;
+  return env_->sun.position_m(t_s - 1.3);
 }
 
 LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,

@@ -187,20 +187,28 @@ TEST(Visibility, TrackableRowsKeepEveryVisibleRow) {
   }
 }
 
-// Oracle: the Context's ephemeris at the midpoints between table nodes (where the cubic
-// Hermite error peaks). The Moon table (1800 s nodes) must stay within 5 mm, 1/50 of the GPS
-// tables' 0.25 m. Measured 2.75 mm (0.45 mm with 600 s nodes, 1.38 mm with 1200 s: the error
-// grows ~h, not h^4, so ERFA's velocity is not exactly the derivative of its position).
+// Oracle: the Context's ephemeris between table nodes, at s = 0.21, 0.5 and 0.79 of each
+// interval (where the cubic Hermite's error terms peak). The Moon table (1800 s nodes,
+// BodyStateTable: differenced node velocities) must stay within 5 mm, 1/50 of the GPS tables'
+// 0.25 m. Measured ~1 mm (tests/ephem: 1.0 mm over 61 days). With ERFA's own node velocities
+// (before) it was 2.75 mm at the midpoints, the only points tested then, but up to 0.55 m near
+// s = 0.21 over 61 days: eraMoon98's velocity is 3 mm/s off the derivative of its position.
 TEST(Visibility, MoonTableReproducesTheEphemeris) {
   VisRun& r = llo();
   const EnvironmentTables env(*r.ctx, r.tl.start, r.tl.start + Duration::days(2), 300.0);
   double worst_m = 0;
-  for (double t = 900.0; t < 2 * 86400.0; t += 1800.0) {
-    const PosVel want = r.ctx->bodyState(Body::Moon, Body::Earth, r.tl.start + Duration::seconds(t));
-    worst_m = std::max(worst_m, (env.moon.at(t).position_m - want.position_m).norm());
-  }
-  std::printf("Moon table, worst midpoint error: %.2e m\n", worst_m);
+  for (double t0 = 0.0; t0 < 2 * 86400.0; t0 += 1800.0)
+    for (double f : {0.21, 0.5, 0.79}) {
+      const double t = t0 + f * 1800.0;
+      const PosVel want = r.ctx->bodyState(Body::Moon, Body::Earth, r.tl.start + Duration::seconds(t));
+      worst_m = std::max(worst_m, (env.moon.position_m(t) - want.position_m).norm());
+    }
+  std::printf("Moon table, worst error between nodes: %.2e m\n", worst_m);
   EXPECT_LT(worst_m, 5e-3);
+  // The coverage rule: one hour either side of the run, CoverageError beyond.
+  EXPECT_NO_THROW(env.moon.state(-3600.0));
+  EXPECT_THROW(env.moon.state(-3600.5), CoverageError);
+  EXPECT_THROW(env.sun.state(2 * 86400.0 + 7200.5), CoverageError);
 }
 
 // Oracle: the constellation's provider itself (SGP4 here), rotated to GCRF by the frame

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "lnss/context/context.hpp"
+#include "lnss/ephem/body_state_table.hpp"
 #include "lnss/frames/rotation_table.hpp"
 #include "lnss/link/link_budget.hpp"
 #include "lnss/orbit/trajectory.hpp"
@@ -80,7 +81,7 @@ struct EnvironmentTables {
   double gps_node_step_s;
   std::vector<GpsSatellite> sats;
   std::vector<UniformHermiteTable> gps;  //!< GCRF
-  UniformHermiteTable moon, sun;         //!< geocentric, GCRF
+  BodyStateTable moon, sun;              //!< geocentric, GCRF; CoverageError beyond start - 1 h (Sun 2 h), stop + 1 h (2 h)
   RotationTable earth_rot, moon_rot;     //!< body-fixed -> GCRF, from their own origin (start - 1 h)
   //! Body-fixed -> GCRF at start + t_s (the tables begin an hour before start).
   Eigen::Matrix3d earthRotation(double t_s) const { return earth_rot.rotation(t_s + kRotationLead_s); }
