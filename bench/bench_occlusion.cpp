@@ -16,6 +16,7 @@
 #include <tuple>
 #include <vector>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/shapes/analytic_occluder.hpp"
 #include "lnss/shapes/cgal_occluder.hpp"
@@ -46,7 +47,7 @@ const Workload& workload() {
     const double moon_n = units::kTwoPi / (27.321661 * units::kDay);
     const double lnss_r_m = 5000.0 * units::kKilometre;
     const double lnss_n = units::kTwoPi / (10.0 * units::kHour);
-    const double era_rate = 7.2921150e-5;                      // rad/s
+    const double era_rate = constants::kEarthRotationRate_radps;
     const double inc = 55.0 * units::kDegree;
     for (int k = 0; k < kEpochs; ++k) {
       const double t = k * dt_s;

@@ -18,6 +18,7 @@
 #include <optional>
 
 #include "lnss/context/context.hpp"
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/orbit/lunar_force_model.hpp"
@@ -29,7 +30,6 @@ using namespace lnss::orbit;
 
 namespace {
 
-constexpr double kMoonMeanRadius_m = 1737.4e3;
 const Duration kSpan = Duration::days(61);
 // Output spacing: integrate_times lands a step on every output epoch, so the grid caps the
 // step. 600 s (= max_step_s) leaves RKF7(8) its natural steps; a 60 s grid costs 87842 steps
@@ -147,7 +147,7 @@ int altitudeStudy(const std::vector<int>& degrees) {
         const PropagationResult r = prop.propagate(x0, kSpan, kOutputStep);
         stats = r.stats;
         for (const StateVector& s : r.samples) {
-          const double h = s.pv.position_m.norm() - kMoonMeanRadius_m;
+          const double h = s.pv.position_m.norm() - constants::kMoonMeanRadius_m;
           lo = std::min(lo, h);
           hi = std::max(hi, h);
         }

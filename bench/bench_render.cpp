@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/render/figures.hpp"
 #include "lnss/shapes/builders.hpp"
 
@@ -19,8 +20,8 @@ using namespace lnss;
 using namespace lnss::render;
 
 struct Fixture {
-  shapes::TriangleMesh earth = shapes::tessellateEllipsoid(shapes::kWgs84A_m, shapes::kWgs84B_m, 6, FrameId::ITRF);
-  shapes::TriangleMesh moon = shapes::tessellateSphere(shapes::kMoonMeanRadius_m, 8, FrameId::MoonME);
+  shapes::TriangleMesh earth = shapes::tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, 6, FrameId::ITRF);
+  shapes::TriangleMesh moon = shapes::tessellateSphere(constants::kMoonMeanRadius_m, 8, FrameId::MoonME);
   std::optional<Texture> earth_tex, moon_tex;
   SnapshotData data;
 

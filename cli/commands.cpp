@@ -11,6 +11,7 @@
 
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/context/context.hpp"
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
@@ -281,7 +282,6 @@ int Commands::runOrbit() {
   summary["duration_s"] = s.scenario.duration.toSeconds();
   summary["step_s"] = step.toSeconds();
   json sats = json::array();
-  constexpr double kMoonMeanRadius_m = 1737.4e3;
   for (const scene::LnssOrbitSettings* o : chosen) {
     const orbit::Trajectory traj = ctx.lnssTrajectory(*o, s.scenario.start, s.scenario.stop(), step);
     double rmin = 1e300, rmax = 0.0;
@@ -291,8 +291,8 @@ int Commands::runOrbit() {
     }
     sats.push_back({{"name", o->name}, {"model", ctx.lnssModel(*o)}, {"samples", traj.size()},
                     {"min_radius_km", rmin / 1e3}, {"max_radius_km", rmax / 1e3},
-                    {"min_altitude_km", (rmin - kMoonMeanRadius_m) / 1e3},
-                    {"max_altitude_km", (rmax - kMoonMeanRadius_m) / 1e3}});
+                    {"min_altitude_km", (rmin - constants::kMoonMeanRadius_m) / 1e3},
+                    {"max_altitude_km", (rmax - constants::kMoonMeanRadius_m) / 1e3}});
     segments.push_back(orbit::oemSegmentFrom(traj, {o->name, "LNSS-" + o->name}, ts));
     segments.back().metadata.comments.push_back("Propagated by lnss: " + ctx.lnssModel(*o));
   }

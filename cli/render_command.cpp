@@ -13,6 +13,7 @@
 
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/context/context.hpp"
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/link/link_budget.hpp"
 #include "lnss/orbit/kepler.hpp"
@@ -152,10 +153,10 @@ Epoch clampEpoch(const Epoch& t, const Epoch& lo, const Epoch& hi) {
 double RenderCommand::periodOf(const scene::LnssOrbitSettings& o) const {
   if (o.kind == scene::LnssOrbitSettings::Kind::Nrho) return kNrhoPeriod_s;
   const PosVel x = ctx_->initialMci(o);
-  const double energy = 0.5 * x.velocity_mps.squaredNorm() - orbit::kMoonGm_m3ps2 / x.position_m.norm();
+  const double energy = 0.5 * x.velocity_mps.squaredNorm() - constants::kMoonGm_m3ps2 / x.position_m.norm();
   if (energy >= 0) return 86400.0;  // not bound in two-body terms: draw a day
-  const double a = -orbit::kMoonGm_m3ps2 / (2.0 * energy);
-  return 2.0 * std::numbers::pi * std::sqrt(a * a * a / orbit::kMoonGm_m3ps2);
+  const double a = -constants::kMoonGm_m3ps2 / (2.0 * energy);
+  return 2.0 * std::numbers::pi * std::sqrt(a * a * a / constants::kMoonGm_m3ps2);
 }
 
 const orbit::Trajectory& RenderCommand::track(const scene::LnssOrbitSettings& o) {

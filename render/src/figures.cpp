@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/shapes/builders.hpp"
 
 namespace lnss::render {
@@ -274,7 +275,7 @@ Figure snapshotFigure(const SnapshotData& d, int W, int H) {
   m.x = lw / 2, m.width = lw - lw / 2;
   double r_l = (d.lnss_m - M).norm();
   for (const auto& q : d.lnss_track_m) r_l = std::max(r_l, (q - M).norm());
-  m.camera = orthoAt(M, eye, b.k, std::max(2.4 * r_l, 4.0 * 1.7374e6));
+  m.camera = orthoAt(M, eye, b.k, std::max(2.4 * r_l, 4.0 * constants::kMoonMeanRadius_m));
   m.title = "Moon and " + d.lnss_name;
   Panel v = lnssPanel(d, b, lw, top, W - lw, (H - top) * 50 / 100);
   f.panels = {a, e, m, v};

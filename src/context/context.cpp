@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/gnss/almanac.hpp"
 #include "lnss/gnss/rinex_nav.hpp"
@@ -212,11 +213,11 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
   gravity_ = field.truncated(fs.degree, fs.order);
   // ---- body shapes: built or read, then checked (and repaired where possible) by CGAL ------
   const scene::ShapesChoice& sh = scene_.shapes;
-  earth_mesh_ = shapes::tessellateEllipsoid(shapes::kWgs84A_m, shapes::kWgs84B_m, sh.earth_mesh_level,
+  earth_mesh_ = shapes::tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, sh.earth_mesh_level,
                                             FrameId::ITRF, sh.earth_grazing_altitude_m);
   switch (sh.moon) {
     case scene::ShapesChoice::Moon::Sphere:
-      moon_mesh_ = shapes::tessellateSphere(shapes::kMoonMeanRadius_m, sh.moon_mesh_level, FrameId::MoonME);
+      moon_mesh_ = shapes::tessellateSphere(constants::kMoonMeanRadius_m, sh.moon_mesh_level, FrameId::MoonME);
       break;
     case scene::ShapesChoice::Moon::Dem: {
       record("moon_dem_label", sh.moon_dem);
@@ -233,7 +234,7 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
       break;
     }
   }
-  for (auto [mesh, radius_m] : {std::pair{&earth_mesh_, shapes::kWgs84A_m}, std::pair{&moon_mesh_, shapes::kMoonMeanRadius_m}}) {
+  for (auto [mesh, radius_m] : {std::pair{&earth_mesh_, constants::kWgs84A_m}, std::pair{&moon_mesh_, constants::kMoonMeanRadius_m}}) {
     const shapes::MeshReport rep = shapes::checkMesh(*mesh, /*repair=*/true, radius_m);
     for (const std::string& r : rep.repairs) mesh_repairs_.push_back(mesh->name + ": " + r);
   }
@@ -347,7 +348,7 @@ PosVel Context::initialMci(const scene::LnssOrbitSettings& o) const {
   if (o.kind == scene::LnssOrbitSettings::Kind::Keplerian) {
     const orbit::KeplerElements k{o.semi_major_axis_m, o.eccentricity, o.inclination_rad,
                                   o.raan_rad, o.arg_periapsis_rad, o.mean_anomaly_rad};
-    const PosVel in_plane = orbit::keplerToCartesian(k, orbit::kMoonGm_m3ps2);
+    const PosVel in_plane = orbit::keplerToCartesian(k, constants::kMoonGm_m3ps2);
     // Elements refer to the reference frame's axes frozen at the epoch (an inertial frame).
     const Eigen::Matrix3d R = frames_->rotation(o.frame, FrameId::MoonInertial, o.epoch);
     return {R * in_plane.position_m, R * in_plane.velocity_mps};
@@ -358,7 +359,7 @@ PosVel Context::initialMci(const scene::LnssOrbitSettings& o) const {
 PosVel Context::moveTo(const PosVel& x, const Epoch& from, const Epoch& to) const {
   if (from == to) return x;
   if (scene_.propagation.model == scene::PropagationChoice::Model::TwoBody) {
-    return orbit::propagateTwoBody(x, orbit::kMoonGm_m3ps2, (to - from).toSeconds());
+    return orbit::propagateTwoBody(x, constants::kMoonGm_m3ps2, (to - from).toSeconds());
   }
   const Epoch lo = std::min(from, to), hi = std::max(from, to);
   const orbit::LunarForceModel force(forceModelSettings(), gravity_, *ephemeris_, lo, hi);
@@ -404,7 +405,7 @@ orbit::Trajectory Context::lnssTrajectory(const scene::LnssOrbitSettings& o, con
   } else if (scene_.propagation.model == scene::PropagationChoice::Model::TwoBody) {
     const PosVel x0 = initialMci(o);
     for (const Epoch& t : epochs)
-      nodes.push_back({t, orbit::propagateTwoBody(x0, orbit::kMoonGm_m3ps2, (t - o.epoch).toSeconds()), {}});
+      nodes.push_back({t, orbit::propagateTwoBody(x0, constants::kMoonGm_m3ps2, (t - o.epoch).toSeconds()), {}});
   } else {
     // The integrator lands a step on every output node, so a fine output grid would force
     // fine steps: integrate to nodes at most kNodeStep apart, keep the force model's

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/kepler.hpp"
 
@@ -123,7 +124,7 @@ Cr3bpSystem Cr3bpSystem::fromGm(double gm1, double gm2, double length_m) {
 }
 
 Cr3bpSystem Cr3bpSystem::earthMoon() {
-  return fromGm(kEarthGm_m3ps2, kMoonGm_m3ps2, 384400.0e3);
+  return fromGm(constants::kEarthGm_m3ps2, constants::kMoonGm_m3ps2, 384400.0e3);
 }
 
 Cr3bpState cr3bpDerivative(double mu, const Cr3bpState& s) {

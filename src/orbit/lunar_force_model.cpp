@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/interpolation.hpp"
 #include "lnss/core/units.hpp"
@@ -26,12 +27,14 @@ GravityField loadField(const ForceModelSettings& s) {
   return readGravityFile(s.gravity_file);
 }
 
-// Fraction of the solar disc visible past one spherical occulting body (M&G §3.4.2).
+// Fraction of the solar disc visible past one spherical occulting body (M&G §3.4.2). The radii
+// (core/constants.hpp): the Sun's IAU 2015 nominal, the Earth's WGS 84 equatorial, the Moon's
+// IAU mean.
 // s_m: spacecraft relative to the occulting body; d_m: Sun relative to the spacecraft.
 double visibleFraction(const Vector3d& s_m, const Vector3d& d_m, double body_radius_m) {
   const double sn = s_m.norm(), dn = d_m.norm();
   if (sn <= body_radius_m) return 0.0;
-  const double a = std::asin(std::min(1.0, kSunRadius_m / dn));  // apparent Sun radius
+  const double a = std::asin(std::min(1.0, constants::kSunRadius_m / dn));  // apparent Sun radius
   const double b = std::asin(body_radius_m / sn);                 // apparent body radius
   const double c = std::acos(std::clamp(-s_m.dot(d_m) / (sn * dn), -1.0, 1.0));  // separation
   if (c >= a + b) return 1.0;                    // no overlap
@@ -116,7 +119,7 @@ LunarForceModel::LunarForceModel(const ForceModelSettings& settings, GravityFiel
     }
   }
   if (settings_.srp) {
-    const double p_Npm2 = kSolarIrradiance1Au_Wpm2 / units::kSpeedOfLight_mps;
+    const double p_Npm2 = constants::kSolarIrradiance1Au_Wpm2 / units::kSpeedOfLight_mps;
     srp_k_ = p_Npm2 * units::kAstronomicalUnit * units::kAstronomicalUnit * settings_.cr *
              settings_.srp_area_m2 / settings_.mass_kg;
   }
@@ -135,18 +138,18 @@ Matrix3d LunarForceModel::rotationPaFromInertial(double dt_s) const {
 double LunarForceModel::shadowFactor(double dt_s, const Vector3d& r_m) const {
   const Vector3d sun = sunFromMoon_m(dt_s);
   const Vector3d d = sun - r_m;
-  const double moon = visibleFraction(r_m, d, kMoonRadius_m);
+  const double moon = visibleFraction(r_m, d, constants::kMoonMeanRadius_m);
   if (moon == 0.0) return 0.0;
-  return moon * visibleFraction(r_m - earthFromMoon_m(dt_s), d, kEarthRadius_m);
+  return moon * visibleFraction(r_m - earthFromMoon_m(dt_s), d, constants::kWgs84A_m);
 }
 
 Vector3d LunarForceModel::acceleration(double dt_s, const Vector3d& r_m, const Vector3d&) const {
   const Matrix3d R_PI = rotationPaFromInertial(dt_s);
   Vector3d a = R_PI.transpose() * gravity_.acceleration(R_PI * r_m);
-  if (settings_.earth) a += thirdBodyAcceleration(r_m, earthFromMoon_m(dt_s), kEarthGm_m3ps2);
+  if (settings_.earth) a += thirdBodyAcceleration(r_m, earthFromMoon_m(dt_s), constants::kEarthGm_m3ps2);
   if (settings_.sun || settings_.srp) {
     const Vector3d sun = sunFromMoon_m(dt_s);
-    if (settings_.sun) a += thirdBodyAcceleration(r_m, sun, kSunGm_m3ps2);
+    if (settings_.sun) a += thirdBodyAcceleration(r_m, sun, constants::kSunGm_m3ps2);
     if (settings_.srp) {
       const double nu = shadowFactor(dt_s, r_m);
       if (nu > 0.0) {

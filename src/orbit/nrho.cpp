@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/ephem/central_bodies.hpp"
@@ -23,8 +24,6 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 namespace {
 
-//! IAU/IAG mean radius of the Moon [m] (Archinal et al. 2011), for the settings check only.
-constexpr double kMoonMeanRadius_m = 1737.4e3;
 //! Absolute tolerance of the SI integrations [m] and [m/s] (positions are 1e6..1e8 m).
 constexpr double kAbsoluteTolerance = 1e-6;
 
@@ -499,7 +498,7 @@ StateVector paperNrhoState() {
 void NrhoSettings::validate() const {
   std::vector<InputError> problems;
   const std::string file = "NrhoSettings";
-  if (!(perilune_radius_m > kMoonMeanRadius_m)) {
+  if (!(perilune_radius_m > constants::kMoonMeanRadius_m)) {
     problems.emplace_back(file, 0, "perilune_radius_m",
                           "a radius above the Moon's surface (> 1737.4 km)",
                           "got " + std::to_string(perilune_radius_m) + " m");

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 
@@ -239,8 +240,6 @@ FrameId parseFrame(TableReader& r, std::string_view key, FrameId fallback,
   return fallback;
 }
 
-constexpr double kMoonMeanRadius_m = 1737.4e3;  // IAU WGCCRE 2009 mean radius
-
 void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSettings& o,
               const fs::path& base_dir, const std::vector<fs::path>& data_dirs) {
   o.name = r.requireString("name", "a satellite name such as \"ELFO\"");
@@ -261,14 +260,14 @@ void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSetting
     } else if (has_a) {
       o.semi_major_axis_m = r.requireNumber("semi_major_axis_km", 1737.4, 1e6, "a semi-major axis in km above the lunar radius (1737.4 km)") * units::kKilometre;
     } else {
-      o.semi_major_axis_m = kMoonMeanRadius_m + r.requireNumber("altitude_km", 0.0, 1e6, "an altitude >= 0 km") * units::kKilometre;
+      o.semi_major_axis_m = constants::kMoonMeanRadius_m + r.requireNumber("altitude_km", 0.0, 1e6, "an altitude >= 0 km") * units::kKilometre;
     }
     o.eccentricity = r.requireNumber("eccentricity", 0.0, 0.999999, "an eccentricity in [0, 1) (an ellipse)");
     o.inclination_rad = r.requireNumber("inclination_deg", 0.0, 180.0, "an inclination in [0, 180] deg") * units::kDegree;
     o.raan_rad = r.requireNumber("raan_deg", -360.0, 360.0, "a RAAN in [-360, 360] deg") * units::kDegree;
     o.arg_periapsis_rad = r.requireNumber("arg_periapsis_deg", -360.0, 360.0, "an argument of periapsis in [-360, 360] deg") * units::kDegree;
     o.mean_anomaly_rad = r.requireNumber("mean_anomaly_deg", -360.0, 360.0, "a mean anomaly in [-360, 360] deg") * units::kDegree;
-    if (o.semi_major_axis_m > 0 && o.semi_major_axis_m * (1.0 - o.eccentricity) < kMoonMeanRadius_m) {
+    if (o.semi_major_axis_m > 0 && o.semi_major_axis_m * (1.0 - o.eccentricity) < constants::kMoonMeanRadius_m) {
       r.problem("eccentricity", r.get("eccentricity"),
                 "a periapsis radius a(1-e) above the lunar mean radius 1737.4 km",
                 "got " + std::to_string(o.semi_major_axis_m * (1.0 - o.eccentricity) / 1e3) + " km");
@@ -289,7 +288,7 @@ void readLnss(TableReader& r, const ScenarioSettings& scenario, LnssOrbitSetting
     else if (!r.has("position_km")) r.problem("position_km", nullptr, "[x, y, z] in km", "the key is missing");
     if (auto v = r.optVector3("velocity_kmps", "3 finite numbers [vx, vy, vz] in km/s")) o.velocity_mps = *v * units::kKilometre;
     else if (!r.has("velocity_kmps")) r.problem("velocity_kmps", nullptr, "[vx, vy, vz] in km/s", "the key is missing");
-    if (o.position_m.norm() > 0 && o.position_m.norm() < kMoonMeanRadius_m) {
+    if (o.position_m.norm() > 0 && o.position_m.norm() < constants::kMoonMeanRadius_m) {
       r.problem("position_km", r.get("position_km"), "a position outside the Moon (|r| > 1737.4 km)");
     }
   } else if (kind == "oem") {

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/interpolation.hpp"
 #include "lnss/core/units.hpp"
@@ -19,9 +20,6 @@ namespace lnss::visibility {
 namespace {
 
 constexpr double kC = units::kSpeedOfLight_mps;
-// IERS Conventions (2010) nominal Earth rotation rate, for ITRF -> GCRF velocities of the GPS
-// table nodes (LOD variations change it by < 1e-8 relative).
-constexpr double kEarthRotation_radps = 7.292115e-5;
 
 double seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
@@ -117,7 +115,7 @@ EnvironmentTables::EnvironmentTables(const Context& ctx, const Epoch& start_in, 
   const double t0 = -h;
   const int n = static_cast<int>(b.gps_ecef.size()) - 1;
   std::vector<std::vector<PosVel>> nodes(sats.size(), std::vector<PosVel>(static_cast<std::size_t>(n) + 1));
-  const Eigen::Vector3d w(0, 0, kEarthRotation_radps);
+  const Eigen::Vector3d w(0, 0, constants::kEarthRotationRate_radps);
   tbb::parallel_for(0, n + 1, [&](int i) {
     const double t_s = t0 + h * i;
     const Eigen::Matrix3d R = earthRotation(t_s);
@@ -196,7 +194,7 @@ LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, cons
     G = gpsGcrf(k, t_s - dt1_s);
     const double tau_s = dt1_s - (L.position_m - G.position_m).norm() / kC;
     const double r2 = G.position_m.squaredNorm();
-    const Eigen::Vector3d acc = (-orbit::kEarthGm_m3ps2 / (r2 * std::sqrt(r2))) * G.position_m;
+    const Eigen::Vector3d acc = (-constants::kEarthGm_m3ps2 / (r2 * std::sqrt(r2))) * G.position_m;
     G.position_m += tau_s * G.velocity_mps + (0.5 * tau_s * tau_s) * acc;
     G.velocity_mps += tau_s * acc;
   } else {

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/kepler.hpp"
@@ -36,8 +37,8 @@ TEST(Kepler, RoundTripsForEveryPaperEccentricity) {
                                   KeplerElements{1837.4e3, 0.0, 28.5 * deg, 0.0, 0.0, 1.0},
                                   KeplerElements{4737.4e3, 1e-4, 75 * deg, 90 * deg, 10 * deg, 2.0},
                                   KeplerElements{5000e3, 0.95, 120 * deg, 4.0, 5.0, 6.0}}) {
-    const PosVel rv = keplerToCartesian(k, kMoonGm_m3ps2);
-    const PosVel back = keplerToCartesian(cartesianToKepler(rv, kMoonGm_m3ps2), kMoonGm_m3ps2);
+    const PosVel rv = keplerToCartesian(k, constants::kMoonGm_m3ps2);
+    const PosVel back = keplerToCartesian(cartesianToKepler(rv, constants::kMoonGm_m3ps2), constants::kMoonGm_m3ps2);
     // Pure double round trip: 1e-9 relative of the position magnitude.
     EXPECT_LT((back.position_m - rv.position_m).norm(), 1e-9 * rv.position_m.norm());
     EXPECT_LT((back.velocity_mps - rv.velocity_mps).norm(), 1e-9 * rv.velocity_mps.norm());
@@ -46,23 +47,23 @@ TEST(Kepler, RoundTripsForEveryPaperEccentricity) {
 
 TEST(TwoBody, ConservesEnergyAndReturnsAfterOnePeriod) {
   const KeplerElements k{9750.5e3, 0.7, 1.1, 0.0, 1.5707963, 0.0};
-  const PosVel x0 = keplerToCartesian(k, kMoonGm_m3ps2);
-  const double period_s = units::kTwoPi * std::sqrt(std::pow(k.semi_major_axis_m, 3) / kMoonGm_m3ps2);
+  const PosVel x0 = keplerToCartesian(k, constants::kMoonGm_m3ps2);
+  const double period_s = units::kTwoPi * std::sqrt(std::pow(k.semi_major_axis_m, 3) / constants::kMoonGm_m3ps2);
   // The ELFO's 24.0 h period (DESIGN.md: a = 9750.5 km is the semi-major axis).
   EXPECT_NEAR(period_s / 3600.0, 24.0, 0.05);
-  const PosVel x1 = propagateTwoBody(x0, kMoonGm_m3ps2, period_s);
+  const PosVel x1 = propagateTwoBody(x0, constants::kMoonGm_m3ps2, period_s);
   EXPECT_LT((x1.position_m - x0.position_m).norm(), 1e-3);
   auto energy = [](const PosVel& x) {
-    return x.velocity_mps.squaredNorm() / 2 - kMoonGm_m3ps2 / x.position_m.norm();
+    return x.velocity_mps.squaredNorm() / 2 - constants::kMoonGm_m3ps2 / x.position_m.norm();
   };
-  const PosVel xh = propagateTwoBody(x0, kMoonGm_m3ps2, 0.37 * period_s);
+  const PosVel xh = propagateTwoBody(x0, constants::kMoonGm_m3ps2, 0.37 * period_s);
   EXPECT_NEAR(energy(xh), energy(x0), 1e-9 * std::abs(energy(x0)));
   EXPECT_LT((xh.position_m.cross(xh.velocity_mps) - x0.position_m.cross(x0.velocity_mps)).norm(),
             1e-9 * x0.position_m.cross(x0.velocity_mps).norm());
 }
 
 TEST(Kepler, RefusesOpenOrbits) {
-  EXPECT_THROW(keplerToCartesian({1e7, 1.0, 0, 0, 0, 0}, kMoonGm_m3ps2), InputError);
-  EXPECT_THROW(keplerToCartesian({-1e7, 0.5, 0, 0, 0, 0}, kMoonGm_m3ps2), InputError);
-  EXPECT_THROW(cartesianToKepler({{2e6, 0, 0}, {0, 5000, 0}}, kMoonGm_m3ps2), InputError);
+  EXPECT_THROW(keplerToCartesian({1e7, 1.0, 0, 0, 0, 0}, constants::kMoonGm_m3ps2), InputError);
+  EXPECT_THROW(keplerToCartesian({-1e7, 0.5, 0, 0, 0, 0}, constants::kMoonGm_m3ps2), InputError);
+  EXPECT_THROW(cartesianToKepler({{2e6, 0, 0}, {0, 5000, 0}}, constants::kMoonGm_m3ps2), InputError);
 }

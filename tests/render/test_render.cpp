@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/render/figures.hpp"
 #include "lnss/shapes/builders.hpp"
@@ -22,8 +23,8 @@ using namespace lnss::render;
 const Eigen::Vector3d kMoon(3.844e8, 0.0, 0.0);  // [m] Earth at the origin
 
 struct Bodies {
-  shapes::TriangleMesh earth = shapes::tessellateEllipsoid(shapes::kWgs84A_m, shapes::kWgs84B_m, 3, FrameId::ITRF);
-  shapes::TriangleMesh moon = shapes::tessellateSphere(shapes::kMoonMeanRadius_m, 3, FrameId::MoonME);
+  shapes::TriangleMesh earth = shapes::tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, 3, FrameId::ITRF);
+  shapes::TriangleMesh moon = shapes::tessellateSphere(constants::kMoonMeanRadius_m, 3, FrameId::MoonME);
 };
 
 SnapshotData base(const Bodies& b, const Eigen::Vector3d& lnss_m) {

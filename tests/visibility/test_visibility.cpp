@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/timing/schedule.hpp"
@@ -228,7 +229,7 @@ TEST(Visibility, GpsTablesReproduceTheProvider) {
     EXPECT_LT((env.earthRotation(t) - r.ctx->frames().rotation(FrameId::ITRF, FrameId::GCRF, e)).norm(), 1e-8);
     EXPECT_LT((env.moonRotation(t) - r.ctx->frames().rotation(r.ctx->moonMesh().frame, FrameId::GCRF, e)).norm(), 1e-8);
   }
-  const Eigen::Vector3d w(0, 0, 7.292115e-5);
+  const Eigen::Vector3d w(0, 0, constants::kEarthRotationRate_radps);
   double worst_m = 0, worst_mps = 0;
   for (double t = 150.0; t < 2 * 86400.0; t += 300.0 * 7) {
     const Epoch e = r.tl.start + Duration::seconds(t);

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/kepler.hpp"
@@ -149,12 +150,12 @@ TEST(OemRead, ExampleModelledOnCcsdsAnnex) {
 // Two-body ELFO nodes at non-round epochs, with accelerations.
 Trajectory elfoTable(const Epoch& t0, double step_s, int n) {
   const KeplerElements k{9750.5e3, 0.7, 63.5 * units::kDegree, 0.3, 90 * units::kDegree, 0.0};
-  const PosVel rv0 = keplerToCartesian(k, kMoonGm_m3ps2);
+  const PosVel rv0 = keplerToCartesian(k, constants::kMoonGm_m3ps2);
   std::vector<Trajectory::Node> nodes;
   for (int i = 0; i < n; ++i) {
-    const PosVel pv = propagateTwoBody(rv0, kMoonGm_m3ps2, i * step_s);
+    const PosVel pv = propagateTwoBody(rv0, constants::kMoonGm_m3ps2, i * step_s);
     nodes.push_back({t0 + Duration::seconds(i * step_s), pv,
-                     Eigen::Vector3d(-kMoonGm_m3ps2 * pv.position_m / std::pow(pv.position_m.norm(), 3))});
+                     Eigen::Vector3d(-constants::kMoonGm_m3ps2 * pv.position_m / std::pow(pv.position_m.norm(), 3))});
   }
   return Trajectory(FrameId::MoonInertial, std::move(nodes));
 }

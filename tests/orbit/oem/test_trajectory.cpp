@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/kepler.hpp"
@@ -30,21 +31,21 @@ const KeplerElements kElfo{9750.5 * kKilometre, 0.7, 63.5 * kDegree, 0.0, 90.0 *
 const KeplerElements kLlo{1837.4 * kKilometre, 0.0, 90.0 * kDegree, 0.0, 0.0, 0.0};
 
 double period_s(const KeplerElements& k) {
-  return units::kTwoPi * std::sqrt(std::pow(k.semi_major_axis_m, 3) / kMoonGm_m3ps2);
+  return units::kTwoPi * std::sqrt(std::pow(k.semi_major_axis_m, 3) / constants::kMoonGm_m3ps2);
 }
 
 Eigen::Vector3d twoBodyAcceleration(const Eigen::Vector3d& r_m) {
-  return -kMoonGm_m3ps2 * r_m / std::pow(r_m.norm(), 3);
+  return -constants::kMoonGm_m3ps2 * r_m / std::pow(r_m.norm(), 3);
 }
 
 Trajectory sampled(const KeplerElements& k, double step_s, double span_s, bool with_acc,
                    InterpolationSettings settings = {}) {
-  const PosVel rv0 = keplerToCartesian(k, kMoonGm_m3ps2);
+  const PosVel rv0 = keplerToCartesian(k, constants::kMoonGm_m3ps2);
   std::vector<Trajectory::Node> nodes;
   const auto n = static_cast<std::int64_t>(std::ceil(span_s / step_s));
   for (std::int64_t i = 0; i <= n; ++i) {
     const double dt_s = static_cast<double>(i) * step_s;
-    Trajectory::Node node{kT0 + Duration::seconds(dt_s), propagateTwoBody(rv0, kMoonGm_m3ps2, dt_s),
+    Trajectory::Node node{kT0 + Duration::seconds(dt_s), propagateTwoBody(rv0, constants::kMoonGm_m3ps2, dt_s),
                           std::nullopt};
     if (with_acc) node.acceleration_mps2 = twoBodyAcceleration(node.pv.position_m);
     nodes.push_back(node);
@@ -58,7 +59,7 @@ struct MaxError {
 };
 
 MaxError measure(const KeplerElements& k, const Trajectory& traj, double step_s) {
-  const PosVel rv0 = keplerToCartesian(k, kMoonGm_m3ps2);
+  const PosVel rv0 = keplerToCartesian(k, constants::kMoonGm_m3ps2);
   MaxError e;
   const auto [t0, t1] = traj.span();
   const double span_s = (t1 - t0).toSeconds();
@@ -66,7 +67,7 @@ MaxError measure(const KeplerElements& k, const Trajectory& traj, double step_s)
   for (std::int64_t i = 0; i < intervals; ++i) {
     for (int j = 0; j < 10; ++j) {
       const double dt_s = (static_cast<double>(i) + (j + 0.5) / 10.0) * step_s;
-      const PosVel truth = propagateTwoBody(rv0, kMoonGm_m3ps2, dt_s);
+      const PosVel truth = propagateTwoBody(rv0, constants::kMoonGm_m3ps2, dt_s);
       const PosVel got = traj.state(kT0 + Duration::seconds(dt_s));
       e.position_m = std::max(e.position_m, (got.position_m - truth.position_m).norm());
       e.velocity_mps = std::max(e.velocity_mps, (got.velocity_mps - truth.velocity_mps).norm());

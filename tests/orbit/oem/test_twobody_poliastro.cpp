@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/kepler.hpp"
 
@@ -66,11 +67,11 @@ Fixture load(const std::string& name) {
 void compare(const std::string& name, double pos_tol_m, double vel_tol_mps) {
   const Fixture f = load(name);
   ASSERT_EQ(f.states.size(), 245u);
-  const PosVel rv0 = keplerToCartesian(f.elements, kMoonGm_m3ps2);
+  const PosVel rv0 = keplerToCartesian(f.elements, constants::kMoonGm_m3ps2);
   double max_r0_m = (rv0.position_m - f.states[0].position_m).norm();
   double max_dr_m = 0.0, max_dv_mps = 0.0;
   for (std::size_t k = 0; k < f.states.size(); ++k) {
-    const PosVel got = propagateTwoBody(rv0, kMoonGm_m3ps2, f.t_s[k]);
+    const PosVel got = propagateTwoBody(rv0, constants::kMoonGm_m3ps2, f.t_s[k]);
     max_dr_m = std::max(max_dr_m, (got.position_m - f.states[k].position_m).norm());
     max_dv_mps = std::max(max_dv_mps, (got.velocity_mps - f.states[k].velocity_mps).norm());
   }

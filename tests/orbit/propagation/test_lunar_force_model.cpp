@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/ephem/ephemeris.hpp"
@@ -104,7 +105,7 @@ TEST(LunarForceModel, EarthThirdBodyAtNrhoApoluneMatchesDirectDifference) {
     const Vector3d got = fw.acceleration(dt, r, Vector3d::Zero()) - fo.acceleration(dt, r, Vector3d::Zero());
     const Vector3d rE = eph.state(Body::Earth, Body::Moon, kT0 + Duration::seconds(dt)).position_m;
     const Vector3d d = rE - r;
-    const Vector3d expect = kEarthGm_m3ps2 * (d / std::pow(d.norm(), 3) - rE / std::pow(rE.norm(), 3));
+    const Vector3d expect = constants::kEarthGm_m3ps2 * (d / std::pow(d.norm(), 3) - rE / std::pow(rE.norm(), 3));
     EXPECT_LT((got - expect).norm(), 1e-9 * expect.norm()) << "dt " << dt;
     EXPECT_GT(expect.norm(), 1e-5);  // the term is real at apolune (~ 1e-4 .. 1e-3 m/s^2)
   }

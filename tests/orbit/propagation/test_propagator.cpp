@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/kepler.hpp"
@@ -19,7 +20,7 @@ const Epoch kT0 = Epoch::parse("2025-11-09T00:00:00", TimeScale::UTC);
 constexpr double kDeg = units::kDegree;
 
 double energy(const PosVel& x) {
-  return x.velocity_mps.squaredNorm() / 2 - kMoonGm_m3ps2 / x.position_m.norm();
+  return x.velocity_mps.squaredNorm() / 2 - constants::kMoonGm_m3ps2 / x.position_m.norm();
 }
 
 struct TwoBodyRun {
@@ -28,16 +29,16 @@ struct TwoBodyRun {
 };
 
 TwoBodyRun runTwoBody(const KeplerElements& k, double days, double out_step_s) {
-  const TwoBodyForceModel f(kMoonGm_m3ps2, kT0);
+  const TwoBodyForceModel f(constants::kMoonGm_m3ps2, kT0);
   const NumericalPropagator prop(f, PropagatorSettings{});
-  const PosVel x0 = keplerToCartesian(k, kMoonGm_m3ps2);
+  const PosVel x0 = keplerToCartesian(k, constants::kMoonGm_m3ps2);
   const PropagationResult res = prop.propagate(x0, Duration::days(days), Duration::seconds(out_step_s));
   TwoBodyRun out;
   out.stats = res.stats;
   const double e0 = energy(x0);
   for (const StateVector& s : res.samples) {
     const double dt = (s.epoch - kT0).toSeconds();
-    const PosVel truth = propagateTwoBody(x0, kMoonGm_m3ps2, dt);
+    const PosVel truth = propagateTwoBody(x0, constants::kMoonGm_m3ps2, dt);
     out.max_pos_err_m = std::max(out.max_pos_err_m, (s.pv.position_m - truth.position_m).norm());
     out.max_energy_drift = std::max(out.max_energy_drift, std::abs(energy(s.pv) / e0 - 1.0));
   }
@@ -74,9 +75,9 @@ TEST(NumericalPropagator, TwoBodyLlo61DaysAgainstClosedForm) {
 }
 
 TEST(NumericalPropagator, OutputsLandExactlyOnTheGrid) {
-  const TwoBodyForceModel f(kMoonGm_m3ps2, kT0);
+  const TwoBodyForceModel f(constants::kMoonGm_m3ps2, kT0);
   const NumericalPropagator prop(f, PropagatorSettings{});
-  const PosVel x0 = keplerToCartesian({4737.4e3, 0.0, 75 * kDeg, 90 * kDeg, 0.0, 0.0}, kMoonGm_m3ps2);
+  const PosVel x0 = keplerToCartesian({4737.4e3, 0.0, 75 * kDeg, 90 * kDeg, 0.0, 0.0}, constants::kMoonGm_m3ps2);
   const PropagationResult res = prop.propagate(x0, Duration::seconds(3630), Duration::seconds(60));
   ASSERT_EQ(res.samples.size(), 62u);  // 0, 60, ..., 3600 and the end at 3630
   for (std::size_t k = 0; k + 1 < res.samples.size(); ++k)
@@ -89,13 +90,13 @@ TEST(NumericalPropagator, OutputsLandExactlyOnTheGrid) {
 TEST(NumericalPropagator, BackwardsMatchesClosedFormAndRoundTrips) {
   // One day backwards against the closed form (the forward runs scaled to one revolution:
   // ~0.1 m; bound 0.5 m), and forward-then-back to the start (twice that).
-  const TwoBodyForceModel f(kMoonGm_m3ps2, kT0);
+  const TwoBodyForceModel f(constants::kMoonGm_m3ps2, kT0);
   const NumericalPropagator prop(f, PropagatorSettings{});
-  const PosVel x0 = keplerToCartesian({9750.5e3, 0.7, 63.5 * kDeg, 0.0, 90 * kDeg, 1.0}, kMoonGm_m3ps2);
+  const PosVel x0 = keplerToCartesian({9750.5e3, 0.7, 63.5 * kDeg, 0.0, 90 * kDeg, 1.0}, constants::kMoonGm_m3ps2);
   const PropagationResult back = prop.propagate(x0, Duration::days(-1), Duration::seconds(3600));
   ASSERT_EQ(back.samples.size(), 25u);
   EXPECT_EQ((back.samples.back().epoch - kT0).toSeconds(), -86400.0);
-  const PosVel truth = propagateTwoBody(x0, kMoonGm_m3ps2, -86400.0);
+  const PosVel truth = propagateTwoBody(x0, constants::kMoonGm_m3ps2, -86400.0);
   EXPECT_LT((back.samples.back().pv.position_m - truth.position_m).norm(), 0.5);
   const PosVel x1 = prop.propagateTo(x0, 0.0, 86400.0);
   PropagationStatistics st;
@@ -107,9 +108,9 @@ TEST(NumericalPropagator, BackwardsMatchesClosedFormAndRoundTrips) {
 
 TEST(NumericalPropagator, ImpactThrowsNumericalErrorNamingTheEpoch) {
   // Perilune 1692 km < 1728 km: starting at apolune (M = 180 deg), impact within half an orbit.
-  const TwoBodyForceModel f(kMoonGm_m3ps2, kT0);
+  const TwoBodyForceModel f(constants::kMoonGm_m3ps2, kT0);
   const NumericalPropagator prop(f, PropagatorSettings{});
-  const PosVel x0 = keplerToCartesian({1800e3, 0.06, 28.5 * kDeg, 0.0, 0.0, 180 * kDeg}, kMoonGm_m3ps2);
+  const PosVel x0 = keplerToCartesian({1800e3, 0.06, 28.5 * kDeg, 0.0, 0.0, 180 * kDeg}, constants::kMoonGm_m3ps2);
   try {
     prop.propagate(x0, Duration::days(1), Duration::seconds(60));
     FAIL() << "no impact detected";
@@ -125,6 +126,6 @@ TEST(PropagatorSettings, ValidateRejectsNonsense) {
   s.abs_tol_m = -1;
   s.max_step_s = 0;
   EXPECT_THROW(s.validate(), InputError);
-  const TwoBodyForceModel f(kMoonGm_m3ps2, kT0);
+  const TwoBodyForceModel f(constants::kMoonGm_m3ps2, kT0);
   EXPECT_THROW(NumericalPropagator(f, s), InputError);
 }

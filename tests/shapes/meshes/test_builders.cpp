@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/shapes/builders.hpp"
 #include "lnss/shapes/mesh_check.hpp"
@@ -27,19 +28,19 @@ double inRadius_m(const TriangleMesh& m) {
 }  // namespace
 
 TEST(Builders, WgsConstants) {
-  EXPECT_NEAR(kWgs84B_m, 6356752.314245, 1e-6);  // NIMA TR8350.2 table 3.1
+  EXPECT_NEAR(constants::kWgs84B_m, 6356752.314245, 1e-6);  // NIMA TR8350.2 table 3.1
 }
 
 TEST(Builders, SphereIsCleanAndCountsMatchIcosphere) {
   for (int level : {0, 3, 5}) {
-    TriangleMesh s = tessellateSphere(kMoonMeanRadius_m, level, FrameId::MoonME);
+    TriangleMesh s = tessellateSphere(constants::kMoonMeanRadius_m, level, FrameId::MoonME);
     const std::size_t f = 20u << (2 * level);
     EXPECT_EQ(s.triangles.size(), f);
     EXPECT_EQ(s.vertices_m.size(), f / 2 + 2);  // Euler: V = F/2 + 2 for a closed genus-0 mesh
-    const MeshReport r = checkMesh(s, false, kMoonMeanRadius_m);
+    const MeshReport r = checkMesh(s, false, constants::kMoonMeanRadius_m);
     EXPECT_TRUE(r.repairs.empty()) << r.summary();
-    EXPECT_NEAR(r.min_radius_m, kMoonMeanRadius_m, 1e-6);
-    EXPECT_NEAR(r.max_radius_m, kMoonMeanRadius_m, 1e-6);
+    EXPECT_NEAR(r.min_radius_m, constants::kMoonMeanRadius_m, 1e-6);
+    EXPECT_NEAR(r.max_radius_m, constants::kMoonMeanRadius_m, 1e-6);
   }
 }
 
@@ -51,19 +52,19 @@ TEST(Builders, SphereIsCleanAndCountsMatchIcosphere) {
 // plane distance, and V = a²b·V_unit (the map scales volumes by its determinant).
 TEST(Builders, Wgs84EllipsoidRadiiAndVolume) {
   for (int level : {4, 6}) {
-    TriangleMesh e = tessellateEllipsoid(kWgs84A_m, kWgs84B_m, level, FrameId::ITRF);
-    const MeshReport r = checkMesh(e, false, kWgs84A_m);
+    TriangleMesh e = tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, level, FrameId::ITRF);
+    const MeshReport r = checkMesh(e, false, constants::kWgs84A_m);
     EXPECT_TRUE(r.repairs.empty()) << r.summary();
     double worst_m = 0.0;
     for (const Eigen::Vector3d& v : e.vertices_m) {
       const double phi = std::atan2(v.z(), std::hypot(v.x(), v.y()));
-      const double a = kWgs84A_m, b = kWgs84B_m;
+      const double a = constants::kWgs84A_m, b = constants::kWgs84B_m;
       const double r_m = a * b / std::sqrt(b * b * std::cos(phi) * std::cos(phi) +
                                              a * a * std::sin(phi) * std::sin(phi));
       worst_m = std::max(worst_m, std::abs(v.norm() - r_m));
     }
     EXPECT_LT(worst_m, 1e-6);
-    const double v_exact = 4.0 / 3.0 * std::numbers::pi * kWgs84A_m * kWgs84A_m * kWgs84B_m;
+    const double v_exact = 4.0 / 3.0 * std::numbers::pi * constants::kWgs84A_m * constants::kWgs84A_m * constants::kWgs84B_m;
     TriangleMesh unit = tessellateSphere(1.0, level, FrameId::ITRF);
     const double r_in = inRadius_m(unit);
     const double rel = (v_exact - r.volume_m3) / v_exact;
@@ -79,10 +80,10 @@ TEST(Builders, Wgs84EllipsoidRadiiAndVolume) {
 // vertices (the icosahedron has some at z = 0) are at a + h and all radii are in [b + h, a + h].
 TEST(Builders, InflatedEllipsoidStaysAtAltitude) {
   const double h_m = 100e3;
-  TriangleMesh e = tessellateEllipsoid(kWgs84A_m, kWgs84B_m, 5, FrameId::ITRF, h_m);
-  checkMesh(e, false, kWgs84A_m);
-  EXPECT_NEAR(e.maxRadius_m(), kWgs84A_m + h_m, 1e-6);
-  EXPECT_GE(e.minRadius_m(), kWgs84B_m + h_m - 1e-6);
+  TriangleMesh e = tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, 5, FrameId::ITRF, h_m);
+  checkMesh(e, false, constants::kWgs84A_m);
+  EXPECT_NEAR(e.maxRadius_m(), constants::kWgs84A_m + h_m, 1e-6);
+  EXPECT_GE(e.minRadius_m(), constants::kWgs84B_m + h_m - 1e-6);
 }
 
 TEST(Builders, BadArgumentsThrow) {

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/shapes/builders.hpp"
 #include "lnss/shapes/cgal_occluder.hpp"
 
@@ -13,8 +14,8 @@ using namespace lnss;
 using namespace lnss::shapes;
 
 TEST(CgalOccluder, SphereBlocksThroughClearsOutsideAndEndsInside) {
-  const double R = kMoonMeanRadius_m;
-  CgalAabbOccluder occ(tessellateEllipsoid(kWgs84A_m, kWgs84B_m, 4, FrameId::ITRF),
+  const double R = constants::kMoonMeanRadius_m;
+  CgalAabbOccluder occ(tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, 4, FrameId::ITRF),
                        tessellateSphere(R, 5, FrameId::MoonME));
   BodyPose earth, moon;
   earth.translation_m = Eigen::Vector3d(-384400e3, 0, 0);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/shapes/builders.hpp"
@@ -118,7 +119,7 @@ TEST(Ldem4, CoarseMeshPassesCheckMesh) {
   const Dem d = readPds3Dem(kDir / "LDEM_4.LBL");
   TriangleMesh m = demToMesh(d, 8, FrameId::MoonME);
   EXPECT_EQ(m.triangles.size(), 2u * 180u * 89u);
-  const MeshReport r = checkMesh(m, false, kMoonMeanRadius_m);
+  const MeshReport r = checkMesh(m, false, constants::kMoonMeanRadius_m);
   EXPECT_TRUE(r.repairs.empty()) << r.summary();
   EXPECT_GE(r.min_radius_m, 1737400.0 - 8878.5 - 1e-6);
   EXPECT_LE(r.max_radius_m, 1737400.0 + 10504.0 + 1e-6);
@@ -129,7 +130,7 @@ TEST(Ldem4, ThreeHundredThousandTriangleMeshTiming) {
   const Dem d = readPds3Dem(kDir / "LDEM_4.LBL");
   TriangleMesh m = demToMeshGrid(d, 300, 500, FrameId::MoonME);
   const auto t0 = std::chrono::steady_clock::now();
-  const MeshReport r = checkMesh(m, false, kMoonMeanRadius_m);
+  const MeshReport r = checkMesh(m, false, constants::kMoonMeanRadius_m);
   const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(r.repairs.empty());
   std::printf("checkMesh on %zu triangles: %.2f s; %s\n", r.triangles, dt_s, r.summary().c_str());

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/shapes/builders.hpp"
@@ -16,7 +17,7 @@ using namespace lnss;
 using namespace lnss::shapes;
 
 namespace {
-TriangleMesh moon(int level = 3) { return tessellateSphere(kMoonMeanRadius_m, level, FrameId::MoonME); }
+TriangleMesh moon(int level = 3) { return tessellateSphere(constants::kMoonMeanRadius_m, level, FrameId::MoonME); }
 
 std::string refusalField(TriangleMesh m, bool repair = true, double radius_m = 0.0) {
   try {
@@ -93,10 +94,10 @@ TEST(MeshCheck, NanVertexEmptyAndBadIndexAreRefused) {
 }
 
 TEST(MeshCheck, MoonInKilometresIsRefusedAsSuch) {
-  TriangleMesh km = tessellateSphere(kMoonMeanRadius_m / units::kKilometre, 3, FrameId::MoonME);
+  TriangleMesh km = tessellateSphere(constants::kMoonMeanRadius_m / units::kKilometre, 3, FrameId::MoonME);
   km.name = "moon_km.obj";
   try {
-    checkMesh(km, true, kMoonMeanRadius_m);
+    checkMesh(km, true, constants::kMoonMeanRadius_m);
     FAIL() << "accepted a km-scaled Moon";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "scale");
@@ -133,12 +134,12 @@ TEST(MeshCheck, SimplifyTwentyThousandToTwoThousandStaysClosed) {
   TriangleMesh lod = simplify(s, 2000);
   const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_NEAR(static_cast<double>(lod.triangles.size()), 2000.0, 20.0);
-  const MeshReport r = checkMesh(lod, false, kMoonMeanRadius_m);
-  const double dr = std::max(kMoonMeanRadius_m - r.min_radius_m, r.max_radius_m - kMoonMeanRadius_m);
-  const double v0 = 4.0 / 3.0 * std::numbers::pi * std::pow(kMoonMeanRadius_m, 3);
+  const MeshReport r = checkMesh(lod, false, constants::kMoonMeanRadius_m);
+  const double dr = std::max(constants::kMoonMeanRadius_m - r.min_radius_m, r.max_radius_m - constants::kMoonMeanRadius_m);
+  const double v0 = 4.0 / 3.0 * std::numbers::pi * std::pow(constants::kMoonMeanRadius_m, 3);
   const double dv = std::abs(r.volume_m3 - v0) / v0;
   std::printf("simplify 20480 -> %zu triangles in %.2f s: max |r - R| = %.0f m (%.2e R), volume "
-              "error %.2e\n", lod.triangles.size(), dt_s, dr, dr / kMoonMeanRadius_m, dv);
-  EXPECT_LT(dr, 0.01 * kMoonMeanRadius_m);
+              "error %.2e\n", lod.triangles.size(), dt_s, dr, dr / constants::kMoonMeanRadius_m, dv);
+  EXPECT_LT(dr, 0.01 * constants::kMoonMeanRadius_m);
   EXPECT_LT(dv, 0.02);
 }

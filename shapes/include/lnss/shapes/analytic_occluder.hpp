@@ -27,7 +27,7 @@
 //   AnalyticOccluder occ(AnalyticOccluderSettings{});        // WGS84 Earth, 1737.4 km Moon
 //   occ.setPoses(earth_pose, moon_pose);                      // one epoch
 //   occ.occluded(segments, blockers);                         // blockers[i] == Blocker::None: clear
-//   double g_m = grazingDistance_m(from_B, to_B, Ellipsoid::sphere(1737400.0));
+//   double g_m = grazingDistance_m(from_B, to_B, Ellipsoid::sphere(constants::kMoonMeanRadius_m));
 #pragma once
 
 #include <Eigen/Core>
@@ -36,6 +36,7 @@
 #include <span>
 #include <string_view>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/shapes/occluder.hpp"
 
 namespace lnss::shapes {
@@ -70,10 +71,10 @@ double grazingDistance_m(const Eigen::Vector3d& from_B_m, const Eigen::Vector3d&
                          const Ellipsoid& e, double endpoint_margin_m = kEndpointMargin_m);
 
 struct AnalyticOccluderSettings {
-  double earth_equatorial_m = 6378137.0;      //!< WGS84 a [m]
-  double earth_polar_m = 6356752.314245;      //!< WGS84 b [m]
+  double earth_equatorial_m = constants::kWgs84A_m;  //!< WGS84 a [m]
+  double earth_polar_m = constants::kWgs84B_m;       //!< WGS84 b [m]
   double earth_inflation_m = 0.0;             //!< grazing altitude added to both axes [m]
-  double moon_radius_m = 1737400.0;           //!< IAU mean radius [m]
+  double moon_radius_m = constants::kMoonMeanRadius_m;  //!< IAU mean radius [m]
   double endpoint_margin_m = kEndpointMargin_m;  //!< [m]
   int threads = 0;                            //!< TBB worker limit for batches (0 = all cores)
   void validate() const;                      //!< throws InputError listing every problem

@@ -14,19 +14,14 @@
 // most the sagitta ≈ R·θ²/8 of the longest edge angle θ (level 6 on the Earth: ≈ 0.25 km; level 7:
 // ≈ 60 m). Level 0..9 accepted (level 9: 5.2 M triangles); others throw InputError.
 //
-//   TriangleMesh earth = tessellateEllipsoid(kWgs84A_m, kWgs84B_m, 7, FrameId::ITRF);
-//   TriangleMesh moon  = tessellateSphere(kMoonMeanRadius_m, 6, FrameId::MoonME);
+//   TriangleMesh earth = tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, 7, FrameId::ITRF);
+//   TriangleMesh moon  = tessellateSphere(constants::kMoonMeanRadius_m, 6, FrameId::MoonME);
 #pragma once
 
+#include "lnss/core/constants.hpp"
 #include "lnss/shapes/mesh.hpp"
 
 namespace lnss::shapes {
-
-inline constexpr double kWgs84A_m = 6378137.0;                    //!< [m] WGS84 semi-major axis
-inline constexpr double kWgs84InverseFlattening = 298.257223563;  //!< [-] WGS84 1/f
-inline constexpr double kWgs84F = 1.0 / kWgs84InverseFlattening;  //!< [-] WGS84 flattening
-inline constexpr double kWgs84B_m = kWgs84A_m * (1.0 - kWgs84F);  //!< [m] semi-minor, 6356752.314
-inline constexpr double kMoonMeanRadius_m = 1737400.0;            //!< [m] IAU mean lunar radius
 
 //! Ellipsoid of revolution (equatorial a_m, polar b_m, symmetry axis z), icosahedral `level`.
 TriangleMesh tessellateEllipsoid(double a_m, double b_m, int level, FrameId frame,

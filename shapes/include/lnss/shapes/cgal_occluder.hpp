@@ -8,8 +8,8 @@
 // do_intersect against the tree; independently, an endpoint strictly inside the closed mesh
 // (Side_of_triangle_mesh) blocks. The Earth is tested before the Moon.
 //
-//   CgalAabbOccluder cgal(tessellateEllipsoid(kWgs84A_m, kWgs84B_m, 6, FrameId::ITRF),
-//                         tessellateSphere(kMoonMeanRadius_m, 6, FrameId::MoonME));
+//   CgalAabbOccluder cgal(tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, 6, FrameId::ITRF),
+//                         tessellateSphere(constants::kMoonMeanRadius_m, 6, FrameId::MoonME));
 //   cgal.setPoses(earth_pose, moon_pose);
 //   cgal.occluded(segs, out);
 #pragma once

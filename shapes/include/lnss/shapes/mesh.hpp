@@ -5,7 +5,7 @@
 // outside (outward normals). Plain data: builders (ellipsoid, sphere, DEM, assimp import) fill it,
 // CGAL checks and repairs it, occluders read it. No Embree or CGAL type appears here.
 //
-//   TriangleMesh earth = tessellateEllipsoid(kWgs84A_m, kWgs84B_m, 64, FrameId::ITRF);
+//   TriangleMesh earth = tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, 64, FrameId::ITRF);
 //   double r_max = earth.maxRadius_m();
 #pragma once
 

@@ -19,7 +19,7 @@
 // Conventions: metres; enclosed volume from the divergence theorem (sum of signed tetrahedra
 // against the origin), positive for an outward closed mesh.
 //
-//   MeshReport r = checkMesh(moon, true, kMoonMeanRadius_m);
+//   MeshReport r = checkMesh(moon, true, constants::kMoonMeanRadius_m);
 //   for (const std::string& fix : r.repairs) log(fix);
 //   TriangleMesh lod = simplify(moon, 20000);
 #pragma once

@@ -21,7 +21,7 @@
 //
 //   MeshImportSettings s{.unit_m = units::kKilometre, .frame = FrameId::MoonME};
 //   TriangleMesh moon = importMesh("moon_km.obj", s);
-//   MeshReport r = checkMesh(moon, true, kMoonMeanRadius_m);
+//   MeshReport r = checkMesh(moon, true, constants::kMoonMeanRadius_m);
 #pragma once
 
 #include <Eigen/Core>

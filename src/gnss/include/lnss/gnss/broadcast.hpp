@@ -21,7 +21,9 @@
 
 namespace lnss::gnss {
 
-//! IS-GPS-200 constants (Table 20-IV), which the user algorithm must use as given.
+//! IS-GPS-200 constants (Table 20-IV), which the user algorithm must use as given (they are the
+//! algorithm's, not the physical values of lnss/core/constants.hpp: e.g. the IERS Earth
+//! rotation rate there is 7.292115e-5 rad/s).
 inline constexpr double kGpsEarthGravitationalParameter_m3ps2 = 3.986005e14;  //!< μ [m^3/s^2]
 inline constexpr double kGpsEarthRotationRate_radps = 7.2921151467e-5;         //!< Ω̇e [rad/s]
 //! F = -2 sqrt(μ) / c^2 of the relativistic clock term, IS-GPS-200 §20.3.3.3.3.1 [s/m^½].

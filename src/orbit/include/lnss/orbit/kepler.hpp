@@ -8,18 +8,15 @@
 // algorithms 9 (RV2COE) and 10 (COE2RV); Kepler's equation by Newton iteration.
 //
 //   KeplerElements k{9750.5e3, 0.7, 63.5 * units::kDegree, 0.0, 90 * units::kDegree, 0.0};
-//   PosVel rv = keplerToCartesian(k, kMoonGm_m3ps2);
-//   PosVel later = propagateTwoBody(rv, kMoonGm_m3ps2, 3600.0);
+//   PosVel rv = keplerToCartesian(k, constants::kMoonGm_m3ps2);
+//   PosVel later = propagateTwoBody(rv, constants::kMoonGm_m3ps2, 3600.0);
 #pragma once
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/state.hpp"
 
 namespace lnss::orbit {
 
-//! GM of the Moon [m^3/s^2] (DE430/DE431 value, Folkner et al. 2014: 4902.800066 km^3/s^2).
-inline constexpr double kMoonGm_m3ps2 = 4.902800066e12;
-//! GM of the Earth [m^3/s^2] (DE430/DE431: 398600.435436 km^3/s^2).
-inline constexpr double kEarthGm_m3ps2 = 3.98600435436e14;
 
 struct KeplerElements {
   double semi_major_axis_m;   //!< [m]

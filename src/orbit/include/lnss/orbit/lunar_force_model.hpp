@@ -36,16 +36,6 @@
 
 namespace lnss::orbit {
 
-//! GM of the Sun [m^3/s^2] (DE430/DE431, Folkner et al. 2014: 132712440041.939400 km^3/s^2).
-inline constexpr double kSunGm_m3ps2 = 1.32712440041939400e20;
-//! Solar irradiance at 1 au [W/m^2] (Kopp & Lean 2011, GRL 38, L01706).
-inline constexpr double kSolarIrradiance1Au_Wpm2 = 1361.0;
-//! Radii used by the shadow model [m]: Sun (IAU 2015 nominal), Earth (WGS-84 equatorial),
-//! Moon (IAU mean).
-inline constexpr double kSunRadius_m = 695700.0e3;
-inline constexpr double kEarthRadius_m = 6378.137e3;
-inline constexpr double kMoonRadius_m = 1737.4e3;
-
 struct ForceModelSettings {
   std::filesystem::path gravity_file;   //!< .cof / .gfc / .grv; empty = the built-in GL0660B
   double grv_gm_m3ps2 = 0.0;            //!< [m^3/s^2] GM for a headerless .grv file

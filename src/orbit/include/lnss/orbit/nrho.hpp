@@ -43,6 +43,7 @@
 
 #include <Eigen/Core>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/ephem/body_state_table.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
@@ -128,9 +129,9 @@ struct NrhoSettings {
   Duration max_period = Duration::days(7.2);
   double perilune_radius_band_m = 300e3;  //!< [m]
   double band_margin = 0.1;  //!< [-] targets this fraction of each half-band inside the band
-  double moon_gm_m3ps2 = 4.902800066e12;     //!< [m^3/s^2] DE430
-  double earth_gm_m3ps2 = 3.98600435436e14;  //!< [m^3/s^2] DE430
-  double sun_gm_m3ps2 = 1.32712440041939e20; //!< [m^3/s^2] DE430
+  double moon_gm_m3ps2 = constants::kMoonGm_m3ps2;    //!< [m^3/s^2] DE430
+  double earth_gm_m3ps2 = constants::kEarthGm_m3ps2;  //!< [m^3/s^2] DE430
+  double sun_gm_m3ps2 = constants::kSunGm_m3ps2;      //!< [m^3/s^2] DE430
   double position_tolerance_m = 0.1;      //!< [m] max position discontinuity at convergence
   double velocity_tolerance_mps = 1e-5;   //!< [m/s] max velocity discontinuity at convergence
   int max_iterations = 30;
