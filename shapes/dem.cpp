@@ -8,15 +8,12 @@
 #include <numbers>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 
 namespace lnss::shapes {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
+using text::trim;
 
 std::string unquote(std::string_view v) {
   v = trim(v);

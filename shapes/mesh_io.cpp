@@ -18,9 +18,17 @@
 #include <memory>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 
 namespace lnss::shapes {
 namespace {
+
+//! A file extension in lower case without its leading dot (".OBJ" -> "obj").
+std::string bareExtension(std::string_view ext) {
+  std::string e = text::lower(ext);
+  if (!e.empty() && e.front() == '.') e.erase(0, 1);
+  return e;
+}
 
 constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices;
 
@@ -63,8 +71,7 @@ const aiScene* readValidated(Assimp::Importer& importer, const aiScene* raw, con
 //! The formats the toolkit accepts (assimp reads more, but e.g. its OFF importer allocates
 //! whatever vertex count a malformed header declares: found by fuzz_mesh_import).
 void checkFormat(std::string ext, const std::string& name) {
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
+  ext = bareExtension(ext);
   for (const char* ok : {"obj", "ply", "stl", "gltf", "glb"}) {
     if (ext == ok) return;
   }
@@ -113,8 +120,7 @@ void checkPlyHeader(std::string_view head, const std::string& name) {
 //! infinite loop in fuzz_mesh_import), so nothing is left for it to guess.
 void checkSignature(std::string_view head, std::size_t total_bytes, std::string ext,
                     const std::string& name) {
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
+  ext = bareExtension(ext);
   auto refuseContent = [&](const std::string& expected) {
     throw InputError(name, 0, "format", "content matching the declared format '" + ext + "'",
                      "expected " + expected);
@@ -145,15 +151,14 @@ void checkSignature(std::string_view head, std::size_t total_bytes, std::string 
 //! by content when the declared one declines the data, which widens the attack surface to all
 //! of its ~40 parsers.
 void restrictImporters(Assimp::Importer& importer, std::string ext) {
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
+  ext = bareExtension(ext);
   std::vector<Assimp::BaseImporter*> drop;
   for (std::size_t i = 0; i < importer.GetImporterCount(); ++i) {
     const aiImporterDesc* d = importer.GetImporterInfo(i);
     bool keep = false;
     if (d != nullptr && d->mFileExtensions != nullptr) {
       std::string list = d->mFileExtensions;
-      for (char& c : list) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      list = text::lower(list);
       std::size_t pos = 0;
       while (pos < list.size()) {
         const std::size_t end = std::min(list.find(' ', pos), list.size());

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
 #include "orbit_text.hpp"
 
@@ -20,11 +21,7 @@ constexpr double kSemReferenceInclination_semicircles = 0.30;
 constexpr double kMaxSqrtA_sqrtm = 1.0e5;  //!< [m^½] sanity bound (a < 1e10 m)
 constexpr int kMaxPrn = 63;
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
+using text::lower;
 
 std::string quoted(std::string_view s) {
   constexpr std::size_t kMaxShown = 40;
@@ -150,7 +147,7 @@ std::vector<AlmanacRecord> parseYuma(std::string_view text, const std::string& s
   std::vector<AlmanacRecord> records;
   std::optional<YumaBlock> block;
   for (const auto& [raw, number] : detail::splitLines(text)) {
-    const std::string_view line = detail::trim(raw);
+    const std::string_view line = text::trim(raw);
     if (line.empty()) continue;
     if (line.front() == '*') {  // "******** Week 278 almanac for PRN-02 ********"
       if (block) records.push_back(finishYuma(*block, source, options));
@@ -171,7 +168,7 @@ std::vector<AlmanacRecord> parseYuma(std::string_view text, const std::string& s
     if (colon == std::string_view::npos) {
       throw InputError(source, number, "field", "a 'Name: value' line", quoted(line));
     }
-    const std::string name = lower(detail::trim(line.substr(0, colon)));
+    const std::string name = lower(text::trim(line.substr(0, colon)));
     const YumaKey* key = nullptr;
     for (const YumaKey& k : kYumaKeys) {
       if (name.starts_with(k.prefix)) {
@@ -180,7 +177,7 @@ std::vector<AlmanacRecord> parseYuma(std::string_view text, const std::string& s
       }
     }
     if (key == nullptr) {
-      throw InputError(source, number, std::string(detail::trim(line.substr(0, colon))),
+      throw InputError(source, number, std::string(text::trim(line.substr(0, colon))),
                        "a YUMA field name (ID, Health, Eccentricity, ...)");
     }
     const auto index = static_cast<std::size_t>(key->field);
@@ -218,13 +215,13 @@ std::vector<AlmanacRecord> parseSem(std::string_view text, const std::string& so
   };
   const auto lines = detail::splitLines(text);
   std::size_t first = 0;  // index of line 1 (skip leading blank lines)
-  while (first < lines.size() && detail::trim(lines[first].text).empty()) ++first;
+  while (first < lines.size() && text::trim(lines[first].text).empty()) ++first;
   if (first >= lines.size()) {
     throw InputError(source, 0, "record count", "'<count> <title>' on the first line",
                      "the file is empty");
   }
   // Line 1: "<count> <title>"; the title may hold blanks, so only its first word is read.
-  const std::string_view line1 = detail::trim(lines[first].text);
+  const std::string_view line1 = text::trim(lines[first].text);
   const std::string_view count_text = line1.substr(0, line1.find_first_of(" \t"));
   const std::optional<int> count = detail::parseInt(count_text);
   if (!count || *count < 1 || *count > 1024) {

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 
 namespace lnss::gnss::detail {
 
@@ -31,21 +32,13 @@ std::vector<TextLine> splitLines(std::string_view text) {
   return lines;
 }
 
-std::string_view trim(std::string_view s) {
-  constexpr std::string_view kBlanks = " \t\r\n\v\f";
-  const std::size_t first = s.find_first_not_of(kBlanks);
-  if (first == std::string_view::npos) return {};
-  const std::size_t last = s.find_last_not_of(kBlanks);
-  return s.substr(first, last - first + 1);
-}
-
 std::string_view column(std::string_view line, std::size_t start, std::size_t width) {
   if (start >= line.size()) return {};
   return line.substr(start, width);
 }
 
 std::optional<double> parseDouble(std::string_view s) {
-  s = trim(s);
+  s = text::trim(s);
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   // A number needs at most a few dozen characters; longer fields are not numbers we accept.
   std::array<char, 64> buffer{};
@@ -65,7 +58,7 @@ std::optional<double> parseDouble(std::string_view s) {
 }
 
 std::optional<int> parseInt(std::string_view s) {
-  s = trim(s);
+  s = text::trim(s);
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   if (s.empty()) return std::nullopt;
   int value = 0;

@@ -23,9 +23,6 @@ struct TextLine {
  *  ignored. */
 std::vector<TextLine> splitLines(std::string_view text);
 
-//! `s` without leading and trailing blanks (space, tab, CR, LF, VT, FF).
-std::string_view trim(std::string_view s);
-
 //! Columns [start, start + width) of `line`, clipped to the line (empty if past its end).
 std::string_view column(std::string_view line, std::size_t start, std::size_t width);
 

@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 #include "orbit_text.hpp"
 
 namespace lnss::gnss {
@@ -42,7 +43,7 @@ std::string quoted(std::string_view s) {
   return out + "'";
 }
 
-std::string_view headerLabel(std::string_view line) { return detail::trim(detail::column(line, 60, 20)); }
+std::string_view headerLabel(std::string_view line) { return text::trim(detail::column(line, 60, 20)); }
 
 struct Parser {
   const std::string& source;
@@ -55,7 +56,7 @@ struct Parser {
                                        : first + kFieldWidth * static_cast<std::size_t>(k);
     const std::string_view text = detail::column(line.text, start, kFieldWidth);
     const char* name = kFieldNames[static_cast<std::size_t>(row)][static_cast<std::size_t>(k)];
-    if (detail::trim(text).empty()) {
+    if (text::trim(text).empty()) {
       if (required) throw InputError(source, line.number, name, "a D19.12 number", "the field is blank");
       return 0.0;
     }
@@ -191,7 +192,7 @@ RinexNavFile parseRinexNav(std::string_view text, const std::string& source) {
   const std::optional<double> version = detail::parseDouble(detail::column(first.text, 0, 9));
   if (!version || *version < 2.0 || *version >= 4.0) {
     throw InputError(source, first.number, "RINEX VERSION / TYPE", "version 2.xx or 3.0x",
-                     quoted(detail::trim(detail::column(first.text, 0, 9))));
+                     quoted(text::trim(detail::column(first.text, 0, 9))));
   }
   out.version = *version;
   const int major = *version < 3.0 ? 2 : 3;
@@ -226,7 +227,7 @@ RinexNavFile parseRinexNav(std::string_view text, const std::string& source) {
   constexpr std::size_t kGpsLines = 8;
   while (i < lines.size()) {
     const detail::TextLine& start = lines[i];
-    if (detail::trim(start.text).empty()) {
+    if (text::trim(start.text).empty()) {
       ++i;
       continue;
     }

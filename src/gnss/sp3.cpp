@@ -14,6 +14,7 @@
 
 #include "lnss/core/error.hpp"
 #include "lnss/core/interpolation.hpp"
+#include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
 #include "orbit_text.hpp"
 
@@ -112,8 +113,8 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
     throw InputError(source, 1, "position/velocity flag", "'P' or 'V' (column 3)", quoted(l1.substr(0, 3)));
   }
   f.declared_epochs = intField(l1, 32, 7, source, 1, "number of epochs", 1, 10000000);
-  f.coordinate_system = std::string(detail::trim(detail::column(l1, 46, 5)));
-  f.agency = std::string(detail::trim(detail::column(l1, 56, 4)));
+  f.coordinate_system = std::string(text::trim(detail::column(l1, 46, 5)));
+  f.agency = std::string(text::trim(detail::column(l1, 56, 4)));
 
   std::size_t i = 1;
   bool have_line2 = false;
@@ -139,7 +140,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
       }
       for (std::size_t k = 0; k < 17; ++k) {
         const std::string_view id = detail::column(line, 9 + 3 * k, 3);
-        if (id.size() < 3 || detail::trim(id) == "0" || detail::trim(id).empty()) continue;
+        if (id.size() < 3 || text::trim(id) == "0" || text::trim(id).empty()) continue;
         const std::optional<std::string> sat = satelliteId(id);
         if (!sat) throw InputError(source, number, "satellite id", "an id like 'G01'", quoted(id));
         if (f.header_satellites.size() < static_cast<std::size_t>(declared_satellites)) {
@@ -148,7 +149,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
       }
     } else if (line.starts_with("%c")) {
       if (!have_time_system) {
-        const std::string ts(detail::trim(detail::column(line, 9, 3)));
+        const std::string ts(text::trim(detail::column(line, 9, 3)));
         f.time_system = ts == "ccc" || ts.empty() ? "GPS" : ts;
         static constexpr std::string_view kKnown[] = {"GPS", "GAL", "QZS", "TAI", "UTC", "BDT", "GLO", "IRN"};
         if (std::find(std::begin(kKnown), std::end(kKnown), f.time_system) == std::end(kKnown)) {
@@ -157,7 +158,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
         }
         have_time_system = true;
       }
-    } else if (line.starts_with("%") || line.starts_with("/*") || detail::trim(line).empty()) {
+    } else if (line.starts_with("%") || line.starts_with("/*") || text::trim(line).empty()) {
       continue;
     } else {
       throw InputError(source, number, "header line", "a '#', '##', '+', '++', '%', '/*' line",
@@ -192,7 +193,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
       continue;
     }
     if (line.starts_with("EP") || line.starts_with("EV") || line.starts_with("/*") ||
-        detail::trim(line).empty()) {
+        text::trim(line).empty()) {
       continue;
     }
     const bool position = line.starts_with("P");
@@ -210,7 +211,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
                               realField(line, 32, 14, source, number, "z"));
     const std::string_view clock_text = detail::column(line, 46, 14);
     double clock = std::numeric_limits<double>::quiet_NaN();
-    if (!detail::trim(clock_text).empty()) {
+    if (!text::trim(clock_text).empty()) {
       const std::optional<double> c = detail::parseDouble(clock_text);
       if (!c) throw InputError(source, number, "clock", "a number", quoted(clock_text));
       if (*c < kMissingClock) clock = *c;

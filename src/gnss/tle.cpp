@@ -25,6 +25,7 @@
 #include <sstream>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
 
 namespace lnss::gnss {
@@ -64,17 +65,8 @@ std::string_view cols(std::string_view line, std::size_t first, std::size_t last
   return line.substr(first - 1, last - first + 1);
 }
 
-std::string_view trimRight(std::string_view s) {
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n'))
-    s.remove_suffix(1);
-  return s;
-}
-
-std::string_view trim(std::string_view s) {
-  s = trimRight(s);
-  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-  return s;
-}
+using text::trim;
+using text::trimRight;
 
 bool isDigit(char c) { return c >= '0' && c <= '9'; }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
 
 namespace lnss::link {
@@ -158,15 +159,8 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
 double number(const std::string& cell, const std::string& file, int line, const std::string& column) {
-  const std::string c = trim(cell);
+  const std::string c(text::trim(cell));
   double v = 0.0;
   const auto [p, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
   if (c.empty()) throw InputError(file, line, column, "a number", "the cell is empty (a gap in the pattern)");
@@ -201,7 +195,7 @@ std::unique_ptr<AntennaPattern> parsePattern(const std::string& text, const std:
   std::vector<int> row_lines;
   while (std::getline(in, line)) {
     ++lineno;
-    const std::string t = trim(line);
+    const std::string t(text::trim(line));
     if (t.empty() || t[0] == '#' || t[0] == '%') continue;
     if (header.empty()) {
       header = splitCsv(t);
@@ -212,7 +206,7 @@ std::unique_ptr<AntennaPattern> parsePattern(const std::string& text, const std:
     row_lines.push_back(lineno);
   }
   if (header.empty()) throw InputError(name, 0, "header", "a header line (theta_deg,gain_dbi or theta_deg,phi_0,...)", "the file is empty");
-  const std::string h0 = trim(header[0]);
+  const std::string h0(text::trim(header[0]));
   if (h0 != "theta_deg" && h0 != "theta (deg)")
     throw InputError(name, header_line, "header", "first column theta_deg", "got '" + h0 + "'");
   if (rows.empty()) throw InputError(name, header_line, "rows", "pattern rows after the header", "none");
@@ -225,7 +219,7 @@ std::unique_ptr<AntennaPattern> parsePattern(const std::string& text, const std:
     std::vector<double> t_deg, g;
     for (std::size_t r = 0; r < rows.size(); ++r) {
       t_deg.push_back(number(rows[r][0], name, row_lines[r], "theta_deg"));
-      g.push_back(number(rows[r][1], name, row_lines[r], trim(header[1])) + offset_db);
+      g.push_back(number(rows[r][1], name, row_lines[r], std::string(text::trim(header[1]))) + offset_db);
     }
     checkThetaAxis(t_deg, row_lines, name);
     std::vector<double> t_rad(t_deg.size());
@@ -236,14 +230,14 @@ std::unique_ptr<AntennaPattern> parsePattern(const std::string& text, const std:
   // 2-D grid: phi columns phi_<deg>, uniform over 360 deg.
   std::vector<double> phi_deg;
   for (std::size_t c = 1; c < header.size(); ++c) {
-    const std::string hc = trim(header[c]);
+    const std::string hc(text::trim(header[c]));
     if (hc.rfind("phi_", 0) != 0) throw InputError(name, header_line, "header", "columns phi_<deg> after theta_deg", "got '" + hc + "'");
     phi_deg.push_back(number(hc.substr(4), name, header_line, hc));
   }
   const double step = 360.0 / static_cast<double>(phi_deg.size());
   for (std::size_t c = 0; c < phi_deg.size(); ++c)
     if (std::abs(phi_deg[c] - (phi_deg[0] + step * static_cast<double>(c))) > 1e-6)
-      throw InputError(name, header_line, "phi_" + trim(header[c + 1]).substr(4), "azimuth columns uniformly spaced over 360 deg", "");
+      throw InputError(name, header_line, "phi_" + std::string(text::trim(header[c + 1]).substr(4)), "azimuth columns uniformly spaced over 360 deg", "");
   // Rows with theta >= 0 define the grid; theta < 0 rows fold onto (|theta|, phi + 180).
   std::vector<double> t_deg;
   std::vector<int> t_lines;
@@ -252,7 +246,7 @@ std::unique_ptr<AntennaPattern> parsePattern(const std::string& text, const std:
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const double t = number(rows[r][0], name, row_lines[r], "theta_deg");
     std::vector<double> v;
-    for (std::size_t c = 1; c < header.size(); ++c) v.push_back(number(rows[r][c], name, row_lines[r], trim(header[c])) + offset_db);
+    for (std::size_t c = 1; c < header.size(); ++c) v.push_back(number(rows[r][c], name, row_lines[r], std::string(text::trim(header[c]))) + offset_db);
     if (t >= 0) {
       t_deg.push_back(t);
       t_lines.push_back(row_lines[r]);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 
 namespace lnss::orbit {
 
@@ -29,11 +30,7 @@ void checkCoefficient(const std::string& source, std::size_t line, const char* f
   }
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
+using text::trim;
 
 // A finite double, the whole field consumed; Fortran D/d exponents accepted, leading '+' too.
 bool parseDouble(std::string_view s, double& out) {
@@ -390,8 +387,7 @@ GravityField readGrvFile(const std::filesystem::path& file, double gm_m3ps2, dou
   return parseGrv(readWholeFile(file), file.string(), gm_m3ps2, radius_m);
 }
 GravityField readGravityFile(const std::filesystem::path& file) {
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  const std::string ext = text::lower(file.extension().string());
   if (ext == ".cof") return readCofFile(file);
   if (ext == ".gfc") return readGfcFile(file);
   throw InputError(file.string(), 0, "file", "a .cof (GMAT) or .gfc (ICGEM) gravity file",

@@ -6,6 +6,7 @@
 #include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/interpolation.hpp"
+#include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/frames/frames.hpp"
@@ -21,8 +22,7 @@ const char* kSettingsFile = "force model settings";
 
 GravityField loadField(const ForceModelSettings& s) {
   if (s.gravity_file.empty()) return defaultLunarGravity();
-  std::string ext = s.gravity_file.extension().string();
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string ext = text::lower(s.gravity_file.extension().string());
   if (ext == ".grv") return readGrvFile(s.gravity_file, s.grv_gm_m3ps2, s.grv_radius_m);
   return readGravityFile(s.gravity_file);
 }

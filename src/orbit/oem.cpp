@@ -18,6 +18,7 @@
 
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
 
 namespace lnss::orbit {
@@ -26,17 +27,8 @@ namespace {
 
 // ---- text helpers ---------------------------------------------------------------------
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
-std::string upper(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return out;
-}
+using text::trim;
+using text::upper;
 
 std::vector<std::string_view> splitWhitespace(std::string_view s) {
   std::vector<std::string_view> out;

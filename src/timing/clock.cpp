@@ -11,15 +11,10 @@
 
 #include "lnss/core/error.hpp"
 #include "lnss/core/read_file.hpp"
+#include "lnss/core/text.hpp"
 
 namespace lnss::timing {
 namespace {
-
-bool iequal(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-         });
-}
 
 std::string knownNames(const std::vector<ClockModel>& clocks) {
   std::string s;
@@ -66,7 +61,7 @@ const std::vector<ClockModel>& builtinClocks() {
 
 ClockModel findClock(const std::vector<ClockModel>& clocks, std::string_view name) {
   for (const ClockModel& c : clocks)
-    if (iequal(c.name, name)) return c;
+    if (text::iequals(c.name, name)) return c;
   throw UsageError("unknown clock '" + std::string(name) + "'; known clocks: " + knownNames(clocks));
 }
 
