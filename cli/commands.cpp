@@ -10,6 +10,7 @@
 #include <random>
 
 #include "lnss/core/atomic_file.hpp"
+#include "lnss/core/constants.hpp"
 #include "lnss/pipeline/body_shapes.hpp"
 #include "lnss/pipeline/environment.hpp"
 #include "lnss/pipeline/products.hpp"

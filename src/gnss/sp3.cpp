@@ -8,10 +8,13 @@
 #include "lnss/gnss/sp3.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/interpolation.hpp"
+#include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
 #include "orbit_text.hpp"
 
@@ -110,8 +113,8 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
     throw InputError(source, 1, "position/velocity flag", "'P' or 'V' (column 3)", quoted(l1.substr(0, 3)));
   }
   f.declared_epochs = intField(l1, 32, 7, source, 1, "number of epochs", 1, 10000000);
-  f.coordinate_system = std::string(detail::trim(detail::column(l1, 46, 5)));
-  f.agency = std::string(detail::trim(detail::column(l1, 56, 4)));
+  f.coordinate_system = std::string(text::trim(detail::column(l1, 46, 5)));
+  f.agency = std::string(text::trim(detail::column(l1, 56, 4)));
 
   std::size_t i = 1;
   bool have_line2 = false;
@@ -137,7 +140,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
       }
       for (std::size_t k = 0; k < 17; ++k) {
         const std::string_view id = detail::column(line, 9 + 3 * k, 3);
-        if (id.size() < 3 || detail::trim(id) == "0" || detail::trim(id).empty()) continue;
+        if (id.size() < 3 || text::trim(id) == "0" || text::trim(id).empty()) continue;
         const std::optional<std::string> sat = satelliteId(id);
         if (!sat) throw InputError(source, number, "satellite id", "an id like 'G01'", quoted(id));
         if (f.header_satellites.size() < static_cast<std::size_t>(declared_satellites)) {
@@ -146,7 +149,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
       }
     } else if (line.starts_with("%c")) {
       if (!have_time_system) {
-        const std::string ts(detail::trim(detail::column(line, 9, 3)));
+        const std::string ts(text::trim(detail::column(line, 9, 3)));
         f.time_system = ts == "ccc" || ts.empty() ? "GPS" : ts;
         static constexpr std::string_view kKnown[] = {"GPS", "GAL", "QZS", "TAI", "UTC", "BDT", "GLO", "IRN"};
         if (std::find(std::begin(kKnown), std::end(kKnown), f.time_system) == std::end(kKnown)) {
@@ -155,7 +158,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
         }
         have_time_system = true;
       }
-    } else if (line.starts_with("%") || line.starts_with("/*") || detail::trim(line).empty()) {
+    } else if (line.starts_with("%") || line.starts_with("/*") || text::trim(line).empty()) {
       continue;
     } else {
       throw InputError(source, number, "header line", "a '#', '##', '+', '++', '%', '/*' line",
@@ -190,7 +193,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
       continue;
     }
     if (line.starts_with("EP") || line.starts_with("EV") || line.starts_with("/*") ||
-        detail::trim(line).empty()) {
+        text::trim(line).empty()) {
       continue;
     }
     const bool position = line.starts_with("P");
@@ -208,7 +211,7 @@ Sp3File parseSp3(std::string_view text, const std::string& source) {
                               realField(line, 32, 14, source, number, "z"));
     const std::string_view clock_text = detail::column(line, 46, 14);
     double clock = std::numeric_limits<double>::quiet_NaN();
-    if (!detail::trim(clock_text).empty()) {
+    if (!text::trim(clock_text).empty()) {
       const std::optional<double> c = detail::parseDouble(clock_text);
       if (!c) throw InputError(source, number, "clock", "a number", quoted(clock_text));
       if (*c < kMissingClock) clock = *c;
@@ -252,20 +255,13 @@ Sp3File readSp3(const std::string& path) { return parseSp3(detail::readWholeFile
 PosVel lagrangeInterpolate(std::span<const double> nodes_s, std::span<const Eigen::Vector3d> values,
                            double t_s) {
   const std::size_t n = std::min(nodes_s.size(), values.size());
+  if (n > interp::kMaxLagrangePoints) throw UsageError("lagrangeInterpolate: more than 33 nodes");
+  std::array<double, interp::kMaxLagrangePoints> l, dl;
+  interp::lagrangeBasis(nodes_s.first(n), t_s, l, dl);
   PosVel out;
   for (std::size_t j = 0; j < n; ++j) {
-    // L_j(t) = Π_{m≠j} (t - t_m)/(t_j - t_m);  L_j'(t) = Σ_{k≠j} 1/(t_j - t_k) Π_{m≠j,k} (...).
-    double basis = 1.0;
-    double derivative = 0.0;
-    for (std::size_t m = 0; m < n; ++m) {
-      if (m == j) continue;
-      const double denominator = nodes_s[j] - nodes_s[m];
-      // Product rule, updated one factor at a time: (p f)' = p' f + p f'.
-      derivative = derivative * (t_s - nodes_s[m]) / denominator + basis / denominator;
-      basis *= (t_s - nodes_s[m]) / denominator;
-    }
-    out.position_m += basis * values[j];
-    out.velocity_mps += derivative * values[j];
+    out.position_m += l[j] * values[j];
+    out.velocity_mps += dl[j] * values[j];
   }
   return out;
 }
@@ -331,9 +327,10 @@ PosVel Sp3Table::stateEcef(std::string_view sat, const Epoch& t) const {
   // Evaluate in a scaled time (node spacing ~1) centred on the window, for conditioning.
   const double centre_s = s.t_s[first + points / 2];
   const double scale_s = interval_s_ > 0.0 ? interval_s_ : 1.0;
-  std::vector<double> tau(points);
+  std::array<double, interp::kMaxLagrangePoints> tau;
   for (std::size_t k = 0; k < points; ++k) tau[k] = (s.t_s[first + k] - centre_s) / scale_s;
-  PosVel out = lagrangeInterpolate(tau, std::span(s.r_m).subspan(first, points), (t_s - centre_s) / scale_s);
+  PosVel out = lagrangeInterpolate(std::span<const double>(tau.data(), points), std::span(s.r_m).subspan(first, points),
+                                   (t_s - centre_s) / scale_s);
   out.velocity_mps /= scale_s;
   return out;
 }

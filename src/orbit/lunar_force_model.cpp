@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
+#include "lnss/core/interpolation.hpp"
+#include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/frames/frames.hpp"
@@ -19,18 +22,19 @@ const char* kSettingsFile = "force model settings";
 
 GravityField loadField(const ForceModelSettings& s) {
   if (s.gravity_file.empty()) return defaultLunarGravity();
-  std::string ext = s.gravity_file.extension().string();
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string ext = text::lower(s.gravity_file.extension().string());
   if (ext == ".grv") return readGrvFile(s.gravity_file, s.grv_gm_m3ps2, s.grv_radius_m);
   return readGravityFile(s.gravity_file);
 }
 
-// Fraction of the solar disc visible past one spherical occulting body (M&G §3.4.2).
+// Fraction of the solar disc visible past one spherical occulting body (M&G §3.4.2). The radii
+// (core/constants.hpp): the Sun's IAU 2015 nominal, the Earth's WGS 84 equatorial, the Moon's
+// IAU mean.
 // s_m: spacecraft relative to the occulting body; d_m: Sun relative to the spacecraft.
 double visibleFraction(const Vector3d& s_m, const Vector3d& d_m, double body_radius_m) {
   const double sn = s_m.norm(), dn = d_m.norm();
   if (sn <= body_radius_m) return 0.0;
-  const double a = std::asin(std::min(1.0, kSunRadius_m / dn));  // apparent Sun radius
+  const double a = std::asin(std::min(1.0, constants::kSunRadius_m / dn));  // apparent Sun radius
   const double b = std::asin(body_radius_m / sn);                 // apparent body radius
   const double c = std::acos(std::clamp(-s_m.dot(d_m) / (sn * dn), -1.0, 1.0));  // separation
   if (c >= a + b) return 1.0;                    // no overlap
@@ -44,29 +48,6 @@ double visibleFraction(const Vector3d& s_m, const Vector3d& d_m, double body_rad
 }
 
 }  // namespace
-
-void LunarForceModel::differentiateNodes(HermiteTable& t, std::size_t nodes) {
-  const double h = t.step_s;
-  const int w = t.width;
-  auto y = [&](std::size_t k, int i) { return t.y[k * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)]; };
-  for (std::size_t k = 0; k < nodes; ++k) {
-    for (int i = 0; i < w; ++i) {
-      double d = 0;
-      if (k >= 2 && k + 2 < nodes) {
-        d = (y(k - 2, i) - 8 * y(k - 1, i) + 8 * y(k + 1, i) - y(k + 2, i)) / (12 * h);
-      } else if (k < 2) {  // one-sided 5-point formulas at the start (inside the 1-day margin)
-        const std::size_t b = 0;
-        d = k == 0 ? (-25 * y(b, i) + 48 * y(b + 1, i) - 36 * y(b + 2, i) + 16 * y(b + 3, i) - 3 * y(b + 4, i)) / (12 * h)
-                   : (-3 * y(b, i) - 10 * y(b + 1, i) + 18 * y(b + 2, i) - 6 * y(b + 3, i) + y(b + 4, i)) / (12 * h);
-      } else {  // and mirrored at the end
-        const std::size_t e = nodes - 1;
-        d = k == e ? (25 * y(e, i) - 48 * y(e - 1, i) + 36 * y(e - 2, i) - 16 * y(e - 3, i) + 3 * y(e - 4, i)) / (12 * h)
-                   : (3 * y(e, i) + 10 * y(e - 1, i) - 18 * y(e - 2, i) + 6 * y(e - 3, i) - y(e - 4, i)) / (12 * h);
-      }
-      t.ydot[k * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)] = d;
-    }
-  }
-}
 
 void ForceModelSettings::validate() const {
   std::vector<InputError> e;
@@ -89,19 +70,18 @@ void ForceModelSettings::validate() const {
   if (!e.empty()) throw InputError::combine(e);
 }
 
-void LunarForceModel::HermiteTable::eval(double t_s, double* out) const {
-  const std::size_t nodes = y.size() / static_cast<std::size_t>(width);
-  const double u = (t_s - start_s) / step_s;
-  const double kf = std::clamp(std::floor(u), 0.0, static_cast<double>(nodes - 2));
-  const std::size_t k = static_cast<std::size_t>(kf);
-  const double s = u - kf, s2 = s * s, s3 = s2 * s;
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = (s3 - 2 * s2 + s) * step_s, h01 = -2 * s3 + 3 * s2,
-               h11 = (s3 - s2) * step_s;
-  const double* y0 = &y[k * width];
-  const double* y1 = y0 + width;
-  const double* d0 = &ydot[k * width];
-  const double* d1 = d0 + width;
-  for (int i = 0; i < width; ++i) out[i] = h00 * y0[i] + h10 * d0[i] + h01 * y1[i] + h11 * d1[i];
+void LunarForceModel::RotationTable::eval(double t_s, double* out) const {
+  if (!grid.covers(t_s)) {
+    const auto at = [&](double s) { return (t0 + Duration::seconds(s)).toIso8601(TimeScale::TDB, 3) + " TDB"; };
+    throw CoverageError("the force model's ICRF -> MoonPA attitude table", at(t_s), at(grid.first) + " .. " + at(grid.last()));
+  }
+  const interp::GridPoint g = grid.locate(t_s);
+  const interp::CubicWeights w = interp::cubicHermite(g.s, grid.step).value;
+  const double* y0 = &y[g.interval * 9];
+  const double* y1 = y0 + 9;
+  const double* d0 = &ydot[g.interval * 9];
+  const double* d1 = d0 + 9;
+  for (int i = 0; i < 9; ++i) out[i] = interp::apply(w, y0[i], d0[i], y1[i], d1[i]);
 }
 
 LunarForceModel::LunarForceModel(const ForceModelSettings& settings, const Ephemeris& ephemeris,
@@ -113,32 +93,23 @@ LunarForceModel::LunarForceModel(const ForceModelSettings& settings, GravityFiel
     : settings_(settings),
       t0_(t0),
       gravity_((settings.validate(), field.truncated(settings.degree, settings.order))) {
+  // The Earth and Sun tables (body_state_table.hpp: node velocities from differenced
+  // positions, CoverageError outside the nodes) and the attitude table share one grid: nodes
+  // every table_step_s over the span and one day either side (the integrator's stages and
+  // the propagation's end steps stay inside).
   const double span_s = (t1 - t0).toSeconds();
   const double margin_s = units::kDay;
   const double h = settings_.table_step_s;
-  const double lo = std::min(0.0, span_s) - margin_s, hi = std::max(0.0, span_s) + margin_s;
-  const std::size_t nodes = static_cast<std::size_t>(std::ceil((hi - lo) / h)) + 1;
-  for (HermiteTable* t : {&earth_, &sun_}) {
-    t->start_s = lo;
-    t->step_s = h;
-    t->width = 3;
-    t->y.resize(3 * nodes);
-    t->ydot.resize(3 * nodes);
-  }
-  rotation_.start_s = lo;
-  rotation_.step_s = h;
-  rotation_.width = 9;
+  earth_ = BodyStateTable(ephemeris, Body::Earth, Body::Moon, t0, 0.0, span_s, margin_s, h);
+  sun_ = BodyStateTable(ephemeris, Body::Sun, Body::Moon, t0, 0.0, span_s, margin_s, h);
+  rotation_.t0 = t0;
+  rotation_.grid = earth_.grid();
+  const std::size_t nodes = rotation_.grid.nodes;
   rotation_.y.resize(9 * nodes);
   rotation_.ydot.resize(9 * nodes);
   const Matrix3d P = moonMeToPa();
   for (std::size_t k = 0; k < nodes; ++k) {
-    const Epoch t = t0 + Duration::seconds(lo + static_cast<double>(k) * h);
-    const PosVel e = ephemeris.state(Body::Earth, Body::Moon, t);
-    const PosVel s = ephemeris.state(Body::Sun, Body::Moon, t);
-    for (int i = 0; i < 3; ++i) {
-      earth_.y[3 * k + i] = e.position_m[i];
-      sun_.y[3 * k + i] = s.position_m[i];
-    }
+    const Epoch t = t0 + Duration::seconds(rotation_.grid.first + static_cast<double>(k) * h);
     Matrix3d R, Rdot;  // ICRF -> MoonME
     icrfToMoonMe(t, R, Rdot);
     const Matrix3d Rpa = P * R, Rpadot = P * Rdot;
@@ -147,29 +118,16 @@ LunarForceModel::LunarForceModel(const ForceModelSettings& settings, GravityFiel
       rotation_.ydot[9 * k + i] = Rpadot.data()[i];
     }
   }
-  // Node derivatives from the node positions (5-point differences, error h^4/30 |x^(5)|:
-  // 3e-7 m/s for the Earth at h = 1 h), not from the ephemeris velocities: ERFA's Moon98
-  // velocity differs from the derivative of its own position by ~3 mm/s, which through the
-  // Hermite basis (max 0.148 h) would put ~1 m errors between the nodes.
-  for (HermiteTable* t : {&earth_, &sun_}) differentiateNodes(*t, nodes);
   if (settings_.srp) {
-    const double p_Npm2 = kSolarIrradiance1Au_Wpm2 / units::kSpeedOfLight_mps;
+    const double p_Npm2 = constants::kSolarIrradiance1Au_Wpm2 / units::kSpeedOfLight_mps;
     srp_k_ = p_Npm2 * units::kAstronomicalUnit * units::kAstronomicalUnit * settings_.cr *
              settings_.srp_area_m2 / settings_.mass_kg;
   }
 }
 
-Vector3d LunarForceModel::earthFromMoon_m(double dt_s) const {
-  Vector3d r;
-  earth_.eval(dt_s, r.data());
-  return r;
-}
+Vector3d LunarForceModel::earthFromMoon_m(double dt_s) const { return earth_.position_m(dt_s); }
 
-Vector3d LunarForceModel::sunFromMoon_m(double dt_s) const {
-  Vector3d r;
-  sun_.eval(dt_s, r.data());
-  return r;
-}
+Vector3d LunarForceModel::sunFromMoon_m(double dt_s) const { return sun_.position_m(dt_s); }
 
 Matrix3d LunarForceModel::rotationPaFromInertial(double dt_s) const {
   Matrix3d R;
@@ -180,18 +138,18 @@ Matrix3d LunarForceModel::rotationPaFromInertial(double dt_s) const {
 double LunarForceModel::shadowFactor(double dt_s, const Vector3d& r_m) const {
   const Vector3d sun = sunFromMoon_m(dt_s);
   const Vector3d d = sun - r_m;
-  const double moon = visibleFraction(r_m, d, kMoonRadius_m);
+  const double moon = visibleFraction(r_m, d, constants::kMoonMeanRadius_m);
   if (moon == 0.0) return 0.0;
-  return moon * visibleFraction(r_m - earthFromMoon_m(dt_s), d, kEarthRadius_m);
+  return moon * visibleFraction(r_m - earthFromMoon_m(dt_s), d, constants::kWgs84A_m);
 }
 
 Vector3d LunarForceModel::acceleration(double dt_s, const Vector3d& r_m, const Vector3d&) const {
   const Matrix3d R_PI = rotationPaFromInertial(dt_s);
   Vector3d a = R_PI.transpose() * gravity_.acceleration(R_PI * r_m);
-  if (settings_.earth) a += thirdBodyAcceleration(r_m, earthFromMoon_m(dt_s), kEarthGm_m3ps2);
+  if (settings_.earth) a += thirdBodyAcceleration(r_m, earthFromMoon_m(dt_s), constants::kEarthGm_m3ps2);
   if (settings_.sun || settings_.srp) {
     const Vector3d sun = sunFromMoon_m(dt_s);
-    if (settings_.sun) a += thirdBodyAcceleration(r_m, sun, kSunGm_m3ps2);
+    if (settings_.sun) a += thirdBodyAcceleration(r_m, sun, constants::kSunGm_m3ps2);
     if (settings_.srp) {
       const double nu = shadowFactor(dt_s, r_m);
       if (nu > 0.0) {

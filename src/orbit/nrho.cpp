@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/ephem/central_bodies.hpp"
@@ -23,8 +24,6 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 namespace {
 
-//! IAU/IAG mean radius of the Moon [m] (Archinal et al. 2011), for the settings check only.
-constexpr double kMoonMeanRadius_m = 1737.4e3;
 //! Absolute tolerance of the SI integrations [m] and [m/s] (positions are 1e6..1e8 m).
 constexpr double kAbsoluteTolerance = 1e-6;
 
@@ -454,53 +453,17 @@ int holdBands(const EphemerisPointMassModel& m, std::vector<Patch>& p, const std
 EphemerisPointMassModel::EphemerisPointMassModel(const Ephemeris& eph, const Epoch& reference,
                                                  const Epoch& first, const Epoch& last,
                                                  const Duration& table_step, const Gm& gm)
-    : reference_(reference),
-      first_dt_s_((first - reference).toSeconds()),
-      step_s_(table_step.toSeconds()),
-      gm_(gm) {
-  if (!(step_s_ > 0.0) || !(last > first)) {
+    : reference_(reference), gm_(gm) {
+  if (!(table_step.toSeconds() > 0.0) || !(last > first)) {
     throw InputError("", 0, "EphemerisPointMassModel", "a positive table step and last > first");
   }
-  const auto n = static_cast<std::int64_t>(std::ceil((last - first).toSeconds() / step_s_)) + 1;
-  earth_.reserve(static_cast<std::size_t>(n));
-  sun_.reserve(static_cast<std::size_t>(n));
-  for (std::int64_t i = 0; i < n; ++i) {
-    const Epoch t = first + table_step * i;
-    earth_.push_back(eph.state(Body::Earth, Body::Moon, t));
-    sun_.push_back(eph.state(Body::Sun, Body::Moon, t));
-  }
+  const double first_s = (first - reference).toSeconds(), last_s = (last - reference).toSeconds();
+  earth_ = BodyStateTable(eph, Body::Earth, Body::Moon, reference, first_s, last_s, 0.0, table_step.toSeconds());
+  sun_ = BodyStateTable(eph, Body::Sun, Body::Moon, reference, first_s, last_s, 0.0, table_step.toSeconds());
 }
 
-Vector3d EphemerisPointMassModel::interpolate(const std::vector<PosVel>& table,
-                                              double dt_s) const {
-  const double u = (dt_s - first_dt_s_) / step_s_;
-  const double n_last = static_cast<double>(table.size() - 1);
-  if (!(u >= -1e-9 && u <= n_last + 1e-9)) {
-    throw CoverageError("the NRHO point-mass ephemeris table",
-                        (reference_ + Duration::seconds(dt_s)).toIso8601(TimeScale::TDB, 3) +
-                            " TDB",
-                        (reference_ + Duration::seconds(first_dt_s_)).toIso8601(TimeScale::TDB, 0) +
-                            " .. " +
-                            (reference_ + Duration::seconds(lastDt_s())).toIso8601(TimeScale::TDB, 0) +
-                            " TDB");
-  }
-  const auto i = static_cast<std::size_t>(std::clamp(std::floor(u), 0.0, n_last - 1.0));
-  const double s = u - static_cast<double>(i), s2 = s * s, s3 = s2 * s;
-  // Cubic Hermite basis on [t_i, t_i+1].
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
-               h11 = s3 - s2;
-  const PosVel& a = table[i];
-  const PosVel& b = table[i + 1];
-  return h00 * a.position_m + h10 * step_s_ * a.velocity_mps + h01 * b.position_m +
-         h11 * step_s_ * b.velocity_mps;
-}
-
-Vector3d EphemerisPointMassModel::earthFromMoon_m(double dt_s) const {
-  return interpolate(earth_, dt_s);
-}
-Vector3d EphemerisPointMassModel::sunFromMoon_m(double dt_s) const {
-  return interpolate(sun_, dt_s);
-}
+Vector3d EphemerisPointMassModel::earthFromMoon_m(double dt_s) const { return earth_.position_m(dt_s); }
+Vector3d EphemerisPointMassModel::sunFromMoon_m(double dt_s) const { return sun_.position_m(dt_s); }
 
 Vector3d EphemerisPointMassModel::acceleration(double dt_s, const Vector3d& r_m,
                                                const Vector3d& /*v_mps*/) const {
@@ -535,7 +498,7 @@ StateVector paperNrhoState() {
 void NrhoSettings::validate() const {
   std::vector<InputError> problems;
   const std::string file = "NrhoSettings";
-  if (!(perilune_radius_m > kMoonMeanRadius_m)) {
+  if (!(perilune_radius_m > constants::kMoonMeanRadius_m)) {
     problems.emplace_back(file, 0, "perilune_radius_m",
                           "a radius above the Moon's surface (> 1737.4 km)",
                           "got " + std::to_string(perilune_radius_m) + " m");

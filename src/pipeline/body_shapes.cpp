@@ -1,5 +1,6 @@
 #include "lnss/pipeline/body_shapes.hpp"
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/shapes/analytic_occluder.hpp"
 #include "lnss/shapes/builders.hpp"
@@ -15,11 +16,11 @@ BodyShapes buildBodyShapes(const scene::SceneSettings& scene) {
   const scene::ShapesChoice& sh = scene.shapes;
   BodyShapes b;
   b.earth_grazing_altitude_m = sh.earth_grazing_altitude_m;
-  b.earth = shapes::tessellateEllipsoid(shapes::kWgs84A_m, shapes::kWgs84B_m, sh.earth_mesh_level, FrameId::ITRF,
+  b.earth = shapes::tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, sh.earth_mesh_level, FrameId::ITRF,
                                         sh.earth_grazing_altitude_m);
   switch (sh.moon) {
     case scene::ShapesChoice::Moon::Sphere:
-      b.moon = shapes::tessellateSphere(shapes::kMoonMeanRadius_m, sh.moon_mesh_level, FrameId::MoonME);
+      b.moon = shapes::tessellateSphere(constants::kMoonMeanRadius_m, sh.moon_mesh_level, FrameId::MoonME);
       break;
     case scene::ShapesChoice::Moon::Dem: {
       b.files.push_back(loadedFile("moon_dem_label", sh.moon_dem));
@@ -36,7 +37,7 @@ BodyShapes buildBodyShapes(const scene::SceneSettings& scene) {
       break;
     }
   }
-  for (auto [mesh, radius_m] : {std::pair{&b.earth, shapes::kWgs84A_m}, std::pair{&b.moon, shapes::kMoonMeanRadius_m}}) {
+  for (auto [mesh, radius_m] : {std::pair{&b.earth, constants::kWgs84A_m}, std::pair{&b.moon, constants::kMoonMeanRadius_m}}) {
     const shapes::MeshReport rep = shapes::checkMesh(*mesh, /*repair=*/true, radius_m);
     for (const std::string& r : rep.repairs) b.repairs.push_back(mesh->name + ": " + r);
   }

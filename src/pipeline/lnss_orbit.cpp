@@ -5,6 +5,7 @@
 #include <numbers>
 #include <variant>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/cr3bp.hpp"
@@ -28,10 +29,10 @@ std::vector<Epoch> spanEpochs(const Epoch& start, const Epoch& stop, const Durat
 
 // Two-body period of a state about the Moon; a day where it is not bound.
 Duration twoBodyPeriod(const PosVel& x) {
-  const double energy = 0.5 * x.velocity_mps.squaredNorm() - orbit::kMoonGm_m3ps2 / x.position_m.norm();
+  const double energy = 0.5 * x.velocity_mps.squaredNorm() - constants::kMoonGm_m3ps2 / x.position_m.norm();
   if (!(energy < 0)) return Duration::days(1.0);
-  const double a = -orbit::kMoonGm_m3ps2 / (2.0 * energy);
-  return Duration::seconds(2.0 * std::numbers::pi * std::sqrt(a * a * a / orbit::kMoonGm_m3ps2));
+  const double a = -constants::kMoonGm_m3ps2 / (2.0 * energy);
+  return Duration::seconds(2.0 * std::numbers::pi * std::sqrt(a * a * a / constants::kMoonGm_m3ps2));
 }
 
 // Keplerian and Cartesian orbits: an initial MoonInertial state, flown by the scene's
@@ -57,7 +58,7 @@ class PropagatedOrbit final : public LnssOrbit {
     if (dyn_.two_body) {
       std::vector<orbit::Trajectory::Node> nodes;
       for (const Epoch& t : spanEpochs(start, stop, step))
-        nodes.push_back({t, orbit::propagateTwoBody(x0_, orbit::kMoonGm_m3ps2, (t - epoch_).toSeconds()), {}});
+        nodes.push_back({t, orbit::propagateTwoBody(x0_, constants::kMoonGm_m3ps2, (t - epoch_).toSeconds()), {}});
       return orbit::Trajectory(FrameId::MoonInertial, std::move(nodes), {}, name());
     }
     if (!(stop > start)) throw Error("LnssOrbit::propagate: stop must follow start");
@@ -87,7 +88,7 @@ class PropagatedOrbit final : public LnssOrbit {
   // x at `from` flown to `to` with the scene's model.
   PosVel moveTo(const PosVel& x, const Epoch& from, const Epoch& to) const {
     if (from == to) return x;
-    if (dyn_.two_body) return orbit::propagateTwoBody(x, orbit::kMoonGm_m3ps2, (to - from).toSeconds());
+    if (dyn_.two_body) return orbit::propagateTwoBody(x, constants::kMoonGm_m3ps2, (to - from).toSeconds());
     const Epoch lo = std::min(from, to), hi = std::max(from, to);
     const orbit::LunarForceModel force(dyn_.force, dyn_.gravity, dyn_.ephemeris, lo, hi);
     const orbit::NumericalPropagator prop(force, dyn_.propagator);
@@ -215,7 +216,7 @@ Overloaded(F...) -> Overloaded<F...>;
 PosVel keplerianToMoonInertial(const scene::KeplerianOrbit& o, const FrameService& frames) {
   const orbit::KeplerElements k{o.semi_major_axis_m, o.eccentricity, o.inclination_rad,
                                 o.raan_rad,          o.arg_periapsis_rad, o.mean_anomaly_rad};
-  const PosVel in_plane = orbit::keplerToCartesian(k, orbit::kMoonGm_m3ps2);
+  const PosVel in_plane = orbit::keplerToCartesian(k, constants::kMoonGm_m3ps2);
   // Elements refer to the reference frame's axes frozen at the epoch (an inertial frame).
   const Eigen::Matrix3d R = frames.rotation(o.frame, FrameId::MoonInertial, o.epoch);
   return {R * in_plane.position_m, R * in_plane.velocity_mps};

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "lnss/core/atomic_file.hpp"
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/oem.hpp"
 
@@ -85,7 +86,6 @@ nlohmann::json writeOrbits(const Environment& env, const std::vector<std::string
   summary["duration_s"] = span.duration.toSeconds();
   summary["step_s"] = step.toSeconds();
   json sats = json::array();
-  constexpr double kMoonMeanRadius_m = 1737.4e3;
   for (const std::string& name : names) {
     const LnssOrbit& lo = env.lnss(name);
     const orbit::Trajectory traj = lo.propagate(span.start, span.stop(), step);
@@ -96,8 +96,8 @@ nlohmann::json writeOrbits(const Environment& env, const std::vector<std::string
     }
     sats.push_back({{"name", name}, {"model", lo.model()}, {"samples", traj.size()},
                     {"min_radius_km", rmin / 1e3}, {"max_radius_km", rmax / 1e3},
-                    {"min_altitude_km", (rmin - kMoonMeanRadius_m) / 1e3},
-                    {"max_altitude_km", (rmax - kMoonMeanRadius_m) / 1e3}});
+                    {"min_altitude_km", (rmin - constants::kMoonMeanRadius_m) / 1e3},
+                    {"max_altitude_km", (rmax - constants::kMoonMeanRadius_m) / 1e3}});
     segments.push_back(orbit::oemSegmentFrom(traj, {name, "LNSS-" + name}, ts));
     segments.back().metadata.comments.push_back("Propagated by lnss: " + lo.model());
   }

@@ -7,7 +7,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
+#include "lnss/core/interpolation.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/link/attitude.hpp"
 #include "lnss/orbit/kepler.hpp"
@@ -16,17 +18,6 @@ namespace lnss::visibility {
 namespace {
 
 constexpr double kC = units::kSpeedOfLight_mps;
-// IERS Conventions (2010) nominal Earth rotation rate, for ITRF -> GCRF velocities of the GPS
-// table nodes (LOD variations change it by < 1e-8 relative).
-constexpr double kEarthRotation_radps = 7.292115e-5;
-
-// Geocentric Moon or Sun states every step_s over [t0_s, t1_s] (seconds from `origin`).
-UniformHermiteTable bodyTable(const Ephemeris& eph, Body body, const Epoch& origin, double t0_s, double t1_s, double step_s) {
-  const int n = static_cast<int>(std::ceil((t1_s - t0_s) / step_s)) + 1;
-  std::vector<PosVel> nodes(static_cast<std::size_t>(n) + 1);
-  tbb::parallel_for(0, n + 1, [&](int i) { nodes[i] = eph.state(body, Body::Earth, origin + Duration::seconds(t0_s + step_s * i)); });
-  return UniformHermiteTable(t0_s, step_s, std::move(nodes));
-}
 
 }  // namespace
 
@@ -59,7 +50,7 @@ std::string_view toString(EmptyCause c) {
 }
 
 struct SharedTables::Bodies {
-  UniformHermiteTable moon, sun;
+  BodyStateTable moon, sun;
   std::optional<RotationTable> earth_rot, moon_rot;
   std::vector<std::vector<PosVel>> gps_ecef;  //!< [node][satellite], at t0 + h i
   Bodies(const TableSources& src, const Epoch& start, const Epoch& stop, double t0, double h, int n) {
@@ -77,8 +68,10 @@ struct SharedTables::Bodies {
         [&] { earth_rot.emplace(src.frames, src.earth_fixed, FrameId::GCRF, a, b, Duration::hours(1)); },
         [&] { moon_rot.emplace(src.frames, src.moon_fixed, FrameId::GCRF, a, b, Duration::hours(1)); },
         [&] {
-          moon = bodyTable(src.ephemeris, Body::Moon, start, -3600.0, span_s + 3600.0, 1800.0);
-          sun = bodyTable(src.ephemeris, Body::Sun, start, -7200.0, span_s + 7200.0, 3600.0);
+          // Margins of two nodes: the Sun is read 1.3 s before reception, and the run's span
+          // stays off the one-sided differences at the end nodes (body_state_table.hpp).
+          moon = BodyStateTable(src.ephemeris, Body::Moon, Body::Earth, start, 0.0, span_s, 3600.0, 1800.0);
+          sun = BodyStateTable(src.ephemeris, Body::Sun, Body::Earth, start, 0.0, span_s, 7200.0, 3600.0);
         },
         [&] {
           tbb::parallel_for(0, n + 1, [&](int i) {
@@ -116,7 +109,7 @@ SharedTables::SharedTables(const TableSources& src, const Epoch& start_in, const
   const double t0 = -h;
   const int n = static_cast<int>(b.gps_ecef.size()) - 1;
   std::vector<std::vector<PosVel>> nodes(sats.size(), std::vector<PosVel>(static_cast<std::size_t>(n) + 1));
-  const Eigen::Vector3d w(0, 0, kEarthRotation_radps);
+  const Eigen::Vector3d w(0, 0, constants::kEarthRotationRate_radps);
   tbb::parallel_for(0, n + 1, [&](int i) {
     const double t_s = t0 + h * i;
     const Eigen::Matrix3d R = earthRotation(t_s);
@@ -149,18 +142,15 @@ UniformHermiteTable::UniformHermiteTable(double t0_s, double step_s, std::vector
 PosVel UniformHermiteTable::at(double t_s) const {
   const double x = (t_s - t0_s_) / h_s_;
   const std::size_t i = static_cast<std::size_t>(std::clamp(std::floor(x), 0.0, static_cast<double>(n_.size() - 2)));
-  const double s = x - static_cast<double>(i), s2 = s * s, s3 = s2 * s;
   const PosVel& a = n_[i];
   const PosVel& b = n_[i + 1];
-  // Cubic Hermite basis on [0, 1] (the same polynomial as orbit::Trajectory's cubic case).
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -d00, d11 = 3 * s2 - 2 * s;
-  return {h00 * a.position_m + (h10 * h_s_) * a.velocity_mps + h01 * b.position_m + (h11 * h_s_) * b.velocity_mps,
-          (d00 / h_s_) * a.position_m + d10 * a.velocity_mps + (d01 / h_s_) * b.position_m + d11 * b.velocity_mps};
+  const interp::CubicHermite w = interp::cubicHermite(x - static_cast<double>(i), h_s_);
+  return {interp::apply(w.value, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps),
+          interp::apply(w.derivative, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps)};
 }
 
 PosVel VisibilityModel::lnssGcrf(double t_s) const {
-  return lnss_.state(env_->start + Duration::seconds(t_s)) + env_->moon.at(t_s);
+  return lnss_.state(env_->start + Duration::seconds(t_s)) + env_->moon.state(t_s);
 }
 
 PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const { return env_->gps[sat].at(t_s); }
@@ -170,13 +160,13 @@ shapes::EpochPoses VisibilityModel::poses(double t_s, const PosVel& lnss) const 
   // reception (the lines pass the Moon within ~0.2 s of it; it turns by < 1 mm meanwhile).
   const double te = t_s - (settings_.light_time ? lnss.position_m.norm() / kC : 0.0);
   return {shapes::BodyPose{env_->earthRotation(te), Eigen::Vector3d::Zero()},
-          shapes::BodyPose{env_->moonRotation(t_s), env_->moon.at(t_s).position_m}};
+          shapes::BodyPose{env_->moonRotation(t_s), env_->moon.position_m(t_s)}};
 }
 
 Eigen::Vector3d VisibilityModel::sunAt(double t_s) const {
   // For the yaw-steering azimuth only: taken once per epoch ~1.3 s before reception (the Sun
   // direction seen from a GPS satellite turns by 1e-5 rad per second at most).
-  return env_->sun.at(t_s - 1.3).position_m;
+  return env_->sun.position_m(t_s - 1.3);
 }
 
 LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,
@@ -193,7 +183,7 @@ LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, cons
     G = gpsGcrf(k, t_s - dt1_s);
     const double tau_s = dt1_s - (L.position_m - G.position_m).norm() / kC;
     const double r2 = G.position_m.squaredNorm();
-    const Eigen::Vector3d acc = (-orbit::kEarthGm_m3ps2 / (r2 * std::sqrt(r2))) * G.position_m;
+    const Eigen::Vector3d acc = (-constants::kEarthGm_m3ps2 / (r2 * std::sqrt(r2))) * G.position_m;
     G.position_m += tau_s * G.velocity_mps + (0.5 * tau_s * tau_s) * acc;
     G.velocity_mps += tau_s * acc;
   } else {

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/pipeline/body_shapes.hpp"
@@ -54,7 +55,7 @@ const std::string kTwoBody;  // lloWith flies two-body already
 TEST(Environment, OrbitsAreBuiltPerKindWithTheirModelAndPeriod) {
   const pipeline::Environment env(scene::loadScene(kScenes / "paper.toml"));
   const double a_m = 9750.5e3;
-  const double want_s = 2.0 * std::numbers::pi * std::sqrt(a_m * a_m * a_m / orbit::kMoonGm_m3ps2);
+  const double want_s = 2.0 * std::numbers::pi * std::sqrt(a_m * a_m * a_m / constants::kMoonGm_m3ps2);
   EXPECT_NEAR(env.lnss("ELFO").nominalPeriod().toSeconds(), want_s, 1e-9 * want_s);
   EXPECT_NE(env.lnss("ELFO").model().find("RKF7(8)"), std::string::npos) << env.lnss("ELFO").model();
   // The NRHO's period is the CR3BP halo's with the scene's 4500 km perilune: 6.99 d (the L2

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/ephem/ephemeris.hpp"
@@ -70,6 +71,24 @@ TEST(LunarForceModel, RotationMatchesFrameService) {
   EXPECT_LT((f.rotationPaFromInertial(10 * 86400.0) - R).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// Oracle: the coverage rule of BodyStateTable, which every table of the model follows: the
+// span plus one day either side is served, past it CoverageError (before: silent extrapolation
+// of the end interval). Even with the Earth and Sun off, the attitude table refuses.
+TEST(LunarForceModel, ThrowsOutsideTheSpanAndItsOneDayMargin) {
+  const ErfaEphemeris eph;
+  ForceModelSettings s;
+  s.degree = s.order = 2;
+  const LunarForceModel f(s, eph, kT0, kT0 + Duration::days(2));
+  const Vector3d r(2.0e6, 0.0, 0.0), v = Vector3d::Zero();
+  EXPECT_NO_THROW(f.acceleration(-86400.0, r, v));
+  EXPECT_NO_THROW(f.acceleration(3 * 86400.0, r, v));
+  EXPECT_THROW(f.acceleration(-86400.0 - 1.0, r, v), CoverageError);
+  EXPECT_THROW(f.acceleration(3 * 86400.0 + 1.0, r, v), CoverageError);
+  s.earth = s.sun = false;
+  const LunarForceModel g(s, eph, kT0, kT0 + Duration::days(2));
+  EXPECT_THROW(g.acceleration(3 * 86400.0 + 1.0, r, v), CoverageError);
+}
+
 TEST(LunarForceModel, EarthThirdBodyAtNrhoApoluneMatchesDirectDifference) {
   // An NRHO-like apolune: 70,000 km over the lunar south pole. The Earth term is the model
   // with Earth minus the model without; the oracle is GM_E (d/|d|^3 - r_E/|r_E|^3) with r_E
@@ -86,7 +105,7 @@ TEST(LunarForceModel, EarthThirdBodyAtNrhoApoluneMatchesDirectDifference) {
     const Vector3d got = fw.acceleration(dt, r, Vector3d::Zero()) - fo.acceleration(dt, r, Vector3d::Zero());
     const Vector3d rE = eph.state(Body::Earth, Body::Moon, kT0 + Duration::seconds(dt)).position_m;
     const Vector3d d = rE - r;
-    const Vector3d expect = kEarthGm_m3ps2 * (d / std::pow(d.norm(), 3) - rE / std::pow(rE.norm(), 3));
+    const Vector3d expect = constants::kEarthGm_m3ps2 * (d / std::pow(d.norm(), 3) - rE / std::pow(rE.norm(), 3));
     EXPECT_LT((got - expect).norm(), 1e-9 * expect.norm()) << "dt " << dt;
     EXPECT_GT(expect.norm(), 1e-5);  // the term is real at apolune (~ 1e-4 .. 1e-3 m/s^2)
   }

@@ -32,6 +32,7 @@
 #include "lnss/frames/frames.hpp"
 #include "lnss/gnss/orbit_provider.hpp"
 #include "lnss/gnss/satellite_catalog.hpp"
+#include "lnss/ephem/body_state_table.hpp"
 #include "lnss/frames/rotation_table.hpp"
 #include "lnss/link/link_budget.hpp"
 #include "lnss/orbit/trajectory.hpp"
@@ -98,7 +99,7 @@ struct SharedTables {
   double gps_node_step_s;
   std::vector<gnss::GpsSatellite> sats;
   std::vector<UniformHermiteTable> gps;  //!< GCRF
-  UniformHermiteTable moon, sun;         //!< geocentric, GCRF
+  BodyStateTable moon, sun;              //!< geocentric, GCRF; CoverageError beyond start - 1 h (Sun 2 h), stop + 1 h (2 h)
   RotationTable earth_rot, moon_rot;     //!< body-fixed -> GCRF, from their own origin (start - 1 h)
   //! Body-fixed -> GCRF at start + t_s (the tables begin an hour before start).
   Eigen::Matrix3d earthRotation(double t_s) const { return earth_rot.rotation(t_s + kRotationLead_s); }
