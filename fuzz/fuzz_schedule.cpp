@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::size_t visible = 0;
   for (std::size_t i = 0; i < s.rows.size(); ++i) {
     const ScheduleRow& r = s.rows[i];
-    if (!std::isfinite(r.t_s) || r.t_s < 0 || r.t_s > 1e10 || r.prn < 1 || r.prn > 32 || r.block >= std::size(kGpsBlocks)) std::abort();
+    if (!std::isfinite(r.t_s) || r.t_s < 0 || r.t_s > 1e10 || r.prn < 1 || r.prn > 32 || !lnss::gnss::isModelled(r.block)) std::abort();
     if (!std::isfinite(r.cn0_dbhz) || !std::isfinite(r.range_m) || !std::isfinite(r.rx_gain_dbi)) std::abort();
     if (i > 0 && (r.t_s < s.rows[i - 1].t_s || (r.t_s == s.rows[i - 1].t_s && r.prn <= s.rows[i - 1].prn))) std::abort();
     visible += r.visible;

@@ -1,5 +1,5 @@
 # Modules, lowest first; each links only downward:
-#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss <- link; time <- timing;
+#   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss <- link; gnss <- timing;
 #   all <- context <- visibility <- study <- cli
 add_subdirectory(core)
 add_subdirectory(time)

@@ -249,8 +249,8 @@ Context::Context(const scene::SceneSettings& scene) : scene_(scene) {
     tx = link::readGpsTransmitters(ga.model_file);
   }
   for (const auto& [block, o] : ga.overrides) {
-    record("gps_antenna_pattern:" + block, o.pattern_file);
-    const int idx = block == "IIR" ? 0 : block == "IIR-M" ? 1 : block == "IIF" ? 2 : 3;
+    record("gps_antenna_pattern:" + std::string(gnss::toString(block)), o.pattern_file);
+    const int idx = link::GpsTransmitters::blockIndex(block);
     tx.blocks[idx].pattern = link::readPatternFile(o.pattern_file, o.offset_db);
     tx.sources[idx] = o.pattern_file.string();
   }
@@ -512,10 +512,9 @@ nlohmann::json Context::provenance() const {
           {"link", [&] {
              const link::ReceiverSettings& r = link_->receiver();
              nlohmann::json blocks = nlohmann::json::object();
-             const char* names[4] = {"IIR", "IIR-M", "IIF", "III"};
-             for (int i = 0; i < 4; ++i)
-               blocks[names[i]] = {{"tx_power_dbw", link_->transmitters().blocks[i].tx_power_dbw},
-                                   {"pattern", link_->transmitters().blocks[i].pattern->describe()}};
+             for (const gnss::GpsBlock b : gnss::kModelledGpsBlocks)
+               blocks[std::string(gnss::toString(b))] = {{"tx_power_dbw", link_->transmitters().of(b).tx_power_dbw},
+                                                          {"pattern", link_->transmitters().of(b).pattern->describe()}};
              return nlohmann::json{{"gps_blocks", blocks},
                                    {"receiver_pattern", link_->receivePattern().describe()},
                                    {"system_noise_temperature_k", r.system_noise_temperature_k},

@@ -43,18 +43,6 @@ GpsBlock blockFromName(std::string_view name) {
 
 }  // namespace
 
-std::string_view toString(GpsBlock block) {
-  switch (block) {
-    case GpsBlock::IIA: return "IIA";
-    case GpsBlock::IIR: return "IIR";
-    case GpsBlock::IIRM: return "IIR-M";
-    case GpsBlock::IIF: return "IIF";
-    case GpsBlock::III: return "III";
-    case GpsBlock::Unknown: return "unknown";
-  }
-  return "unknown";
-}
-
 GpsBlock blockFromSemConfig(int config_code) {
   switch (config_code) {
     case 9: return GpsBlock::IIR;

@@ -15,18 +15,11 @@ namespace {
 // scenes/antennas/gps_l1_blocks.toml, embedded at build time (see CMakeLists.txt).
 #include "gps_l1_blocks.inc"
 
-constexpr const char* kBlockNames[4] = {"IIR", "IIR-M", "IIF", "III"};
-
 }  // namespace
 
 int GpsTransmitters::blockIndex(gnss::GpsBlock b) {
-  switch (b) {
-    case gnss::GpsBlock::IIR: return 0;
-    case gnss::GpsBlock::IIRM: return 1;
-    case gnss::GpsBlock::IIF: return 2;
-    case gnss::GpsBlock::III: return 3;
-    default: break;
-  }
+  for (std::size_t i = 0; i < gnss::kModelledGpsBlocks.size(); ++i)
+    if (gnss::kModelledGpsBlocks[i] == b) return static_cast<int>(i);
   throw InputError("constellation", 0, "block", "a GPS block with a transmit model (IIR, IIR-M, IIF, III)",
                    "got " + std::string(gnss::toString(b)));
 }
@@ -46,15 +39,14 @@ GpsTransmitters parseGpsTransmitters(const std::string& text, const std::string&
   if (!(out.frequency_hz > 0)) throw InputError(name, line(root.get("frequency_hz")), "frequency_hz", "a positive frequency [Hz]", "");
   const toml::array* blocks = root["block"].as_array();
   if (!blocks) throw InputError(name, 0, "block", "[[block]] tables for IIR, IIR-M, IIF and III", "none");
-  std::array<bool, 4> seen{};
+  std::array<bool, gnss::kModelledGpsBlocks.size()> seen{};
   std::vector<InputError> errors;
   for (const toml::node& n : *blocks) {
     const toml::table* t = n.as_table();
     if (!t) continue;
     const std::string bname = (*t)["name"].value_or(std::string());
-    int idx = -1;
-    for (int i = 0; i < 4; ++i)
-      if (bname == kBlockNames[i]) idx = i;
+    const std::optional<gnss::GpsBlock> block = gnss::parseGpsBlock(bname);
+    const int idx = block && gnss::isModelled(*block) ? GpsTransmitters::blockIndex(*block) : -1;
     if (idx < 0) {
       errors.emplace_back(name, line(&n), "block.name", "IIR, IIR-M, IIF or III", "got '" + bname + "' (unknown block)");
       continue;
@@ -91,10 +83,11 @@ GpsTransmitters parseGpsTransmitters(const std::string& text, const std::string&
     }
     out.blocks[idx].tx_power_dbw = power;
   }
-  for (int i = 0; i < 4; ++i)
-    if (!seen[i]) errors.emplace_back(name, 0, "block", std::string("a [[block]] named ") + kBlockNames[i], "missing");
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    if (!seen[i])
+      errors.emplace_back(name, 0, "block", "a [[block]] named " + std::string(gnss::toString(gnss::kModelledGpsBlocks[i])), "missing");
   if (!errors.empty()) throw InputError::combine(errors);
-  out.sources.assign(4, name);
+  out.sources.assign(seen.size(), name);
   return out;
 }
 
@@ -129,8 +122,8 @@ void ReceiverSettings::validate(const std::string& where) const {
 LinkBudget::LinkBudget(GpsTransmitters tx, std::shared_ptr<const AntennaPattern> rx, ReceiverSettings rs)
     : tx_(std::move(tx)), rx_(std::move(rx)), rs_(std::move(rs)) {
   rs_.validate("receiver");
-  for (int i = 0; i < 4; ++i)
-    if (!tx_.blocks[i].pattern) throw InputError("gps antennas", 0, kBlockNames[i], "a transmit pattern", "missing");
+  for (const gnss::GpsBlock b : gnss::kModelledGpsBlocks)
+    if (!tx_.of(b).pattern) throw InputError("gps antennas", 0, std::string(gnss::toString(b)), "a transmit pattern", "missing");
   if (!rx_) throw InputError("receiver", 0, "pattern", "a receive pattern", "missing");
   lambda_m_ = units::kSpeedOfLight_mps / tx_.frequency_hz;
   n0_dbw_hz_ = kBoltzmann_dbw_per_k_hz + 10.0 * std::log10(rs_.system_noise_temperature_k);

@@ -485,7 +485,8 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
     if (r.has("model"))
       if (auto f = r.optPath("model", base_dir, data_dirs)) g.model_file = *f;
     g.tx_power_offset_db = r.optNumber("tx_power_offset_db", -30.0, 30.0, "an offset -30..30 dB").value_or(0.0);
-    for (const char* block : {"IIR", "IIR-M", "IIF", "III"}) {
+    for (const gnss::GpsBlock b : gnss::kModelledGpsBlocks) {
+      const std::string block(gnss::toString(b));
       const toml::node* n = r.get(block);
       if (!n) continue;
       const toml::table* bt = n->as_table();
@@ -493,13 +494,13 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
         r.problem(block, n, "a table {pattern_file = \"...\", offset_db = 0.0}");
         continue;
       }
-      TableReader br(*bt, std::string("gps_antennas.") + block, name, problems);
+      TableReader br(*bt, "gps_antennas." + block, name, problems);
       GpsAntennaChoice::Override o;
       if (auto f = br.optPath("pattern_file", base_dir, data_dirs)) o.pattern_file = *f;
       else if (!br.has("pattern_file")) br.problem("pattern_file", nullptr, "a pattern file", "the key is missing");
       o.offset_db = br.optNumber("offset_db", -30.0, 30.0, "an offset -30..30 dB").value_or(0.0);
       br.finish();
-      g.overrides[block] = o;
+      g.overrides[b] = o;
     }
     r.finish();
   }

@@ -3,5 +3,5 @@
 lnss_add_module(timing
   SOURCES clock.cpp allan.cpp process_noise.cpp truth.cpp measurement.cpp filter.cpp
           schedule.cpp run.cpp metrics.cpp
-  LINKS lnss::core lnss::time Eigen3::Eigen
+  LINKS lnss::core lnss::time lnss::gnss Eigen3::Eigen
   PRIVATE_LINKS tomlplusplus::tomlplusplus)

@@ -81,13 +81,9 @@ Schedule parseSchedule(std::string_view text, const std::string& file) {
       if (f[2].empty() || ec != std::errc() || p != f[2].data() + f[2].size() || r.prn < 1 || r.prn > 32)
         lp.fail(2, "a GPS PRN, an integer 1..32", f[2]);
     }
-    bool block_ok = false;
-    for (std::size_t b = 0; b < std::size(kGpsBlocks); ++b)
-      if (f[3] == kGpsBlocks[b]) {
-        r.block = static_cast<std::uint8_t>(b);
-        block_ok = true;
-      }
-    if (!block_ok) lp.fail(3, "a GPS block: IIR, IIR-M, IIF or III", f[3]);
+    const std::optional<gnss::GpsBlock> block = gnss::parseGpsBlock(f[3]);
+    if (!block || !gnss::isModelled(*block)) lp.fail(3, "a GPS block: IIR, IIR-M, IIF or III", f[3]);
+    r.block = *block;
     if (f[4] != "0" && f[4] != "1") lp.fail(4, "0 or 1", f[4]);
     r.visible = f[4] == "1";
     r.cn0_dbhz = lp.number(5, f[5]);

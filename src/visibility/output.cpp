@@ -104,7 +104,7 @@ timing::ScheduleRow rawScheduleRow(const Timeline& tl, const Timeline::Row& r) {
   timing::ScheduleRow o;
   o.t_s = r.epoch * tl.step_s;
   o.prn = tl.sats[r.sat].prn;
-  o.block = static_cast<std::uint8_t>(link::GpsTransmitters::blockIndex(tl.sats[r.sat].block));  // kGpsBlocks order
+  o.block = tl.sats[r.sat].block;
   o.visible = r.visible;
   o.cn0_dbhz = s.cn0_dbhz;
   o.range_m = s.range_m;
@@ -152,7 +152,7 @@ std::vector<std::string> formatBlocks(const Timeline& tl, const std::vector<std:
       *w++ = ',';
       w = std::to_chars(w, line + sizeof line, r.prn).ptr;
       *w++ = ',';
-      const std::string_view blk = timing::kGpsBlocks[r.block];
+      const std::string_view blk = gnss::toString(r.block);
       w = std::copy(blk.begin(), blk.end(), w);
       *w++ = ',';
       *w++ = r.visible ? '1' : '0';

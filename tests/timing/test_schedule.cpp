@@ -42,7 +42,7 @@ TEST(Schedule, ReadsTheDocumentedFormat) {
   EXPECT_EQ(s.start->toIso8601(lnss::TimeScale::UTC, 3), "2025-11-09T00:00:00.000");
   EXPECT_EQ(s.rows[1].prn, 7);
   EXPECT_FALSE(s.rows[1].visible);
-  EXPECT_EQ(kGpsBlocks[s.rows[0].block], "IIF");
+  EXPECT_EQ(s.rows[0].block, lnss::gnss::GpsBlock::IIF);
   EXPECT_DOUBLE_EQ(s.rows[3].cn0_dbhz, 22.0);
   EXPECT_DOUBLE_EQ(s.rows[0].range_rate_mps, -12.5);
   // CRLF line ends and a header-only file are accepted.

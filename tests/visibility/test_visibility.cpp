@@ -155,7 +155,7 @@ TEST(Visibility, ScheduleReadsBackLosslessly) {
     ASSERT_EQ(got.t_s, want.t_s);
     ASSERT_EQ(got.prn, want.prn);
     ASSERT_EQ(got.block, want.block);
-    ASSERT_EQ(timing::kGpsBlocks[got.block], gnss::toString(r.tl.sats[r.tl.rows[i].sat].block));
+    ASSERT_EQ(got.block, r.tl.sats[r.tl.rows[i].sat].block);
     ASSERT_EQ(got.visible, want.visible);
     const double a[] = {got.cn0_dbhz, got.range_m, got.range_rate_mps, got.off_boresight_deg, got.tx_azimuth_deg,
                         got.rx_off_boresight_deg, got.tx_gain_dbi, got.rx_gain_dbi};

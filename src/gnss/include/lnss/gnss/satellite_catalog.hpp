@@ -17,12 +17,10 @@
 #include <string_view>
 #include <vector>
 
+#include "lnss/gnss/gps_block.hpp"
+
 namespace lnss::gnss {
 
-enum class GpsBlock { IIA, IIR, IIRM, IIF, III, Unknown };
-
-//! "IIA", "IIR", "IIR-M", "IIF", "III", "unknown".
-std::string_view toString(GpsBlock block);
 //! From a SEM almanac satellite-configuration code (IS-GPS-200 §20.3.3.5.1.4 / NAVCEN SEM:
 //! 9 = IIR, 10 = IIR-M, 11 = IIF, 12 = GPS III), Unknown otherwise.
 GpsBlock blockFromSemConfig(int config_code);

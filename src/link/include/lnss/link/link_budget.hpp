@@ -27,12 +27,13 @@ struct Transmitter {
   std::shared_ptr<const AntennaPattern> pattern;
 };
 
-//! The per-block GPS transmitters (IIR, IIR-M, IIF, III).
+//! The per-block GPS transmitters, one per gnss::kModelledGpsBlocks (IIR, IIR-M, IIF, III).
 struct GpsTransmitters {
   double frequency_hz = kGpsL1_hz;
-  std::array<Transmitter, 4> blocks;  //!< indexed by blockIndex()
+  std::array<Transmitter, gnss::kModelledGpsBlocks.size()> blocks;  //!< indexed by blockIndex()
   std::vector<std::string> sources;   //!< what each block came from (provenance)
-  static int blockIndex(gnss::GpsBlock b);  //!< IIR 0, IIR-M 1, IIF 2, III 3; throws InputError otherwise
+  //! The position of b in gnss::kModelledGpsBlocks (IIR 0, IIR-M 1, IIF 2, III 3); InputError otherwise.
+  static int blockIndex(gnss::GpsBlock b);
   const Transmitter& of(gnss::GpsBlock b) const { return blocks[blockIndex(b)]; }
 };
 

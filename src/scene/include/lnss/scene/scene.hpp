@@ -109,7 +109,7 @@ struct GpsAntennaChoice {
     std::filesystem::path pattern_file;  //!< 1-D angle-gain table or 2-D grid (lnss/link/antenna.hpp)
     double offset_db = 0.0;              //!< added to the file's values (e.g. -GCF for directivity)
   };
-  std::map<std::string, Override> overrides;  //!< by block name: IIR, IIR-M, IIF, III
+  std::map<gnss::GpsBlock, Override> overrides;  //!< by block (IIR, IIR-M, IIF, III)
   double tx_power_offset_db = 0.0;            //!< shifts every block's power (sensitivity)
 };
 

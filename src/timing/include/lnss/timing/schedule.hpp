@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "lnss/gnss/gps_block.hpp"
 #include "lnss/time/epoch.hpp"
 
 namespace lnss::timing {
@@ -32,7 +33,7 @@ inline constexpr std::string_view kScheduleHeader =
 struct ScheduleRow {
   double t_s = 0.0;                 //!< [s] since the scenario start
   int prn = 0;                      //!< 1..32
-  std::uint8_t block = 0;           //!< index into kGpsBlocks
+  gnss::GpsBlock block = gnss::GpsBlock::IIR;  //!< one of gnss::kModelledGpsBlocks
   bool visible = false;             //!< the tracking rule holds
   double cn0_dbhz = 0.0;            //!< [dB-Hz]
   double range_m = 0.0;             //!< [m]
@@ -43,8 +44,6 @@ struct ScheduleRow {
   double tx_gain_dbi = 0.0;         //!< [dBi]
   double rx_gain_dbi = 0.0;         //!< [dBi]
 };
-
-inline constexpr std::string_view kGpsBlocks[] = {"IIR", "IIR-M", "IIF", "III"};
 
 struct Schedule {
   std::string file;
