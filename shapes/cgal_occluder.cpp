@@ -17,6 +17,7 @@
 
 #include "lnss/core/error.hpp"
 #include "lnss/shapes/mesh_check.hpp"
+#include "lnss/shapes/segment_clip.hpp"
 
 namespace lnss::shapes {
 namespace {
@@ -73,14 +74,10 @@ bool CgalSegmentTester::blocks(const Eigen::Vector3d& a, const Eigen::Vector3d& 
   // Only the piece inside the vertices' bounding sphere (+1 m) can meet the mesh: the tree is
   // asked about that chord (tens of km for a grazing line), not the whole segment, whose long
   // path through the root boxes costs most of a query. The ends' margins still apply.
-  const double R = impl_->r_max_m + 1.0;
-  const double tc = -a.dot(d) / dd;
-  const double h2 = (R * R - (a + tc * d).squaredNorm()) / dd;
-  if (!(h2 > 0.0)) return false;
-  const double h = std::sqrt(h2), m = margin_m / len;
-  const double t0 = std::max(tc - h, m), t1 = std::min(tc + h, 1.0 - m);
-  if (!(t1 > t0)) return false;
-  const Eigen::Vector3d a2 = a + t0 * d, b2 = a + t1 * d;
+  const double m = margin_m / len;
+  const std::optional<Chord> c = clipSegmentToBall(a, d, impl_->r_max_m + 1.0, m, 1.0 - m);
+  if (!c) return false;
+  const Eigen::Vector3d a2 = a + c->t0 * d, b2 = a + c->t1 * d;
   return impl_->tree->do_intersect(K::Segment_3({a2.x(), a2.y(), a2.z()}, {b2.x(), b2.y(), b2.z()}));
 }
 

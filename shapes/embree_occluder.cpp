@@ -17,6 +17,7 @@
 
 #include "embree_handles.hpp"
 #include "lnss/core/error.hpp"
+#include "lnss/shapes/segment_clip.hpp"
 
 namespace lnss::shapes {
 
@@ -158,12 +159,9 @@ struct EmbreeOccluder::Impl {
     const double rho2 = (o + tm * d).squaredNorm();
     if (rho2 >= b.r_out_m * b.r_out_m) return kClear;
     if (rho2 < b.r_in_m * b.r_in_m) return kBlocked;
-    const double rc2 = (o + tc * d).squaredNorm();
-    const double half = std::sqrt(std::max(0.0, (b.r_out_m * b.r_out_m - rc2) / dd));
-    const double t0 = std::max(tc - half, t_lo);
-    const double t1 = std::min(tc + half, t_hi);
-    if (!(t1 > t0)) return kClear;
-    fill(ray, o + t0 * d, (t1 - t0) * d, 0.0f, 1.0f);
+    const std::optional<Chord> c = clipSegmentToBall(o, d, b.r_out_m, t_lo, t_hi);
+    if (!c) return kClear;
+    fill(ray, o + c->t0 * d, (c->t1 - c->t0) * d, 0.0f, 1.0f);
     return kPending;
   }
 

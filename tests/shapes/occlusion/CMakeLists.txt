@@ -1,1 +1,1 @@
-lnss_add_test(shapes_occlusion SOURCES test_occlusion.cpp LINKS lnss::shapes)
+lnss_add_test(shapes_occlusion SOURCES test_occlusion.cpp test_segment_clip.cpp LINKS lnss::shapes)

@@ -1,0 +1,49 @@
+// lnss/shapes/segment_clip.hpp — the piece of a segment inside a ball, in double precision.
+//
+// Concept: only the chord of a GPS -> LNSS segment inside a body's bounding ball can meet the
+// body's mesh, so the mesh engines (Embree, CGAL) are asked about that chord (tens of km for a
+// grazing line) instead of the whole ~400 000 km segment: STYLE.md's "clip the segment to the
+// body's bounding sphere in double and cast only the short piece".
+//
+// Conventions: the segment is p(t) = o + t d in the body-centred frame (the ball's centre is the
+// origin), metres; t in [t_lo, t_hi] is the part to consider (the caller's endpoint margins, e.g.
+// [m / |d|, 1 - m / |d|]). The ball is open: a line that only touches the sphere has no chord.
+//
+//   if (const auto c = clipSegmentToBall(o, d, r_out_m, t_lo, t_hi))
+//     castRay(o + c->t0 * d, (c->t1 - c->t0) * d);   // else: the segment misses the ball
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace lnss::shapes {
+
+//! Parameters t0 < t1 of the chord o + t d, t in [t0, t1].
+struct Chord {
+  double t0, t1;
+};
+
+/*! Given:    o, d      segment start and direction (end - start) [m], ball-centred frame
+ *            radius_m  ball radius [m]
+ *            t_lo, t_hi  the parameter range to keep
+ *  Returned: the chord's parameters clipped to [t_lo, t_hi]: with t_c = -o.d / |d|^2 (closest
+ *            approach of the line) and h = sqrt((R^2 - |o + t_c d|^2) / |d|^2) (half chord),
+ *            [max(t_c - h, t_lo), min(t_c + h, t_hi)]; nullopt if the line misses the ball
+ *            (h^2 <= 0), d = 0, or that interval is empty.
+ *  Notes:    |o + t d| = R at t_c -+ h (closed form of |o + t d|^2 = R^2). */
+inline std::optional<Chord> clipSegmentToBall(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double radius_m,
+                                              double t_lo, double t_hi) {
+  const double dd = d.squaredNorm();
+  if (!(dd > 0.0)) return std::nullopt;
+  const double tc = -o.dot(d) / dd;
+  const double h2 = (radius_m * radius_m - (o + tc * d).squaredNorm()) / dd;
+  if (!(h2 > 0.0)) return std::nullopt;
+  const double h = std::sqrt(h2);
+  const double t0 = std::max(tc - h, t_lo), t1 = std::min(tc + h, t_hi);
+  if (!(t1 > t0)) return std::nullopt;
+  return Chord{t0, t1};
+}
+
+}  // namespace lnss::shapes
