@@ -7,21 +7,10 @@
 #include <sstream>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 
 namespace lnss::gnss {
 namespace {
-
-std::vector<std::string_view> splitWords(std::string_view s) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    const std::size_t b = i;
-    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    if (i > b) out.push_back(s.substr(b, i - b));
-  }
-  return out;
-}
 
 bool toInt(std::string_view s, int& v) {
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -69,7 +58,7 @@ std::vector<CatalogEntry> parseSatelliteCatalog(std::string_view text, const std
       continue;  // comments, retired satellites ('#G..'), other systems
     }
     const auto hash = line.find('#');
-    const std::vector<std::string_view> w = splitWords(line.substr(0, hash));
+    const std::vector<std::string_view> w = text::words(line.substr(0, hash));
     CatalogEntry e;
     if (w.size() < 3 || !toInt(w[0].substr(1), e.prn) || e.prn < 1 || e.prn > 32) {
       throw InputError(file, line_no, "SV", "a GPS PRN G01..G32 followed by NORAD id and designator");
@@ -84,9 +73,7 @@ std::vector<CatalogEntry> parseSatelliteCatalog(std::string_view text, const std
     if (hash != std::string_view::npos) {
       const std::string_view rest = line.substr(hash + 1);
       const auto paren = rest.find('(');
-      std::string_view nm = rest.substr(0, paren);
-      while (!nm.empty() && std::isspace(static_cast<unsigned char>(nm.front()))) nm.remove_prefix(1);
-      while (!nm.empty() && std::isspace(static_cast<unsigned char>(nm.back()))) nm.remove_suffix(1);
+      const std::string_view nm = text::trim(rest.substr(0, paren));
       e.name = std::string(nm);
       e.block = blockFromName(nm);
       if (const auto svn = rest.find("SVN "); svn != std::string_view::npos) {
@@ -94,7 +81,7 @@ std::vector<CatalogEntry> parseSatelliteCatalog(std::string_view text, const std
         while (j < rest.size() && std::isdigit(static_cast<unsigned char>(rest[j]))) ++j;
         toInt(rest.substr(i, j - i), e.svn);
       }
-      const std::vector<std::string_view> tail = splitWords(rest);
+      const std::vector<std::string_view> tail = text::words(rest);
       if (!tail.empty()) e.status = std::string(tail.back());
     }
     out.push_back(std::move(e));

@@ -30,18 +30,6 @@ namespace {
 using text::trim;
 using text::upper;
 
-std::vector<std::string_view> splitWhitespace(std::string_view s) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    const std::size_t start = i;
-    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    if (i > start) out.push_back(s.substr(start, i - start));
-  }
-  return out;
-}
-
 std::string gotText(std::string_view s) {
   constexpr std::size_t kMax = 60;
   std::string out = "got '";
@@ -200,7 +188,7 @@ Line classify(std::size_t number, std::string_view raw) {
   Line l{number, Kind::Raw, trim(raw), {}, {}};
   const std::string_view t = l.text;
   if (t.rfind("COMMENT", 0) == 0 &&
-      (t.size() == 7 || std::isspace(static_cast<unsigned char>(t[7])))) {
+      (t.size() == 7 || text::isBlank(t[7]))) {
     l.kind = Kind::Comment;
     l.value = trim(t.substr(7));
   } else if (t == "META_START") {
@@ -460,7 +448,7 @@ class Parser {
         fail(l, "ephemeris data", "an ephemeris data line, META_START or COVARIANCE_START",
              gotText(l.text));
       }
-      const auto tok = splitWhitespace(l.text);
+      const auto tok = text::words(l.text);
       if (tok.size() != 7 && tok.size() != 10) {
         fail(l, "ephemeris data line",
              "an epoch and 6 numbers (X Y Z X_DOT Y_DOT Z_DOT), or 9 with accelerations",
@@ -548,7 +536,7 @@ class Parser {
       } else if (l.kind == Kind::Raw) {
         if (!cur) fail(l, "EPOCH", "'EPOCH = ...' before the covariance rows", gotText(l.text));
         if (row >= 6) fail(l, "covariance", "6 rows then EPOCH or COVARIANCE_STOP", gotText(l.text));
-        const auto tok = splitWhitespace(l.text);
+        const auto tok = text::words(l.text);
         if (tok.size() != static_cast<std::size_t>(row + 1)) {
           fail(l, "covariance", std::to_string(row + 1) + " values on lower-triangle row " +
                                     std::to_string(row + 1),

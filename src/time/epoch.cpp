@@ -11,6 +11,7 @@
 #include <string>
 
 #include "lnss/core/error.hpp"
+#include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
 
 namespace lnss {
@@ -371,9 +372,7 @@ void expectChar(std::string_view text, std::size_t& pos, char ch, const char* fi
 }  // namespace
 
 Epoch Epoch::parse(std::string_view text, TimeScale default_scale) {
-  // Trim surrounding white space.
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) text.remove_prefix(1);
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.remove_suffix(1);
+  text = lnss::text::trim(text);  // surrounding white space
   if (text.empty()) parseFail(text, "epoch", "an ISO 8601 date such as 2025-11-09T00:00:00");
 
   TimeScale scale = default_scale;

@@ -5,6 +5,7 @@
 
 #include <cctype>
 #include <string>
+#include <vector>
 
 #include "lnss/core/text.hpp"
 
@@ -38,4 +39,16 @@ TEST(Text, CaseHelpersTouchOnlyAsciiLetters) {
   static_assert(text::iequals("PRS-10", "prs-10"));
   static_assert(!text::iequals("CSAC", "CSA"));
   static_assert(!text::iequals("MAC", "MAD"));
+}
+
+TEST(Text, WordsSplitAtRunsOfBlanks) {
+  const std::string_view s = "\tG13  24876U 97035A\r\n";
+  const std::vector<std::string_view> w = text::words(s);
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_EQ(w[0], "G13");
+  EXPECT_EQ(w[1], "24876U");
+  EXPECT_EQ(w[2], "97035A");
+  EXPECT_EQ(w[1].data(), s.data() + 6);  // views into the input
+  EXPECT_TRUE(text::words(" \t\r\n").empty());
+  EXPECT_TRUE(text::words("").empty());
 }

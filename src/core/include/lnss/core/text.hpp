@@ -6,10 +6,12 @@
 //
 //   std::string_view v = text::trim("  IIR-M\r");   // "IIR-M"
 //   std::string ext = text::lower(".OBJ");           // ".obj"
+//   auto w = text::words("G13  24876U 97035A");      // {"G13", "24876U", "97035A"}
 #pragma once
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace lnss::text {
 
@@ -32,6 +34,19 @@ constexpr std::string_view trimLeft(std::string_view s) {
 
 //! `s` without leading and trailing blanks.
 constexpr std::string_view trim(std::string_view s) { return trimLeft(trimRight(s)); }
+
+//! The blank-separated words of `s` (views into it), in order; none for an all-blank `s`.
+inline std::vector<std::string_view> words(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && isBlank(s[i])) ++i;
+    const std::size_t start = i;
+    while (i < s.size() && !isBlank(s[i])) ++i;
+    if (i > start) out.push_back(s.substr(start, i - start));
+  }
+  return out;
+}
 
 //! ASCII lower case (other bytes unchanged).
 inline std::string lower(std::string_view s) {
