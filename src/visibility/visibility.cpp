@@ -151,11 +151,10 @@ UniformHermiteTable::UniformHermiteTable(double t0_s, double step_s, std::vector
 }
 
 PosVel UniformHermiteTable::at(double t_s) const {
-  const double x = (t_s - t0_s_) / h_s_;
-  const std::size_t i = static_cast<std::size_t>(std::clamp(std::floor(x), 0.0, static_cast<double>(n_.size() - 2)));
-  const PosVel& a = n_[i];
-  const PosVel& b = n_[i + 1];
-  const interp::CubicHermite w = interp::cubicHermite(x - static_cast<double>(i), h_s_);
+  const interp::GridPoint g = interp::UniformGrid{t0_s_, h_s_, n_.size()}.locate(t_s);  // clamped to the end intervals
+  const PosVel& a = n_[g.interval];
+  const PosVel& b = n_[g.interval + 1];
+  const interp::CubicHermite w = interp::cubicHermite(g.s, h_s_);
   return {interp::apply(w.value, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps),
           interp::apply(w.derivative, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps)};
 }
