@@ -15,6 +15,8 @@ option(LNSS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LNSS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(LNSS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(LNSS_VALIDATION_TESTS "Register validation tests that need ../shared/reference" ON)
+set(LNSS_SANITIZE OFF CACHE STRING
+    "Sanitizers for every target, e.g. address,undefined (ON means that); OFF: none (cmake/lnss.cmake)")
 
 # ---- dependencies: all Debian 12 packages (scripts/install-deps.sh) ----------------------
 find_package(PkgConfig REQUIRED)

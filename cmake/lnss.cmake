@@ -4,6 +4,27 @@
 set(LNSS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
+# LNSS_SANITIZE=address,undefined: every library, test, benchmark and the lnss binary compiled
+# and linked with the sanitizers, no recovery (the first finding aborts the process, so the test
+# fails). The tests run with LNSS_SANITIZER_ENV (lnss_add_test), which the lnss binary they start
+# through popen and mpirun inherits: the leak suppressions in cmake/lsan.supp name third-party
+# libraries only. `bash scripts/setup.sh sanitize` is the CI build (Debug at -O1, asserts on).
+if(LNSS_SANITIZE)
+  if(LNSS_SANITIZE STREQUAL "ON")
+    set(LNSS_SANITIZE address,undefined)
+  endif()
+  if(LNSS_BUILD_FUZZERS)
+    message(FATAL_ERROR "LNSS_SANITIZE and LNSS_BUILD_FUZZERS: the fuzz build has its own sanitizers")
+  endif()
+  message(STATUS "lnss: sanitizers ${LNSS_SANITIZE}")
+  add_compile_options(-fsanitize=${LNSS_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${LNSS_SANITIZE})
+  set(LNSS_SANITIZER_ENV
+      "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1"
+      "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1"
+      "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/cmake/lsan.supp:print_suppressions=0")
+endif()
+
 # lnss_add_module(NAME SOURCES ... LINKS ...)
 #   One static library per module, target lnss_<name>, alias lnss::<name>. It exposes only its
 #   own include/ directory; reaching another module's header needs an explicit (downward) link.
@@ -30,4 +51,14 @@ function(lnss_add_test name)
     set(ARG_LABELS unit)
   endif()
   gtest_discover_tests(test_${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  if(LNSS_SANITIZER_ENV)
+    # gtest_discover_tests' PROPERTIES cannot carry a list (ENVIRONMENT with three variables), so
+    # a ctest include file that runs after the discovered tests' file sets it on each of them.
+    set(env_file ${CMAKE_CURRENT_BINARY_DIR}/test_${name}_sanitizer_env.cmake)
+    file(WRITE ${env_file}
+         "if(test_${name}_TESTS)\n"
+         "  set_tests_properties(\${test_${name}_TESTS} PROPERTIES ENVIRONMENT [==[${LNSS_SANITIZER_ENV}]==])\n"
+         "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${env_file})
+  endif()
 endfunction()
