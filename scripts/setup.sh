@@ -6,14 +6,16 @@
 #   bash scripts/setup.sh deps   # only install the Debian packages
 #   bash scripts/setup.sh build  # only configure and build
 #   bash scripts/setup.sh fuzz   # build the libFuzzer targets with clang and run each briefly
+#   bash scripts/setup.sh sanitize  # the whole test suite built with ASan + UBSan (GCC), run
 #
-# Options (environment): BUILD_DIR (default build), JOBS (default: all cores),
-# LNSS_WITH_FIXTURE_TOOLS=1 also installs the Python oracles that regenerate test fixtures,
+# Options (environment): BUILD_DIR (default build; build-asan for 'sanitize'), JOBS (default:
+# all cores), LNSS_WITH_FIXTURE_TOOLS=1 also installs the Python oracles that regenerate test fixtures,
 # LNSS_WITH_FUZZ=1 also installs clang's libFuzzer runtime (implied by 'fuzz'),
 # FUZZ_SECONDS (default 10) is how long 'fuzz' runs each target; 0 replays the seeds only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+if [[ ${1:-} == sanitize ]]; then BUILD_DIR=${BUILD_DIR:-build-asan}; fi
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 
@@ -85,6 +87,18 @@ run_tests() {
   ctest --test-dir "$BUILD_DIR" -j "$JOBS" --output-on-failure
 }
 
+sanitize() {
+  # Every library, test and the lnss binary with -fsanitize=address,undefined and no recovery
+  # (cmake/lnss.cmake); Debug (asserts on) at -O1 for build and run time; no benchmarks. ctest
+  # gives each test the sanitizer options and cmake/lsan.supp (third-party leaks only). Two tests
+  # at a time: ASan multiplies memory, and several suites start lnss (and mpirun) themselves.
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+    -DCMAKE_C_FLAGS_DEBUG="-O1 -g" -DLNSS_SANITIZE=address,undefined -DLNSS_BUILD_BENCHMARKS=OFF \
+    -DCGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE=TRUE
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+  ctest --test-dir "$BUILD_DIR" -j 2 --output-on-failure
+}
+
 fuzz_smoke() {
   # Every parser's fuzz target, built with clang + ASan/UBSan, run from the seeds in fuzz/seeds.
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -123,5 +137,6 @@ case "${1:-}" in
   run) deps; build; run_main ;;
   test) deps; build; run_tests ;;
   fuzz) LNSS_WITH_FUZZ=1; PACKAGES+=(clang libclang-rt-14-dev); deps; fuzz_smoke ;;
-  *) echo "usage: bash scripts/setup.sh {run|test|deps|build|fuzz}" >&2; exit 2 ;;
+  sanitize) deps; sanitize ;;
+  *) echo "usage: bash scripts/setup.sh {run|test|deps|build|fuzz|sanitize}" >&2; exit 2 ;;
 esac
