@@ -19,10 +19,16 @@ if(LNSS_SANITIZE)
   message(STATUS "lnss: sanitizers ${LNSS_SANITIZE}")
   add_compile_options(-fsanitize=${LNSS_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${LNSS_SANITIZE})
+  set(asan_options halt_on_error=1:detect_leaks=1:check_initialization_order=1)
+  # The processes mpirun starts (OMPI_MCA_mca_base_env_list) unwind malloc stacks slowly:
+  # OpenMPI has no frame pointers, so the fast unwinder stops at its first frame, often inside an
+  # MCA component that MPI_Finalize has dlclose'd ("unknown module", no library name to suppress
+  # by); the slow one reaches libmpi. Not for every process: it deadlocks in Mesa's LLVM JIT.
   set(LNSS_SANITIZER_ENV
-      "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1"
+      "ASAN_OPTIONS=${asan_options}"
       "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1"
-      "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/cmake/lsan.supp:print_suppressions=0")
+      "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/cmake/lsan.supp:print_suppressions=0"
+      "OMPI_MCA_mca_base_env_list=ASAN_OPTIONS=${asan_options}:fast_unwind_on_malloc=0")
 endif()
 
 # lnss_add_module(NAME SOURCES ... LINKS ...)
