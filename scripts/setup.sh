@@ -89,14 +89,19 @@ run_tests() {
 
 sanitize() {
   # Every library, test and the lnss binary with -fsanitize=address,undefined and no recovery
-  # (cmake/lnss.cmake); Debug (asserts on) at -O1 for build and run time; no benchmarks. ctest
-  # gives each test the sanitizer options and cmake/lsan.supp (third-party leaks only). Two tests
-  # at a time: ASan multiplies memory, and several suites start lnss (and mpirun) themselves.
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-    -DCMAKE_C_FLAGS_DEBUG="-O1 -g" -DLNSS_SANITIZE=address,undefined -DLNSS_BUILD_BENCHMARKS=OFF \
+  # (cmake/lnss.cmake); Debug (asserts on) at -O1 with line tables only (-g1: about 30 % less
+  # compile time than -g, still file:line in the reports); no benchmarks. ctest gives each test
+  # the sanitizer options and cmake/lsan.supp (third-party leaks only). Two tests at a time: ASan
+  # multiplies memory, and several suites start lnss (and mpirun) themselves. Left out: the one
+  # benchmark-size test, Ldem4.ThreeHundredThousandTriangleMeshTiming (it times checkMesh and
+  # simplify on a 300 000-triangle terrain: 25 s in Release, 9 min here, a fifth of the suite);
+  # the same code runs under the sanitizers on smaller meshes in the other Ldem4, MeshCheck and
+  # TerrainMoon tests.
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+    -DCMAKE_C_FLAGS_DEBUG="-O1 -g1" -DLNSS_SANITIZE=address,undefined -DLNSS_BUILD_BENCHMARKS=OFF \
     -DCGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE=TRUE
   cmake --build "$BUILD_DIR" -j "$JOBS"
-  ctest --test-dir "$BUILD_DIR" -j 2 --output-on-failure
+  ctest --test-dir "$BUILD_DIR" -j 2 --output-on-failure -E '^Ldem4\.ThreeHundredThousandTriangleMeshTiming$'
 }
 
 fuzz_smoke() {
