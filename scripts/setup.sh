@@ -94,9 +94,9 @@ sanitize() {
   # the sanitizer options and cmake/lsan.supp (third-party leaks only). Two tests at a time: ASan
   # multiplies memory, and several suites start lnss (and mpirun) themselves. Left out: the one
   # benchmark-size test, Ldem4.ThreeHundredThousandTriangleMeshTiming (it times checkMesh and
-  # simplify on a 300 000-triangle terrain: 25 s in Release, 9 min here, a fifth of the suite);
-  # the same code runs under the sanitizers on smaller meshes in the other Ldem4, MeshCheck and
-  # TerrainMoon tests.
+  # simplify on a 300 000-triangle terrain: 25 s in Release, about 9 min under the sanitizers, a
+  # fifth of the suite); the same code runs under the sanitizers on smaller meshes in the other
+  # Ldem4, MeshCheck and TerrainMoon tests.
   cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
     -DCMAKE_C_FLAGS_DEBUG="-O1 -g1" -DLNSS_SANITIZE=address,undefined -DLNSS_BUILD_BENCHMARKS=OFF \
     -DCGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE=TRUE
