@@ -58,7 +58,7 @@ function(lnss_add_test name)
   endif()
   gtest_discover_tests(test_${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
   if(LNSS_SANITIZER_ENV)
-    # gtest_discover_tests' PROPERTIES cannot carry a list (ENVIRONMENT with three variables), so
+    # gtest_discover_tests' PROPERTIES cannot carry a list (ENVIRONMENT with several variables), so
     # a ctest include file that runs after the discovered tests' file sets it on each of them.
     set(env_file ${CMAKE_CURRENT_BINARY_DIR}/test_${name}_sanitizer_env.cmake)
     file(WRITE ${env_file}
