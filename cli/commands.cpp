@@ -179,8 +179,7 @@ int Commands::runEphemeris() {
     } else {
       out["body"] = eph_.body;
       const Body target = parseBody(eph_.body, "--body");
-      const FrameId icrf_axes = center == Body::Moon ? FrameId::MoonInertial : FrameId::GCRF;
-      pv = env.frames().convert(env.bodyState(target, center, t), icrf_axes, frame, t);
+      pv = pipeline::bodyStateIn(env.ephemeris(), env.frames(), target, center, t, frame);
     }
     out["provenance"] = env.provenance();
   } else {
@@ -190,8 +189,7 @@ int Commands::runEphemeris() {
     const Body target = parseBody(eph_.body, "--body");
     const EphemerisBodyStates bodies(*eph);
     const FrameService frames(bodies);
-    const FrameId icrf_axes = center == Body::Moon ? FrameId::MoonInertial : FrameId::GCRF;
-    pv = frames.convert(eph->state(target, center, t), icrf_axes, frame, t);
+    pv = pipeline::bodyStateIn(*eph, frames, target, center, t, frame);
     out["body"] = eph_.body;
     out["provenance"] = {{"ephemeris", std::string(eph->name())}};
   }

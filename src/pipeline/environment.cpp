@@ -344,4 +344,10 @@ nlohmann::json Environment::provenance() const {
                                  {"xp_rad", eop.xp_rad}, {"yp_rad", eop.yp_rad}}}};
 }
 
+PosVel bodyStateIn(const Ephemeris& eph, const FrameService& frames, Body target, Body center, const Epoch& t,
+                   FrameId frame) {
+  const FrameId icrf_axes = center == Body::Moon ? FrameId::MoonInertial : FrameId::GCRF;
+  return frames.convert(eph.state(target, center, t), icrf_axes, frame, t);
+}
+
 }  // namespace lnss::pipeline

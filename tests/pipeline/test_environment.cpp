@@ -45,8 +45,6 @@ scene::SceneSettings lloWith(const std::string& lnss, const std::string& shapes 
   return s;
 }
 
-const std::string kTwoBody;  // lloWith flies two-body already
-
 }  // namespace
 
 // Oracle: Kepler's third law, T = 2 pi sqrt(a^3 / GM), for the paper's ELFO (a = 9750.5 km): the
@@ -72,9 +70,9 @@ TEST(Environment, OrbitsAreBuiltPerKindWithTheirModelAndPeriod) {
 // trajectory are one computation, so they agree to rounding (1 mm at lunar orbit radii).
 TEST(Environment, OneStateAndTheTrajectoryAgree) {
   const scene::SceneSettings s =
-      lloWith(kTwoBody + "[[lnss]]\nname = \"K\"\norbit = \"keplerian\"\nframe = \"MoonME\"\naltitude_km = 100.0\n"
+      lloWith(std::string("[[lnss]]\nname = \"K\"\norbit = \"keplerian\"\nframe = \"MoonME\"\naltitude_km = 100.0\n"
                          "eccentricity = 0.01\ninclination_deg = 28.5\nraan_deg = 0.0\narg_periapsis_deg = 0.0\n"
-                         "mean_anomaly_deg = 0.0\n");
+                         "mean_anomaly_deg = 0.0\n"));
   const pipeline::Environment env(s);
   const Epoch t0 = s.scenario.start, t1 = t0 + Duration::hours(3.0);
   const orbit::Trajectory traj = env.lnss("K").propagate(t0, t1, Duration::seconds(60.0));
@@ -111,8 +109,8 @@ TEST(Environment, BodyMeshesAreBuiltOnlyWhenAsked) {
   fs::create_directories(dir);
   std::ofstream(dir / "broken.lbl") << "PDS_VERSION_ID = PDS3\nthis is not a DEM label\n";
   const scene::SceneSettings s =
-      lloWith(kTwoBody + "[[lnss]]\nname = \"LLO\"\norbit = \"keplerian\"\naltitude_km = 100.0\neccentricity = 0.0\n"
-                         "inclination_deg = 28.5\nraan_deg = 0.0\narg_periapsis_deg = 0.0\nmean_anomaly_deg = 0.0\n",
+      lloWith(std::string("[[lnss]]\nname = \"LLO\"\norbit = \"keplerian\"\naltitude_km = 100.0\neccentricity = 0.0\n"
+                         "inclination_deg = 28.5\nraan_deg = 0.0\narg_periapsis_deg = 0.0\nmean_anomaly_deg = 0.0\n"),
               "[shapes]\nmoon = \"dem\"\nmoon_dem = \"" + (dir / "broken.lbl").string() + "\"\n");
   const pipeline::Environment env(s);
   const StateVector x = pipeline::computeState(env, "LLO", s.scenario.start, FrameId::MoonInertial);

@@ -95,4 +95,9 @@ class Environment {
  *  (field "satellite") naming the scene's satellites for an unknown name. */
 StateVector computeState(const Environment& env, std::string_view satellite, const Epoch& t, FrameId frame);
 
+//! A body (Sun, Earth, Moon) relative to `center` at t in `frame` (ICRF axes about the centre
+//! are GCRF or MoonInertial): the ephemeris state turned by the frame service.
+PosVel bodyStateIn(const Ephemeris& ephemeris, const FrameService& frames, Body target, Body center, const Epoch& t,
+                   FrameId frame);
+
 }  // namespace lnss::pipeline
