@@ -28,7 +28,7 @@ void BM_SouthPoleGrid7d(benchmark::State& st) {
       return;
     }
     sc.shapes.moon = scene::ShapesChoice::Moon::Dem;
-    sc.shapes.moon_dem = dem;
+    sc.shapes.moon_dem = {dem};
   }
   const pipeline::Environment env(sc);
   const pipeline::BodyShapes bodies = pipeline::buildBodyShapes(sc);
@@ -40,7 +40,7 @@ void BM_SouthPoleGrid7d(benchmark::State& st) {
   double seconds = 0, terrain_s = 0;
   std::size_t sites = 0, epochs = 0;
   for (auto _ : st) {
-    const pipeline::CoverageResult c = pipeline::computeCoverage(env, geo, span, trajs, uere, terrain, bodies.moon.frame);
+    const pipeline::CoverageResult c = pipeline::computeCoverage(env, geo, span, trajs, uere, terrain ? &bodies : nullptr);
     seconds += c.coverage_s;
     terrain_s += c.terrain_s;
     sites = c.sites.size();

@@ -92,9 +92,10 @@ class CoverageCommand final : public Subcommand {
     timing::builtinClock(s.coverage.clock);  // an unknown [coverage] clock, likewise
     if (terrain_ == "dem" && s.shapes.moon != scene::ShapesChoice::Moon::Dem)
       throw InputError(s.file.string(), 0, "shapes.moon", "moon = \"dem\" (with moon_dem) for --terrain dem", "the scene's Moon is not a DEM");
+    const pipeline::BodyShapes bodies = pipeline::buildBodyShapes(s);
+    if (terrain_ == "dem") pipeline::requireSitesOnTerrain(pipeline::sceneSites(s), bodies, s.file.string());
     const pipeline::Environment env(s);
     const pipeline::RunSpan span = pipeline::RunSpan::of(s);
-    const pipeline::BodyShapes bodies = pipeline::buildBodyShapes(s);
     const pipeline::SharedGeometry geo = pipeline::prepareGeometry(env, bodies, pipeline::OcclusionEngine::Embree, span);
     std::vector<std::pair<std::string, orbit::Trajectory>> trajs;
     for (const auto& o : s.lnss) trajs.emplace_back(o.name, pipeline::propagateOver(env.lnss(o.name), s, span));
@@ -103,7 +104,7 @@ class CoverageCommand final : public Subcommand {
     // Under mpirun each rank takes every size-th grid site (and all named ones); rank 0 gathers
     // the metrics (exact) and writes.
     pipeline::CoverageResult c =
-        pipeline::computeCoverage(env, geo, span, trajs, uere, terrain_ == "dem", bodies.moon.frame, mpi.rank, mpi.size);
+        pipeline::computeCoverage(env, geo, span, trajs, uere, terrain_ == "dem" ? &bodies : nullptr, mpi.rank, mpi.size);
     const std::vector<std::string> parts = mpi.gather(pipeline::coveragePartText(c));
     if (mpi.rank != 0) return 0;
     pipeline::mergeCoverageParts(c, parts);

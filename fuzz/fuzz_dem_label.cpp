@@ -1,6 +1,7 @@
 // libFuzzer: PDS3 label text -> parsePds3Label -> demLayout; a small valid layout is filled with
-// DN derived from the input and meshed (bilinear sampling, pole caps, seam). Only lnss::Error
-// may escape the library, and it is caught here.
+// heights derived from the input and meshed (bilinear sampling, pole caps, seam; for a polar
+// stereographic cap, over the reference sphere through surfaceToMesh). Only lnss::Error may
+// escape the library, and it is caught here.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -19,14 +20,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       dem.name = "fuzz.img";
       dem.lines = l.lines;
       dem.samples = l.samples;
-      dem.scale_m = l.scale_m;
       dem.offset_m = l.offset_m;
-      dem.dn.resize(static_cast<std::size_t>(l.lines) * l.samples);
-      for (std::size_t i = 0; i < dem.dn.size(); ++i) {
-        dem.dn[i] = static_cast<std::int16_t>(size > 0 ? data[i % size] * 37 : 0);
+      dem.projection = l.projection;
+      dem.polar = l.polar;
+      dem.heights_m.resize(static_cast<std::size_t>(l.lines) * l.samples);
+      for (std::size_t i = 0; i < dem.heights_m.size(); ++i) {
+        dem.heights_m[i] = static_cast<float>(l.scale_m * (size > 0 ? data[i % size] * 37 : 0));
       }
       (void)dem.radiusAt_m(0.3, -7.0);
-      (void)lnss::shapes::demToMesh(dem, 1);
+      (void)dem.covers(-1.5, 2.0);
+      if (l.projection == lnss::shapes::DemProjection::SimpleCylindrical) {
+        (void)lnss::shapes::demToMesh(dem, 1);
+      } else if (l.polar.map_scale_m >= 1000.0 && l.polar.map_scale_m < 1e5 && l.offset_m > 1e5 &&
+                 l.polar.sphere_radius_m > 1e5 && l.polar.sphere_radius_m < 1e7) {
+        // Bounded so that the mesh stays small: at most ~64 px of >= 1 km on a Moon-sized sphere.
+        (void)lnss::shapes::surfaceToMesh(lnss::shapes::DemSurface::of({dem}), 1);
+      }
     }
   } catch (const lnss::Error&) {
   }

@@ -23,9 +23,15 @@ BodyShapes buildBodyShapes(const scene::SceneSettings& scene) {
       b.moon = shapes::tessellateSphere(constants::kMoonMeanRadius_m, sh.moon_mesh_level, FrameId::MoonME);
       break;
     case scene::ShapesChoice::Moon::Dem: {
-      b.files.push_back(loadedFile("moon_dem_label", sh.moon_dem));
-      const shapes::Dem dem = shapes::readPds3Dem(sh.moon_dem);
-      b.moon = shapes::demToMesh(dem, sh.moon_dem_decimation, FrameId::MoonME);
+      // One global grid and/or polar caps (label-driven projections), meshed as one surface.
+      std::vector<shapes::Dem> dems;
+      for (const auto& label : sh.moon_dem) {
+        b.files.push_back(loadedFile("moon_dem_label", label));
+        dems.push_back(shapes::readPds3Dem(label));
+      }
+      const shapes::DemSurface surface = shapes::DemSurface::of(std::move(dems));
+      b.moon = shapes::surfaceToMesh(surface, sh.moon_dem_decimation, FrameId::MoonME);
+      b.moon_dem_coverage = surface.coverage();
       break;
     }
     case scene::ShapesChoice::Moon::Mesh: {

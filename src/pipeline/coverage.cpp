@@ -113,17 +113,31 @@ std::vector<double> lnssUere(const Environment& env, const SharedGeometry& g, co
   return out;
 }
 
+void requireSitesOnTerrain(const std::vector<coverage::Site>& sites, const BodyShapes& bodies, const std::string& where) {
+  if (!bodies.moon_dem_coverage) return;
+  const shapes::DemCoverage& cov = *bodies.moon_dem_coverage;
+  for (const coverage::Site& site : sites) {
+    if (cov.covers(site.lat_rad)) continue;
+    char at[160];
+    std::snprintf(at, sizeof at, "%s at latitude %.4f°", site.name.empty() ? "a [user_grid] site" : ("site '" + site.name + "'").c_str(),
+                  site.lat_rad / units::kDegree);
+    throw InputError(where, 0, site.name.empty() ? (site.lat_rad < 0.0 ? "user_grid.lat_max_deg" : "user_grid.lat_min_deg") : "users.lat_deg",
+                     "every site inside the DEM terrain's coverage: " + cov.describe(), std::string(at) + " lies outside it");
+  }
+}
+
 CoverageResult computeCoverage(const Environment& env, const SharedGeometry& g, const RunSpan& span,
                                const std::vector<std::pair<std::string, orbit::Trajectory>>& trajectories,
-                               const std::vector<double>& uere_m, bool terrain, FrameId moon_frame, int part, int parts) {
+                               const std::vector<double>& uere_m, const BodyShapes* terrain, int part, int parts) {
   if (trajectories.empty())
     throw InputError(env.scene().file.string(), 0, "lnss", "at least one [[lnss]] satellite for coverage", "the constellation is empty");
   CoverageResult c;
   c.sites = sceneSites(env.scene());
-  c.terrain = terrain;
+  c.terrain = terrain != nullptr;
   if (terrain) {
+    requireSitesOnTerrain(c.sites, *terrain, env.scene().file.string());
     const auto tt = std::chrono::steady_clock::now();
-    applyTerrain(c.sites, *g.occluder, moon_frame, env.scene().file.string());
+    applyTerrain(c.sites, *g.occluder, terrain->moon.frame, env.scene().file.string());
     c.terrain_s = secondsSince(tt);
   }
   c.uere_m = uere_m;

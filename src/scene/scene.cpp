@@ -178,7 +178,39 @@ class TableReader {
     const toml::node* n = get(key);
     const auto s = optStringNoMark(n, key);
     if (!s) return std::nullopt;
-    const fs::path p(*s);
+    return resolvePath(key, n, *s, base, data_dirs, expected);
+  }
+
+  //! A path or an array of paths (each resolved as optPath does).
+  std::vector<fs::path> optPathList(std::string_view key, const fs::path& base,
+                                    const std::vector<fs::path>& data_dirs,
+                                    const std::string& expected = "an existing file") {
+    const toml::node* n = get(key);
+    std::vector<fs::path> out;
+    if (!n) return out;
+    if (n->is_string()) {
+      if (auto p = optPath(key, base, data_dirs, expected)) out.push_back(*p);
+      return out;
+    }
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) {
+      problem(key, n, expected + " (a path or a non-empty array of paths)", a ? "got an empty array" : "got a " + typeName(*n));
+      return out;
+    }
+    for (const toml::node& e : *a) {
+      const auto v = e.value_exact<std::string>();
+      if (!v) {
+        problem(key, &e, expected, "an entry is not a string");
+        continue;
+      }
+      if (auto p = resolvePath(key, &e, *v, base, data_dirs, expected)) out.push_back(*p);
+    }
+    return out;
+  }
+
+  std::optional<fs::path> resolvePath(std::string_view key, const toml::node* n, const std::string& s, const fs::path& base,
+                                      const std::vector<fs::path>& data_dirs, const std::string& expected) {
+    const fs::path p(s);
     std::vector<fs::path> tried;
     if (p.is_absolute()) {
       tried.push_back(p);
@@ -518,9 +550,10 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
     else r.problem("moon", r.get("moon"), "\"sphere\", \"dem\" or \"mesh\"", "got \"" + moon + "\"");
     if (auto n = r.optNumber("moon_mesh_level", 0, 8, "an icosphere level 0..8")) sh.moon_mesh_level = static_cast<int>(*n);
     if (r.has("moon_dem")) {
-      if (auto f = r.optPath("moon_dem", base_dir, data_dirs)) sh.moon_dem = *f;
+      sh.moon_dem = r.optPathList("moon_dem", base_dir, data_dirs, "the PDS3 label (.LBL) of a DEM");
     } else if (sh.moon == ShapesChoice::Moon::Dem) {
-      r.problem("moon_dem", nullptr, "the PDS3 label (.LBL) of the DEM", "moon = \"dem\" needs it");
+      r.problem("moon_dem", nullptr, "the PDS3 label (.LBL) of the DEM, or an array of them (a global grid and polar caps)",
+                "moon = \"dem\" needs it");
     }
     if (auto n = r.optNumber("moon_dem_decimation", 1, 64, "a decimation 1..64")) sh.moon_dem_decimation = static_cast<int>(*n);
     if (r.has("moon_mesh")) {

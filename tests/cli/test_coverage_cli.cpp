@@ -77,6 +77,21 @@ TEST(CoverageCli, RefusesBadUsersAndScenesWithoutThem) {
     EXPECT_EQ(r.code, 2) << r.out;
     EXPECT_NE(r.out.find("shapes.moon"), std::string::npos) << r.out;
   }
+  // --terrain dem on a polar cap that does not reach Malapert (-86°): refused before any work,
+  // naming the site and the cap's coverage (tests/data/dem/south_cap reaches -88.04°).
+  {
+    std::string cap = scene;
+    cap.replace(cap.find("moon = \"sphere\""), 15,
+                "moon = \"dem\"\nmoon_dem = \"" + std::string(LNSS_TEST_DATA_DIR) + "/dem/south_cap.lbl\"");
+    std::ofstream(dir / "cap.toml") << cap;
+    const Result r = run("coverage --scene " + (dir / "cap.toml").string() + " --data-dir " + std::string(LNSS_SOURCE_DIR) +
+                         "/scenes --out " + (dir / "out").string() + " --terrain dem --duration-days 0.1");
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("users.lat_deg"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("'Malapert'"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("south_cap.img (lat <= -88.0"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+  }
   // No users at all: every [[users]] and the [user_grid] removed.
   std::string none = scene.substr(0, scene.find("[user_grid]"));
   refused(none, "users");

@@ -1,4 +1,5 @@
-// Coverage on terrain (the LOLA LDEM_4 global grid of ../shared/reference): the horizons that
+// Coverage on terrain (the LOLA LDEM_4 global grid of ../shared/reference, and a generated polar
+// stereographic cap): the horizons that
 // applyTerrain tabulates against direct casts, Embree's horizons against the CGAL reference
 // engine's on the same lines, and a site in a polar crater seeing less than on the sphere.
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "lnss/core/error.hpp"
 #include "lnss/pipeline/body_shapes.hpp"
 #include "lnss/pipeline/coverage.hpp"
 #include "lnss/scene/scene.hpp"
@@ -28,7 +30,7 @@ Terrain& terrain() {
     Terrain x;
     x.scene = scene::loadScene(fs::path(LNSS_SOURCE_DIR) / "scenes" / "south-pole.toml");
     x.scene.shapes.moon = scene::ShapesChoice::Moon::Dem;
-    x.scene.shapes.moon_dem = kDem;
+    x.scene.shapes.moon_dem = {kDem};
     x.bodies = pipeline::buildBodyShapes(x.scene);
     return x;
   }();
@@ -120,4 +122,42 @@ TEST(CoverageTerrain, ASiteInAPolarCraterSeesLessThanOnTheSphere) {
   const coverage::EpochGeometry gd = coverage::siteGeometry(dem[0].position_me_m, dem[0].enu_me, 0.0, sats, uere, &dem[0]);
   EXPECT_EQ(gs.visible, 12);
   EXPECT_LT(gd.visible, gs.visible);
+}
+
+// A polar stereographic cap (tests/data/dem/south_cap: a cosine crater 2.3 km deep and 12 km in
+// radius at the pole, on a 1 m/km tilt; scripts/fixtures/make_polar_dem_fixtures.py) laid over
+// the sphere. Oracle: the crater's analytic profile. A site on the floor stands 2280 m below the
+// sphere (the pole lies between four pixel centres 0.71 km out), and its horizon at every azimuth
+// is the highest elevation of the wall seen from the floor, max_d atan((h(d) - h0 - d^2/2R) / d)
+// = 12.03° (at d ~ 9 km) on the untilted profile; the tilt (±0.06°), the 1 km pixels' and rings'
+// chords of the wall (h'' <= 92 m/km^2: < 12 m, 0.07°) bound the difference: 0.15°. A site
+// beyond the cap is refused, naming the cap's edge.
+TEST(CoverageTerrain, APolarCapCraterRaisesTheHorizonAndSitesOutsideAreRefused) {
+  scene::SceneSettings s = scene::loadScene(fs::path(LNSS_SOURCE_DIR) / "scenes" / "south-pole.toml");
+  s.shapes.moon = scene::ShapesChoice::Moon::Dem;
+  s.shapes.moon_dem = {fs::path(LNSS_TEST_DATA_DIR) / "dem" / "south_cap.lbl"};
+  s.shapes.moon_dem_decimation = 1;
+  const pipeline::BodyShapes bodies = pipeline::buildBodyShapes(s);
+  ASSERT_TRUE(bodies.moon_dem_coverage.has_value());
+  std::vector<coverage::Site> floor = {coverage::makeSite("Floor", -90.0, 0.0, 2.0, 0.0, "test")};
+  pipeline::requireSitesOnTerrain(floor, bodies, "test");
+  pipeline::applyTerrain(floor, *pipeline::makeOccluder(pipeline::OcclusionEngine::Embree, bodies), bodies.moon.frame, "test");
+  EXPECT_NEAR(floor[0].surface_radius_m, coverage::kMoonRadius_m - 2280.3, 0.6);
+  const double R = coverage::kMoonRadius_m, h0 = -2280.3 + 2.0;
+  double oracle = -1.0;
+  for (double d = 100.0; d < 55e3; d += 10.0) {
+    const double bowl = d < 12e3 ? -1150.0 * (1.0 + std::cos(std::numbers::pi * d / 12e3)) : 0.0;
+    oracle = std::max(oracle, std::atan2(bowl - h0 - d * d / (2.0 * R), d));
+  }
+  EXPECT_NEAR(oracle * 180 / std::numbers::pi, 12.03, 0.01);
+  for (double h : floor[0].horizon_rad) EXPECT_NEAR(h, oracle, 0.15 * std::numbers::pi / 180);
+  const std::vector<coverage::Site> outside = {coverage::makeSite("Far", -80.0, 0.0, 2.0, 0.0, "test")};
+  try {
+    pipeline::requireSitesOnTerrain(outside, bodies, "scene.toml");
+    FAIL() << "a site outside the cap was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "users.lat_deg");
+    EXPECT_NE(std::string(e.what()).find("south_cap.img (lat <= -88.0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'Far'"), std::string::npos) << e.what();
+  }
 }

@@ -210,6 +210,15 @@ TEST(SceneSchema, ShapesSection) {
   EXPECT_EQ(s.shapes.moon_mesh_level, 4);
   EXPECT_EQ(parseError(minimal("[shapes]\nmoon = \"cheese\"\n")).field(), "shapes.moon");
   EXPECT_EQ(parseError(minimal("[shapes]\nmoon = \"dem\"\n")).field(), "shapes.moon_dem");
+  // moon_dem: one label or an array of them (a global grid and polar caps), each resolved.
+  const std::string caps = std::string(LNSS_TEST_DATA_DIR) + "/dem/";
+  const SceneSettings two = parseScene(minimal("[shapes]\nmoon = \"dem\"\nmoon_dem = [\"" + caps + "south_cap.lbl\", \"" + caps +
+                                               "north_cap.lbl\"]\n"), "ok.toml", ".");
+  ASSERT_EQ(two.shapes.moon_dem.size(), 2u);
+  EXPECT_EQ(two.shapes.moon_dem[1].filename(), "north_cap.lbl");
+  EXPECT_EQ(parseError(minimal("[shapes]\nmoon = \"dem\"\nmoon_dem = []\n")).field(), "shapes.moon_dem");
+  EXPECT_EQ(parseError(minimal("[shapes]\nmoon = \"dem\"\nmoon_dem = [\"" + caps + "south_cap.lbl\", 3]\n")).field(), "shapes.moon_dem");
+  EXPECT_EQ(parseError(minimal("[shapes]\nmoon = \"dem\"\nmoon_dem = [\"nowhere.lbl\"]\n")).field(), "shapes.moon_dem");
   EXPECT_EQ(parseError(minimal("[shapes]\nmoon_mesh_units = \"furlong\"\n")).field(), "shapes.moon_mesh_units");
 }
 

@@ -12,12 +12,14 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "lnss/pipeline/environment.hpp"
 #include "lnss/scene/scene.hpp"
+#include "lnss/shapes/dem.hpp"
 #include "lnss/shapes/mesh.hpp"
 #include "lnss/shapes/occluder.hpp"
 
@@ -27,6 +29,8 @@ struct BodyShapes {
   shapes::TriangleMesh earth, moon;  //!< ITRF-fixed; MoonME- or MoonPA-fixed
   std::vector<std::string> repairs;  //!< what the CGAL checks repaired, per body (empty: clean)
   std::vector<LoadedFile> files;     //!< the DEM label or mesh file read, if any
+  //! Where the Moon mesh has DEM terrain (moon = "dem" only): sites must stand inside it.
+  std::optional<shapes::DemCoverage> moon_dem_coverage;
   double earth_grazing_altitude_m = 0.0;
   nlohmann::json provenance() const;
 };

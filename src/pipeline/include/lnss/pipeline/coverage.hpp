@@ -62,14 +62,19 @@ struct CoverageResult {
   nlohmann::json toJson() const;
 };
 
-/*! `terrain`: stand the sites on the scene's Moon mesh and mask by their horizons
- *  (applyTerrain on geometry.occluder); else the sphere. `part` of `parts` (MPI ranks): the grid
+//! InputError (naming `where` and the site's field) for a site outside the DEM terrain's
+//! coverage (bodies.moon_dem_coverage: polar caps without a global grid); nothing otherwise.
+void requireSitesOnTerrain(const std::vector<coverage::Site>& sites, const BodyShapes& bodies, const std::string& where);
+
+/*! `terrain` (the scene's bodies, moon = "dem"): stand the sites on the Moon mesh and mask by
+ *  their horizons (applyTerrain on geometry.occluder), refusing (InputError naming the site's
+ *  field) a site outside the DEMs' coverage; nullptr: the sphere. `part` of `parts` (MPI ranks): the grid
  *  sites i with i % parts == part, and every named site; the others' metrics are left empty
  *  (computed[i] == 0) for the caller to gather (mergeCoverageParts). */
 CoverageResult computeCoverage(const Environment& env, const SharedGeometry& geometry, const RunSpan& span,
                                const std::vector<std::pair<std::string, orbit::Trajectory>>& trajectories,
-                               const std::vector<double>& uere_m, bool terrain = false, FrameId moon_frame = FrameId::MoonME,
-                               int part = 0, int parts = 1);
+                               const std::vector<double>& uere_m, const BodyShapes* terrain = nullptr, int part = 0,
+                               int parts = 1);
 
 //! The metrics this part computed (grid sites), as text for an MPI gather.
 std::string coveragePartText(const CoverageResult& c);

@@ -25,7 +25,8 @@
 //                    solar_radiation_pressure, srp_area_m2, mass_kg, reflectivity_cr,
 //                    abs_tol_m, rel_tol, output_step_s                   (all optional)
 //   [shapes]         earth_grazing_altitude_km, earth_mesh_level, moon = "sphere" | "dem" |
-//                    "mesh", moon_mesh_level, moon_dem (PDS3 .LBL), moon_dem_decimation,
+//                    "mesh", moon_mesh_level, moon_dem (PDS3 .LBL, or an array: a global
+//                    grid and polar stereographic caps), moon_dem_decimation,
 //                    moon_mesh (OBJ/PLY/STL/glTF), moon_mesh_units = "m" | "km",
 //                    moon_mesh_frame = "MoonME" | "MoonPA"                (all optional)
 //   [error_model]    name = "paper" | "gps" | "ephemeris" | "relativity-ignored" |
@@ -110,7 +111,9 @@ struct ShapesChoice {
   int earth_mesh_level = 6;               //!< icosphere subdivision of the WGS84 ellipsoid
   enum class Moon { Sphere, Dem, Mesh } moon = Moon::Sphere;
   int moon_mesh_level = 6;                //!< icosphere subdivision of the 1737.4 km sphere
-  std::filesystem::path moon_dem;         //!< PDS3 label (.LBL) of an equirectangular DEM
+  //! PDS3 labels (.LBL): at most one global simple cylindrical grid and polar stereographic caps
+  //! laid over it (or over the caps' reference sphere), shapes::DemSurface.
+  std::vector<std::filesystem::path> moon_dem;
   int moon_dem_decimation = 2;            //!< every n-th DEM pixel
   std::filesystem::path moon_mesh;        //!< any mesh assimp reads (OBJ, PLY, STL, glTF/GLB)
   double moon_mesh_unit_m = 1.0;          //!< [m per file unit] (1000 for km)
