@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "lnss/core/constants.hpp"
@@ -360,6 +362,74 @@ Figure orbitFigure(const OrbitPlot& p, int W, int H) {
     f.panels.push_back(pan);
   }
   return f;
+}
+
+Texture drapeTexture(std::span<const DrapeSample> samples, double lo, double hi, const Texture* base, int width) {
+  constexpr double kPi = std::numbers::pi;
+  Texture t;
+  t.width = std::max(16, width);
+  t.height = t.width / 2;
+  t.source = "draped metric";
+  const std::size_t W = static_cast<std::size_t>(t.width), H = static_cast<std::size_t>(t.height);
+  // Base luminance (nearest texel of the base map, any size).
+  std::vector<float> lum(W * H, 0.45f);
+  if (base != nullptr && base->width > 0 && base->height > 0 && base->rgb.size() >= 3u * base->width * base->height) {
+    for (std::size_t r = 0; r < H; ++r) {
+      const std::size_t br = std::min<std::size_t>(base->height - 1, r * base->height / H);
+      for (std::size_t c = 0; c < W; ++c) {
+        const std::size_t bc = std::min<std::size_t>(base->width - 1, c * base->width / W);
+        const std::uint8_t* px = &base->rgb[3 * (br * base->width + bc)];
+        lum[r * W + c] = (0.299f * px[0] + 0.587f * px[1] + 0.114f * px[2]) / 255.0f;
+      }
+    }
+  }
+  // Splat each sample's disc, keeping the nearest sample per texel (angular distance).
+  std::vector<float> best(W * H, std::numeric_limits<float>::infinity());
+  std::vector<std::int32_t> owner(W * H, -1);
+  const double dlat = kPi / static_cast<double>(H), dlon = 2.0 * kPi / static_cast<double>(W);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const DrapeSample& s = samples[k];
+    const Eigen::Vector3d u(std::cos(s.lat_rad) * std::cos(s.lon_rad), std::cos(s.lat_rad) * std::sin(s.lon_rad), std::sin(s.lat_rad));
+    const double cos_r = std::cos(s.radius_rad);
+    const long r0 = std::max(0L, static_cast<long>(std::floor((kPi / 2.0 - s.lat_rad - s.radius_rad) / dlat)));
+    const long r1 = std::min(static_cast<long>(H) - 1, static_cast<long>(std::floor((kPi / 2.0 - s.lat_rad + s.radius_rad) / dlat)));
+    for (long r = r0; r <= r1; ++r) {
+      const double lat = kPi / 2.0 - (static_cast<double>(r) + 0.5) * dlat;
+      // Longitude half-width of the disc on this row (all of it near a pole).
+      const double cl = std::cos(lat) * std::cos(s.lat_rad);
+      const double x = cl > 1e-12 ? (cos_r - std::sin(lat) * std::sin(s.lat_rad)) / cl : -2.0;
+      const double half = x <= -1.0 ? kPi : x >= 1.0 ? 0.0 : std::acos(x);
+      const long n = half >= kPi ? static_cast<long>(W) : static_cast<long>(std::ceil(half / dlon)) * 2 + 2;
+      const long c_mid = static_cast<long>(std::floor((s.lon_rad + kPi) / dlon));
+      for (long i = 0; i < std::min(n, static_cast<long>(W)); ++i) {
+        const long c = (((c_mid - n / 2 + i) % static_cast<long>(W)) + static_cast<long>(W)) % static_cast<long>(W);
+        const double lon = -kPi + (static_cast<double>(c) + 0.5) * dlon;
+        const Eigen::Vector3d v(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
+        const double cosd = u.dot(v);
+        if (cosd < cos_r) continue;
+        const float d = static_cast<float>(1.0 - cosd);
+        const std::size_t at = static_cast<std::size_t>(r) * W + static_cast<std::size_t>(c);
+        if (d < best[at]) {
+          best[at] = d;
+          owner[at] = static_cast<std::int32_t>(k);
+        }
+      }
+    }
+  }
+  t.rgb.resize(3 * W * H);
+  const double span = hi > lo ? hi - lo : 1.0;
+  for (std::size_t i = 0; i < W * H; ++i) {
+    float rgb[3] = {lum[i], lum[i], lum[i]};
+    if (owner[i] >= 0) {
+      const Rgba m = colourMap((samples[static_cast<std::size_t>(owner[i])].value - lo) / span);
+      const float keep = 0.2f * lum[i];
+      rgb[0] = 0.8f * m.r + keep;
+      rgb[1] = 0.8f * m.g + keep;
+      rgb[2] = 0.8f * m.b + keep;
+    }
+    for (int ch = 0; ch < 3; ++ch) t.rgb[3 * i + static_cast<std::size_t>(ch)] = static_cast<std::uint8_t>(std::clamp(rgb[ch], 0.0f, 1.0f) * 255.0f + 0.5f);
+  }
+  return t;
 }
 
 }  // namespace lnss::render

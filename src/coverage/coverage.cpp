@@ -137,4 +137,17 @@ SiteMetrics siteMetrics(std::span<const EpochGeometry> series, double step_s) {
   return m;
 }
 
+bool siteMetric(const SiteMetrics& m, std::string_view name, double& value) {
+  const double fields[] = {m.availability_ge1_percent, m.availability_ge4_percent, m.gdop_mean, m.pdop_mean, m.pdop_median, m.pdop_p95,
+                           m.hdop_mean, m.vdop_mean, m.tdop_mean, m.max_outage_s, m.position_error_p95_m};
+  static_assert(std::size(fields) == std::size(kSiteMetricNames));
+  for (std::size_t i = 0; i < std::size(fields); ++i) {
+    if (name == kSiteMetricNames[i]) {
+      value = fields[i];
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace lnss::coverage

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "lnss/render/image.hpp"
 #include "run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -115,10 +116,20 @@ TEST(CoverageCli, PlotsDrawTheMetricMaps) {
     ASSERT_GT(png.size(), 8u) << m;
     EXPECT_EQ(png.substr(1, 3), "PNG") << m;
   }
-  // --render: the off-screen picture of the availability on the Moon (OSMesa).
+  // --render: the off-screen picture of the availability draped on the Moon (OSMesa), zoomed on
+  // the polar grid: at the picture's centre (the pole, a grid site) the colour map's colours
+  // (viridis is never grey: max - min channel > 40), near the left edge the grey lunar map
+  // outside the grid (max - min < 12, the map is greyscale; the light is white).
   const std::string render = slurp((out / "coverage_render.png").string());
   ASSERT_GT(render.size(), 1000u);
-  EXPECT_EQ(render.substr(1, 3), "PNG");
+  ASSERT_EQ(render.substr(1, 3), "PNG");
+  const lnss::render::Image img = lnss::render::decodePng(render);
+  auto spread = [&](int x, int y) {
+    const std::uint8_t* p = img.at(x, y);
+    return std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]});
+  };
+  EXPECT_GT(spread(img.width / 2 + 40, img.height / 2 + 40), 40);
+  EXPECT_LT(spread(30, img.height / 2), 12);
 }
 
 // Two MPI ranks split the grid and give the serial run's sites.csv byte for byte (oracle: the

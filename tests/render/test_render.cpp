@@ -6,7 +6,10 @@
 // LNSS_UPDATE_RENDER_REFERENCE=1 (see tests/data/render/README.md).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <numbers>
+#include <vector>
 #include <cstdlib>
 #include <fstream>
 
@@ -254,4 +257,33 @@ TEST(Render, FontSearchHonoursLnssFont) {
   if (old) setenv("LNSS_FONT", keep.c_str(), 1);
   else unsetenv("LNSS_FONT");
   EXPECT_TRUE(std::filesystem::is_regular_file(findFont()));
+}
+
+// drapeTexture: oracle by construction. Two samples 10° apart on the equator with 6° discs: a
+// texel at each sample's centre carries that sample's colour (colourMap at 0 and 1, 80 % of it
+// plus a fifth of the grey base's luminance 0.45); a texel between them goes to the nearer one;
+// a texel outside both discs stays the base grey; row 0 is north, column 0 is -180°.
+TEST(Drape, NearestSampleInsideItsDiscElseTheBase) {
+  const double d = std::numbers::pi / 180.0;
+  const std::vector<lnss::render::DrapeSample> s = {{0.0, 0.0, 6.0 * d, 10.0}, {0.0, 10.0 * d, 6.0 * d, 20.0}};
+  const lnss::render::Texture t = lnss::render::drapeTexture(s, 10.0, 20.0, nullptr, 720);  // 0.5°/texel
+  ASSERT_EQ(t.width, 720);
+  ASSERT_EQ(t.height, 360);
+  auto texel = [&](double lat_deg, double lon_deg) {
+    const int row = static_cast<int>((90.0 - lat_deg) / 0.5), col = static_cast<int>((lon_deg + 180.0) / 0.5);
+    return std::array<int, 3>{t.rgb[3 * (row * 720 + col)], t.rgb[3 * (row * 720 + col) + 1], t.rgb[3 * (row * 720 + col) + 2]};
+  };
+  auto expect = [&](double f) {
+    const lnss::render::Rgba m = lnss::render::colourMap(f);
+    return std::array<int, 3>{static_cast<int>(std::lround((0.8 * m.r + 0.09) * 255)), static_cast<int>(std::lround((0.8 * m.g + 0.09) * 255)),
+                              static_cast<int>(std::lround((0.8 * m.b + 0.09) * 255))};
+  };
+  for (int ch = 0; ch < 3; ++ch) {
+    EXPECT_NEAR(texel(0.1, 0.1)[ch], expect(0.0)[ch], 1) << ch;
+    EXPECT_NEAR(texel(0.1, 10.1)[ch], expect(1.0)[ch], 1) << ch;
+    EXPECT_NEAR(texel(0.1, 3.9)[ch], expect(0.0)[ch], 1) << ch;   // nearer the first
+    EXPECT_NEAR(texel(0.1, 6.1)[ch], expect(1.0)[ch], 1) << ch;   // nearer the second
+    EXPECT_NEAR(texel(30.1, 0.1)[ch], 115, 1) << ch;              // outside: grey 0.45
+    EXPECT_NEAR(texel(0.1, -7.1)[ch], 115, 1) << ch;
+  }
 }

@@ -13,6 +13,7 @@
 
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,16 @@ struct OrbitPlot {
 
 //! The orbit plot: orthographic, axes in km at the body centre, scale bar, one legend row per track.
 Figure orbitFigure(const OrbitPlot& p, int width, int height);
+
+//! One value draped on a body: a disc of `radius_rad` (great-circle angle) around lat/lon.
+struct DrapeSample {
+  double lat_rad = 0.0, lon_rad = 0.0, radius_rad = 0.0, value = 0.0;
+};
+/*! An equirectangular map (width x width/2, row 0 north, column 0 at -180°: the renderer's
+ *  convention) of `samples` on colourMap((value - lo) / (hi - lo)): each texel takes the nearest
+ *  sample whose disc holds it; elsewhere the `base` map (its luminance, any size; null: grey).
+ *  Inside the discs a fifth of the base's luminance is kept, so the relief still shows. */
+Texture drapeTexture(std::span<const DrapeSample> samples, double lo, double hi, const Texture* base, int width);
 
 //! Colour of a line of sight: C/N0 on the colour map, neutral when unknown, grey when blocked.
 Rgba sightColour(const SightLine& s, double cn0_min_dbhz, double cn0_max_dbhz);

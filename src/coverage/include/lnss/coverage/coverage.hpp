@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace lnss::coverage {
@@ -80,5 +81,12 @@ struct SiteMetrics {
 };
 //! From one site's per-epoch geometries on a grid of step_s.
 SiteMetrics siteMetrics(std::span<const EpochGeometry> series, double step_s);
+
+//! The names of the SiteMetrics fields (the metric columns of sites.csv), in that order.
+inline constexpr const char* kSiteMetricNames[] = {
+    "availability_ge1_percent", "availability_ge4_percent", "gdop_mean", "pdop_mean", "pdop_median", "pdop_p95",
+    "hdop_mean", "vdop_mean", "tdop_mean", "max_outage_s", "position_error_p95_m"};
+//! The metric of that name; nullptr-like false if there is none.
+bool siteMetric(const SiteMetrics& m, std::string_view name, double& value);
 
 }  // namespace lnss::coverage
