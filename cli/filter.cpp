@@ -67,32 +67,24 @@ class FilterCommand : public Subcommand {
   }
 
   int run() override {
-    if (m_ < 1) throw UsageError("--m: expected an integer >= 1, got " + std::to_string(m_));
-    const std::vector<ClockModel> table = clocks_file_.empty() ? builtinClocks() : readClockTable(clocks_file_);
-    const ClockModel clock = findClock(table, clock_);
-    pipeline::EstimateSettings es;
-    es.measurement = ms_;
-    es.measurement.use_range_rate = !no_rate_;
-    // --eph-common is a variant of the paper's white model: it selects that model unless told otherwise.
-    es.measurement.errors =
-        ErrorModel::named(!error_model_.empty() ? error_model_ : ms_.eph_common_to_all_satellites ? "paper" : "realistic");
-    if (handling_ == "white") es.measurement.errors.handling = CorrelatedHandling::White;
-    else if (handling_ != "consider")
-      throw UsageError("--correlated-handling: expected consider or white, got '" + handling_ + "'");
-    es.filter.clock_states = clock_states_;
-    es.filter.m = m_;
-    es.filter.truth = truth_ == "stochastic" ? TruthModel::Stochastic : TruthModel::Paper;
-    es.seed = seed_;
-    es.runs = static_cast<std::size_t>(runs_);
-    es.t_pred_s = step_s_ > 0 ? step_s_ : 60.0;
-    es.validate();
+    pipeline::FilterOptions o;
+    o.clock = clock_;
+    o.clocks_file = clocks_file_;
+    o.m = m_;
+    o.seed = seed_;
+    o.runs = runs_;
+    o.true_clock = truth_;
+    o.error_model = error_model_;
+    o.correlated_handling = handling_;
+    o.clock_states = clock_states_;
+    o.step_s = step_s_;
+    o.measurement = ms_;
+    o.measurement.use_range_rate = !no_rate_;
+    const pipeline::EstimateSettings es = pipeline::estimateSettingsOf(o);
+    const ClockModel clock = pipeline::clockOf(o);
     const pipeline::PlannedSchedule in = pipeline::readPlan(schedule_, duration_s_, es.t_pred_s);
     const pipeline::Estimate e = pipeline::estimate(in.plan, clock, es);
-    json s = e.toJson();
-    s["provenance"] = in.provenance();
-    s["provenance"]["clocks_file"] = clocks_file_.empty() ? std::string("built-in (paper Table 2)") : clocks_file_;
-    s["provenance"]["timeseries"] = "first run (seed " + std::to_string(seed_) + "), every " +
-                                    std::to_string(series_every_) + " step(s)";
+    const json s = pipeline::filterSummary(e, in, o, static_cast<std::size_t>(series_every_));
     const fs::path out(out_);
     fs::create_directories(out);
     writeFileAtomically(out / "timeseries.csv", e.timeseriesCsv(static_cast<std::size_t>(series_every_)));

@@ -58,6 +58,35 @@ Estimate estimate(const timing::TrackingPlan& plan, const timing::ClockModel& cl
   return e;
 }
 
+EstimateSettings estimateSettingsOf(const FilterOptions& o) {
+  if (o.m < 1) throw UsageError("--m: expected an integer >= 1, got " + std::to_string(o.m));
+  EstimateSettings es;
+  es.measurement = o.measurement;
+  const std::string model = !o.error_model.empty()                          ? o.error_model
+                            : o.measurement.eph_common_to_all_satellites ? "paper"
+                                                                          : "realistic";
+  es.measurement.errors = timing::ErrorModel::named(model);
+  if (o.correlated_handling == "white") es.measurement.errors.handling = timing::CorrelatedHandling::White;
+  else if (o.correlated_handling != "consider")
+    throw UsageError("--correlated-handling: expected consider or white, got '" + o.correlated_handling + "'");
+  es.filter.clock_states = o.clock_states;
+  es.filter.m = o.m;
+  if (o.true_clock == "stochastic") es.filter.truth = timing::TruthModel::Stochastic;
+  else if (o.true_clock == "paper") es.filter.truth = timing::TruthModel::Paper;
+  else throw UsageError("--true-clock: expected paper or stochastic, got '" + o.true_clock + "'");
+  es.seed = o.seed;
+  if (o.runs < 1) throw UsageError("--runs: expected an integer >= 1, got " + std::to_string(o.runs));
+  es.runs = static_cast<std::size_t>(o.runs);
+  es.t_pred_s = o.step_s > 0 ? o.step_s : 60.0;
+  es.validate();
+  return es;
+}
+
+timing::ClockModel clockOf(const FilterOptions& o) {
+  return timing::findClock(o.clocks_file.empty() ? timing::builtinClocks() : timing::readClockTable(o.clocks_file),
+                           o.clock);
+}
+
 json Estimate::toJson() const {
   const timing::MonteCarloResult& mc = result;
   const timing::RunResult& first = mc.runs.front();
@@ -217,6 +246,15 @@ json PlannedSchedule::provenance() const {
           {"start_utc", schedule.start ? schedule.start->toIso8601(TimeScale::UTC, 3) : std::string()},
           {"span_source", span_source},
           {"lnss_version", LNSS_VERSION}};
+}
+
+json filterSummary(const Estimate& e, const PlannedSchedule& in, const FilterOptions& o, std::size_t series_every) {
+  json s = e.toJson();
+  s["provenance"] = in.provenance();
+  s["provenance"]["clocks_file"] = o.clocks_file.empty() ? std::string("built-in (paper Table 2)") : o.clocks_file;
+  s["provenance"]["timeseries"] =
+      "first run (seed " + std::to_string(o.seed) + "), every " + std::to_string(series_every) + " step(s)";
+  return s;
 }
 
 }  // namespace lnss::pipeline

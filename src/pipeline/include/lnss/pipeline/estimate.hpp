@@ -55,6 +55,28 @@ struct Estimate {
 
 Estimate estimate(const timing::TrackingPlan& plan, const timing::ClockModel& clock, const EstimateSettings& settings);
 
+/*! What a user chooses for one filter run by name (the options of `lnss filter` and the
+ *  arguments of Python's lnss.filter): one mapping to EstimateSettings for both front ends. */
+struct FilterOptions {
+  std::string clock;                        //!< a built-in clock or one of clocks_file
+  std::string clocks_file;                  //!< TOML [[clocks]] table; empty: the built-ins
+  int m = 0;                                //!< T_meas = m T_pred, >= 1
+  std::uint64_t seed = 1;
+  int runs = 1;
+  std::string true_clock = "paper";         //!< paper or stochastic
+  //! A named error model; empty: realistic, or paper when eph_common_to_all_satellites is set
+  //! (that option is a variant of the paper's white model).
+  std::string error_model;
+  std::string correlated_handling = "consider";  //!< consider or white
+  int clock_states = 2;
+  double step_s = 0.0;                      //!< [s] T_pred; 0: 60 s
+  timing::MeasurementSettings measurement;  //!< DLL/FLL, SIS and ephemeris sigmas, range rate
+};
+//! The filter's settings of `o` (UsageError for m < 1 or an unknown handling; validated).
+EstimateSettings estimateSettingsOf(const FilterOptions& o);
+//! The clock `o` names, from o.clocks_file or the built-in table.
+timing::ClockModel clockOf(const FilterOptions& o);
+
 //! The filter's measurement plan straight from a timeline: the visible rows exactly as
 //! schedule.csv holds them (visibility::scheduleRow), so a study case and `lnss filter` on the
 //! written schedule see the same numbers.
@@ -80,5 +102,10 @@ struct PlannedSchedule {
  *  duration_s of the summary.json beside it (`lnss visibility` writes one), else its last row's
  *  t_s; `step_s` is T_pred. InputError naming the file and field on bad input. */
 PlannedSchedule readPlan(const std::filesystem::path& schedule, double duration_s, double step_s);
+
+/*! The summary.json of `lnss filter` on a schedule file: e.toJson() with the provenance of the
+ *  schedule (in.provenance()), the clock table and which run and steps the time series holds
+ *  (every `series_every`-th step of the first run). */
+nlohmann::json filterSummary(const Estimate& e, const PlannedSchedule& in, const FilterOptions& o, std::size_t series_every);
 
 }  // namespace lnss::pipeline
