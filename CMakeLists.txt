@@ -15,6 +15,8 @@ option(LNSS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LNSS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(LNSS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(LNSS_VALIDATION_TESTS "Register validation tests that need ../shared/reference" ON)
+set(LNSS_SANITIZE OFF CACHE STRING
+    "Sanitizers for every target, e.g. address,undefined (ON means that); OFF: none (cmake/lnss.cmake)")
 # The Python package (python/, docs/python.md) for the system Python (Debian's python3 with
 # python3-numpy; not a pyenv or venv one earlier on PATH, unless Python_EXECUTABLE says so).
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -24,9 +26,13 @@ find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
 if(Python_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)
 endif()
-option(LNSS_BUILD_PYTHON "Build the lnss Python package (pybind11-dev)" ${pybind11_FOUND})
-set(LNSS_SANITIZE OFF CACHE STRING
-    "Sanitizers for every target, e.g. address,undefined (ON means that); OFF: none (cmake/lnss.cmake)")
+# Off by default in sanitizer and fuzz builds: an ASan-instrumented extension cannot be loaded
+# by an uninstrumented python3.
+set(lnss_python_default ${pybind11_FOUND})
+if(LNSS_SANITIZE OR LNSS_BUILD_FUZZERS)
+  set(lnss_python_default OFF)
+endif()
+option(LNSS_BUILD_PYTHON "Build the lnss Python package (pybind11-dev)" ${lnss_python_default})
 
 # ---- dependencies: all Debian 12 packages (scripts/install-deps.sh) ----------------------
 find_package(PkgConfig REQUIRED)

@@ -43,6 +43,8 @@ PACKAGES=(
   libfreetype-dev fonts-dejavu-core  # render/: labels (FreeType, DejaVu Sans)
   libpng-dev libstb-dev    # render/: PNG output (libpng), JPEG texture maps (stb_image)
   xplanet-images openuniverse-common  # render/: Earth and Moon texture maps
+  pybind11-dev python3-pybind11 python3-numpy  # the lnss Python package (python/, docs/python.md)
+  python3-pytest python3-matplotlib  # its tests and examples (python3-pandas: optional DataFrames)
 )
 if [[ ${LNSS_WITH_FIXTURE_TOOLS:-0} == 1 ]]; then
   PACKAGES+=(python3-erfa python3-astropy python3-sgp4 python3-numpy python3-poliastro)
@@ -70,6 +72,19 @@ deps() {
 build() {
   cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
   cmake --build "$BUILD_DIR" -j "$JOBS"
+  install_python_path
+}
+
+install_python_path() {
+  # `import lnss` for the system Python: one line, the build's python folder, in a .pth file of
+  # its site-packages (docs/python.md). Rebuilding updates the package in place.
+  [[ -d $BUILD_DIR/python/lnss ]] || return 0
+  local site dir
+  site=$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])')
+  dir=$(cd "$BUILD_DIR/python" && pwd)
+  as_root mkdir -p "$site"
+  echo "$dir" | as_root tee "$site/lnss.pth" > /dev/null
+  echo "setup: lnss Python package: $site/lnss.pth -> $dir"
 }
 
 run_main() {

@@ -464,9 +464,11 @@ ProperTimeHandle properTime(const ScenePtr& scene, const std::string& satellite,
   ps.ltc_l_l = ltc_l_l;
   ps.validate("ltc_l_l/step_s");
   return runInterruptible([=] {
-    auto s = std::make_shared<relativity::ProperTimeSeries>(
-        pipeline::properTime(*scene->env, scene->lnssName(satellite), scene->span(), ps));
-    return ProperTimeHandle{s, pipeline::properTimeSummary(*s)};
+    const std::string name = scene->lnssName(satellite);
+    auto s = std::make_shared<relativity::ProperTimeSeries>(pipeline::properTime(*scene->env, name, scene->span(), ps));
+    json summary = pipeline::properTimeSummary(*s);
+    summary["orbit_model"] = scene->env->lnss(name).model();  // as writeProperTime records it
+    return ProperTimeHandle{s, std::move(summary)};
   });
 }
 
