@@ -209,16 +209,18 @@ def _timeline(self: Observation) -> _np.ndarray:
 
 
 def _schedule_frame(self: Observation):
-    """The schedule as a pandas DataFrame (pandas must be installed), with a ``utc`` column as
-    schedule.csv writes it and text block/system columns."""
+    """The schedule as a pandas DataFrame (pandas must be installed): a ``utc`` column as
+    schedule.csv writes it, then the columns of ``schedule``; utc, block and system are
+    categoricals of text (one string per distinct value, not per row)."""
     import pandas as pd
 
     s = self.schedule
     df = pd.DataFrame({name: s[name] for name in s.dtype.names})
     for col in ("block", "system"):
-        df[col] = pd.Categorical(_np.char.decode(s[col], "ascii"))
-    utc = _np.asarray(self.epoch_utc(), dtype=object)
-    df.insert(0, "utc", utc[s["epoch"]])
+        # 8-byte text (S8) read as one integer per row: a fast unique over few distinct values.
+        values, codes = _np.unique(s[col].view(_np.uint64), return_inverse=True)
+        df[col] = pd.Categorical.from_codes(codes, [v.tobytes().rstrip(b"\0").decode("ascii") for v in values])
+    df.insert(0, "utc", pd.Categorical.from_codes(s["epoch"], self.epoch_utc()))
     return df
 
 

@@ -260,8 +260,8 @@ struct ScheduleRecord {
   double t_s;          //!< [s] since the run's start
   std::int32_t epoch;  //!< grid index
   std::int16_t prn;
-  char block[5];
-  char system[7];
+  char block[8];   //!< "IIR-M" ...: 8 bytes (NUL-padded), so a column reads as one uint64 per row
+  char system[8];  //!< "GPS", "Galileo"
   bool visible;
   double cn0_dbhz, range_m, range_rate_mps, off_boresight_deg, tx_azimuth_deg, rx_off_boresight_deg, tx_gain_dbi,
       rx_gain_dbi;
@@ -325,10 +325,11 @@ ObservationHandle observe(const ScenePtr& scene, const std::string& satellite, c
 
 py::array scheduleArray(const ObservationHandle& o) {
   const visibility::Timeline& tl = o.tl();
-  std::vector<ScheduleRecord> v(tl.rows.size());
+  py::array_t<ScheduleRecord> a = hugeArray<ScheduleRecord>(tl.rows.size());
+  ScheduleRecord* const v = a.mutable_data();
   {
     py::gil_scoped_release release;
-    tbb::parallel_for(std::size_t{0}, v.size(), [&](std::size_t i) {
+    tbb::parallel_for(std::size_t{0}, tl.rows.size(), [&](std::size_t i) {
       const visibility::Timeline::Row& r = tl.rows[i];
       const timing::ScheduleRow s = visibility::scheduleRow(tl, r);
       ScheduleRecord& d = v[i];
@@ -348,7 +349,7 @@ py::array scheduleArray(const ObservationHandle& o) {
       d.rx_gain_dbi = s.rx_gain_dbi;
     });
   }
-  return ownedArray(std::move(v));
+  return a;
 }
 
 py::array intervalsArray(const ObservationHandle& o) {
