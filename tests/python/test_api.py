@@ -78,3 +78,14 @@ def test_help_is_documented():
               lnss.proper_time, lnss.read_oem, lnss.write_orbits, lnss.Epoch, lnss.Observation.write,
               lnss.Trajectory.write_oem, lnss.Epoch.iso):
         assert f.__doc__ and len(f.__doc__) > 40, f
+
+
+def test_stub_declares_every_public_name():
+    import ast
+    import pathlib
+    stub = pathlib.Path(lnss.__file__).with_suffix(".pyi")
+    tree = ast.parse(stub.read_text())
+    declared = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    declared |= {t.id for n in tree.body if isinstance(n, (ast.AnnAssign,)) for t in [n.target]}
+    assert set(lnss.__all__) <= declared, set(lnss.__all__) - declared
+    assert (stub.parent / "py.typed").exists()

@@ -176,3 +176,15 @@ def test_write_orbits_equals_cli_orbit(elfo_scene, tmp_path):
     np.testing.assert_array_equal(a.t_s, traj.t_s)
     # OEM text is km to 1e-6 km (mm) and km/s to 1e-9 km/s.
     np.testing.assert_allclose(a.states[:, :3], traj.states[:, :3], rtol=0, atol=1e-3)
+
+
+def test_study_equals_cli_results_json(elfo_scene, tmp_path):
+    run_cli("study", "--scene", SCENES / "elfo.toml", "--duration-days", DURATION_DAYS, "--no-plots", "--quiet",
+            "--out", tmp_path / "cli")
+    cli = read_json(tmp_path / "cli" / "results.json")
+    assert lnss.study(elfo_scene) == cli  # a temporary folder, removed afterwards
+    py = lnss.study(elfo_scene, tmp_path / "py", clocks=["CSAC"], m=[5], reconcile=False)
+    assert (tmp_path / "py" / "results.json").exists()
+    (case,) = py["cases"]
+    (same,) = [c for c in cli["cases"] if c["clock"] == "CSAC" and c["m"] == 5]
+    assert case == same
