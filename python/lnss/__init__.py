@@ -47,7 +47,7 @@ __all__ = [
     "__version__", "Epoch", "Scene", "Trajectory", "Observation", "FilterResult", "ProperTime",
     "Error", "InputError", "UsageError", "CoverageError", "NumericalError",
     "load_scene", "states", "propagate", "read_oem", "write_orbits", "visibility", "filter",
-    "study", "proper_time", "FRAMES", "TIME_SCALES",
+    "study", "proper_time", "navigate", "FRAMES", "TIME_SCALES",
 ]
 
 #: Frame names accepted by states() (pipeline::outputFrameAbout; "ICRF" means ICRF axes about
@@ -308,3 +308,27 @@ def proper_time(scene: Scene, satellite: str = "LNSS", *, step_s: Optional[float
     if ltc_l_l is None:
         return _lnss._proper_time(scene, satellite, step_s)
     return _lnss._proper_time(scene, satellite, step_s, ltc_l_l)
+
+
+def navigate(scene: Scene, satellite: str = "LNSS", *, clock: str = "CSAC", m: int = 1, runs: int = 1, seed: int = 1,
+             gravity_degree: int = 8, q_accel_m2ps3: Optional[float] = None, truth: str = "stochastic",
+             error_model: str = "gps", settle_s: float = 86400.0) -> dict:
+    """``lnss navigate``: orbit determination of an LNSS satellite from Earth-GNSS
+    (pipeline::navigate: an EKF of position, velocity and clock on a lower-fidelity force
+    model, fed by the signals its visibility timeline tracks).
+
+    Args:
+        clock: the true clock and the filter's model (a built-in clock).
+        m: update every m-th step; runs, seed: Monte Carlo runs (seeds seed .. seed + runs - 1).
+        gravity_degree: the filter's lunar field (degree = order).
+        q_accel_m2ps3: the filter's unmodelled-acceleration density [m^2/s^3]; None: measured.
+        truth: "stochastic" (default) or "paper" true clock.
+        error_model: paper, gps (default), relativity-ignored, realistic.
+        settle_s: the convergence left out of the RMS figures [s] (shorter than the span).
+
+    Returns:
+        ``lnss navigate``'s summary.json as a dict (rms_position_m, rms_velocity_mps,
+        rms_clock_bias_us, mean_nees, runs, lunar_uere_m, ...).
+    """
+    return _lnss._navigate(scene, satellite, clock, int(m), runs, seed, gravity_degree, q_accel_m2ps3, truth,
+                           error_model, float(settle_s))

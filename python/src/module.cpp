@@ -28,6 +28,7 @@
 #include "interruptible.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/oem.hpp"
+#include "lnss/pipeline/navigate.hpp"
 #include "lnss/pipeline/pipeline.hpp"
 #include "lnss/study/study.hpp"
 
@@ -481,6 +482,30 @@ py::array_t<double> seriesColumn(const ProperTimeHandle& p, std::vector<double> 
   return py::array_t<double>({static_cast<py::ssize_t>(v.size())}, v.data(), owner);
 }
 
+// `lnss navigate`'s steps (cli/navigate_command.cpp) on the scene's environment; the summary
+// is what writeNavigation writes (nav.toJson() with the provenance merged in).
+json navigate(const ScenePtr& scene, const std::string& satellite, pipeline::NavigateSettings ns, const std::string& error_model) {
+  try {
+    ns.nav.measurement.errors = navigation::navigationErrorModel(timing::ErrorModel::named(error_model));
+  } catch (const UsageError& u) {
+    throw UsageError(std::string("error_model: ") + u.what());
+  }
+  ns.validate();
+  return runInterruptible([=] {
+    const pipeline::Environment& env = *scene->env;
+    const std::string name = scene->lnssName(satellite);
+    const pipeline::RunSpan span = scene->span();
+    const pipeline::SharedGeometry geo = pipeline::prepareGeometry(env, scene->shapes(), pipeline::OcclusionEngine::Embree, span);
+    const orbit::Trajectory traj = pipeline::propagateOver(env.lnss(name), env.scene(), span);
+    pipeline::ObserveSettings os;
+    os.rows = visibility::TimelineRows::Trackable;
+    const pipeline::Observation obs = pipeline::observe(env, geo, name, traj, span, os);
+    json j = pipeline::navigate(env, geo, obs, traj, span, ns).toJson();
+    j.update(json{{"provenance", env.provenance()}}, /*merge_objects=*/true);
+    return j;
+  });
+}
+
 Epoch toEpoch(const py::handle& h, TimeScale scale) {
   if (py::isinstance<Epoch>(h)) return h.cast<Epoch>();
   return Epoch::parse(h.cast<std::string>(), scale);
@@ -773,6 +798,30 @@ PYBIND11_MODULE(_lnss, m) {
            }, "(N,) tau - LTC less its least-squares line [s].");
   m.def("_proper_time", &properTime, py::arg("scene"), py::arg("satellite"), py::arg("step_s") = py::none(),
         py::arg("ltc_l_l") = timescales::kDefaultLtcLL);
+
+  {
+    const pipeline::NavigateSettings d{};
+    m.def("_navigate",
+          [](const ScenePtr& s, const std::string& satellite, const std::string& clock, int m_, int runs, std::uint64_t seed,
+             int gravity_degree, std::optional<double> q_accel_m2ps3, const std::string& truth, const std::string& error_model,
+             double settle_s) {
+            pipeline::NavigateSettings ns;
+            ns.runs = runs;
+            ns.seed = seed;
+            ns.gravity_degree = gravity_degree;
+            ns.q_accel_m2ps3 = q_accel_m2ps3;
+            ns.nav.clock = timing::builtinClock(clock);
+            ns.nav.m = m_;
+            if (truth != "paper" && truth != "stochastic") throw UsageError("truth: expected paper or stochastic, got '" + truth + "'");
+            ns.nav.truth = truth == "paper" ? timing::TruthModel::Paper : timing::TruthModel::Stochastic;
+            ns.nav.settle_s = settle_s;
+            return toPython(navigate(s, satellite, ns, error_model));
+          },
+          py::arg("scene"), py::arg("satellite") = "LNSS", py::arg("clock") = "CSAC", py::arg("m") = d.nav.m,
+          py::arg("runs") = d.runs, py::arg("seed") = d.seed, py::arg("gravity_degree") = d.gravity_degree,
+          py::arg("q_accel_m2ps3") = py::none(), py::arg("truth") = "stochastic", py::arg("error_model") = "gps",
+          py::arg("settle_s") = d.nav.settle_s);
+  }
 
   m.def("_abandoned_workers", &abandonedCount, "Interrupted calls whose worker thread has not been joined yet.");
   m.def("_join_abandoned", &joinAbandoned, "Waits for the worker threads of interrupted calls (run at exit).");

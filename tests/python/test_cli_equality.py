@@ -188,3 +188,13 @@ def test_study_equals_cli_results_json(elfo_scene, tmp_path):
     (case,) = py["cases"]
     (same,) = [c for c in cli["cases"] if c["clock"] == "CSAC" and c["m"] == 5]
     assert case == same
+
+
+def test_navigate_equals_cli_navigate(tmp_path):
+    # The CLI navigation test's short run (tests/cli/test_navigate_cli.cpp): PCO, 1 day, 6 h settling.
+    run_cli("navigate", "--scene", SCENES / "pco.toml", "--out", tmp_path, "--duration-days", 1, "--settle-s", 21600)
+    cli = read_json(tmp_path / "summary.json")
+    py = lnss.navigate(lnss.load_scene(SCENES / "pco.toml", duration_days=1), settle_s=21600)
+    for d in (cli, py):
+        d.pop("seconds_per_run")  # wall time
+    assert py == cli
