@@ -47,7 +47,7 @@ __all__ = [
     "__version__", "Epoch", "Scene", "Trajectory", "Observation", "FilterResult", "ProperTime",
     "Error", "InputError", "UsageError", "CoverageError", "NumericalError",
     "load_scene", "states", "propagate", "read_oem", "write_orbits", "visibility", "filter",
-    "study", "proper_time", "navigate", "FRAMES", "TIME_SCALES",
+    "study", "proper_time", "navigate", "coverage", "SITE_METRICS", "FRAMES", "TIME_SCALES",
 ]
 
 #: Frame names accepted by states() (pipeline::outputFrameAbout; "ICRF" means ICRF axes about
@@ -332,3 +332,34 @@ def navigate(scene: Scene, satellite: str = "LNSS", *, clock: str = "CSAC", m: i
     """
     return _lnss._navigate(scene, satellite, clock, int(m), runs, seed, gravity_degree, q_accel_m2ps3, truth,
                            error_model, float(settle_s))
+
+
+#: The per-site metric columns of coverage() (and of ``lnss coverage``'s sites.csv), in order.
+SITE_METRICS = ("availability_ge1_percent", "availability_ge4_percent", "gdop_mean", "pdop_mean", "pdop_median",
+                "pdop_p95", "hdop_mean", "vdop_mean", "tdop_mean", "max_outage_s", "position_error_p95_m")
+
+
+def coverage(scene: Scene, *, terrain: str = "sphere"):
+    """``lnss coverage``: what users on the Moon get from the scene's LNSS satellites
+    (pipeline::computeCoverage over the scene's [[users]] and [user_grid], each LNSS
+    satellite's UERE from its own timing run as [coverage] says).
+
+    Args:
+        terrain: "sphere" (each site on the lunar sphere above its mask) or "dem" (on the
+            scene's [shapes] DEM, masked by its horizon; a site outside the DEM's coverage
+            raises InputError naming it).
+
+    Returns:
+        (summary, sites): ``lnss coverage``'s summary.json as a dict, and a numpy structured
+        array with one row per site: ``site`` (the name, ``grid<i>`` for the i-th site if a grid point), ``lat_deg``,
+        ``lon_deg`` and the SITE_METRICS columns, unrounded (sites.csv holds them rounded).
+    """
+    summary, cols = _lnss._coverage(scene, terrain)
+    n = len(cols["site"])
+    width = max([1] + [len(s) for s in cols["site"]])
+    dtype = [("site", f"U{width}"), ("lat_deg", "f8"), ("lon_deg", "f8")] + [(m, "f8") for m in SITE_METRICS]
+    out = _np.empty(n, dtype=dtype)
+    out["site"] = cols["site"]
+    for name, _ in dtype[1:]:
+        out[name] = cols[name]
+    return summary, out

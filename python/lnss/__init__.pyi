@@ -181,3 +181,6 @@ def proper_time(scene: Scene, satellite: str = "LNSS", *, step_s: Optional[float
 def navigate(scene: Scene, satellite: str = "LNSS", *, clock: str = "CSAC", m: int = 1, runs: int = 1, seed: int = 1,
              gravity_degree: int = 8, q_accel_m2ps3: Optional[float] = None, truth: Literal["paper", "stochastic"] = "stochastic",
              error_model: str = "gps", settle_s: float = 86400.0) -> dict[str, Any]: ...
+
+SITE_METRICS: tuple[str, ...]
+def coverage(scene: Scene, *, terrain: Literal["sphere", "dem"] = "sphere") -> tuple[dict[str, Any], np.ndarray]: ...

@@ -28,6 +28,8 @@
 #include "interruptible.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/oem.hpp"
+#include "lnss/core/units.hpp"
+#include "lnss/pipeline/coverage.hpp"
 #include "lnss/pipeline/navigate.hpp"
 #include "lnss/pipeline/pipeline.hpp"
 #include "lnss/study/study.hpp"
@@ -506,6 +508,54 @@ json navigate(const ScenePtr& scene, const std::string& satellite, pipeline::Nav
   });
 }
 
+// `lnss coverage`'s steps (cli/coverage_command.cpp) on the scene's environment: the summary
+// is what writeCoverage writes (c.toJson() with the UERE runs' time, one rank and the
+// provenance merged in); the per-site columns are sites.csv's, unrounded.
+struct CoverageHandle {
+  json summary;
+  std::vector<std::string> site;
+  std::vector<double> lat_deg, lon_deg;
+  std::vector<std::vector<double>> metrics;  //!< per coverage::kSiteMetricNames, per site
+};
+
+CoverageHandle coverageOf(const ScenePtr& scene, const std::string& terrain) {
+  if (terrain != "sphere" && terrain != "dem") throw UsageError("terrain: expected sphere or dem, got '" + terrain + "'");
+  const scene::SceneSettings& s = scene->settings();
+  pipeline::sceneSites(s);  // refuses a scene without users before the setup
+  if (s.lnss.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite for coverage", "none");
+  timing::builtinClock(s.coverage.clock);
+  if (terrain == "dem" && s.shapes.moon != scene::ShapesChoice::Moon::Dem)
+    throw InputError(s.file.string(), 0, "shapes.moon", "moon = \"dem\" (with moon_dem) for --terrain dem", "the scene's Moon is not a DEM");
+  return runInterruptible([=] {
+    const pipeline::Environment& env = *scene->env;
+    const pipeline::BodyShapes& bodies = scene->shapes();
+    if (terrain == "dem") pipeline::requireSitesOnTerrain(pipeline::sceneSites(s), bodies, s.file.string());
+    const pipeline::RunSpan span = scene->span();
+    const pipeline::SharedGeometry geo = pipeline::prepareGeometry(env, bodies, pipeline::OcclusionEngine::Embree, span);
+    std::vector<std::pair<std::string, orbit::Trajectory>> trajs;
+    for (const auto& o : s.lnss) trajs.emplace_back(o.name, pipeline::propagateOver(env.lnss(o.name), s, span));
+    double uere_s = 0.0;
+    const std::vector<double> uere = pipeline::lnssUere(env, geo, span, trajs, &uere_s);
+    const pipeline::CoverageResult c = pipeline::computeCoverage(env, geo, span, trajs, uere, terrain == "dem" ? &bodies : nullptr);
+    CoverageHandle h;
+    h.summary = c.toJson();
+    h.summary.update(json{{"uere_runs_s", uere_s}, {"ranks", 1}, {"provenance", env.provenance()}}, /*merge_objects=*/true);
+    h.metrics.resize(std::size(coverage::kSiteMetricNames));
+    for (std::size_t i = 0; i < c.sites.size(); ++i) {
+      const coverage::Site& site = c.sites[i];
+      h.site.push_back(pipeline::siteLabel(c, i));
+      h.lat_deg.push_back(site.lat_rad / units::kDegree);
+      h.lon_deg.push_back(site.lon_rad / units::kDegree);
+      for (std::size_t k = 0; k < h.metrics.size(); ++k) {
+        double v = 0.0;
+        coverage::siteMetric(c.metrics[i], coverage::kSiteMetricNames[k], v);
+        h.metrics[k].push_back(v);
+      }
+    }
+    return h;
+  });
+}
+
 Epoch toEpoch(const py::handle& h, TimeScale scale) {
   if (py::isinstance<Epoch>(h)) return h.cast<Epoch>();
   return Epoch::parse(h.cast<std::string>(), scale);
@@ -822,6 +872,19 @@ PYBIND11_MODULE(_lnss, m) {
           py::arg("q_accel_m2ps3") = py::none(), py::arg("truth") = "stochastic", py::arg("error_model") = "gps",
           py::arg("settle_s") = d.nav.settle_s);
   }
+
+  m.def("_coverage",
+        [](const ScenePtr& scene, const std::string& terrain) {
+          const CoverageHandle h = coverageOf(scene, terrain);
+          py::dict columns;
+          columns["site"] = py::cast(h.site);
+          columns["lat_deg"] = py::array_t<double>(static_cast<py::ssize_t>(h.lat_deg.size()), h.lat_deg.data());
+          columns["lon_deg"] = py::array_t<double>(static_cast<py::ssize_t>(h.lon_deg.size()), h.lon_deg.data());
+          for (std::size_t k = 0; k < h.metrics.size(); ++k)
+            columns[coverage::kSiteMetricNames[k]] = py::array_t<double>(static_cast<py::ssize_t>(h.metrics[k].size()), h.metrics[k].data());
+          return py::make_tuple(toPython(h.summary), columns);
+        },
+        py::arg("scene"), py::arg("terrain") = "sphere");
 
   m.def("_abandoned_workers", &abandonedCount, "Interrupted calls whose worker thread has not been joined yet.");
   m.def("_join_abandoned", &joinAbandoned, "Waits for the worker threads of interrupted calls (run at exit).");

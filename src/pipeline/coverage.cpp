@@ -245,6 +245,10 @@ json CoverageResult::toJson() const {
   return j;
 }
 
+std::string siteLabel(const CoverageResult& c, std::size_t i) {
+  return c.sites[i].named ? c.sites[i].name : "grid" + std::to_string(i);
+}
+
 json writeCoverage(const CoverageResult& c, const std::filesystem::path& dir, const json& extra) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -257,7 +261,7 @@ json writeCoverage(const CoverageResult& c, const std::filesystem::path& dir, co
     const coverage::Site& s = c.sites[i];
     const coverage::SiteMetrics& m = c.metrics[i];
     std::snprintf(buf, sizeof buf, "%s,%.6f,%.6f,%.4f,%.4f,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.1f,%.5g\n",
-                  s.named ? s.name.c_str() : ("grid" + std::to_string(i)).c_str(), s.lat_rad / units::kDegree, s.lon_rad / units::kDegree,
+                  siteLabel(c, i).c_str(), s.lat_rad / units::kDegree, s.lon_rad / units::kDegree,
                   m.availability_ge1_percent, m.availability_ge4_percent, m.gdop_mean, m.pdop_mean, m.pdop_median, m.pdop_p95,
                   m.hdop_mean, m.vdop_mean, m.tdop_mean, m.max_outage_s, m.position_error_p95_m);
     csv += buf;

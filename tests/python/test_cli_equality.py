@@ -198,3 +198,29 @@ def test_navigate_equals_cli_navigate(tmp_path):
     for d in (cli, py):
         d.pop("seconds_per_run")  # wall time
     assert py == cli
+
+
+def test_coverage_equals_cli_summary_and_sites_csv(tmp_path):
+    """lnss.coverage against `lnss coverage` on the shipped south-pole scene over 0.1 day: the
+    summary (less wall times) equal; every sites.csv row equal to the array's row printed in
+    sites.csv's own formats (the file rounds the metrics: %.6f, %.4f, %.5g, %.1f)."""
+    scene = lnss.load_scene(SCENES / "south-pole.toml", duration_days=0.1)
+    summary, sites = lnss.coverage(scene)
+    out = tmp_path / "cov"
+    run_cli("coverage", "--scene", SCENES / "south-pole.toml", "--out", out, "--duration-days", 0.1)
+    cli = read_json(out / "summary.json")
+    for s in (summary, cli):
+        for k in ("coverage_s", "terrain_s", "uere_runs_s"):
+            s.pop(k, None)
+    assert summary == cli
+    rows = read_csv(out / "sites.csv")
+    assert len(rows) == len(sites) > 700
+    formats = {"lat_deg": "%.6f", "lon_deg": "%.6f", "availability_ge1_percent": "%.4f", "availability_ge4_percent": "%.4f",
+               "max_outage_s": "%.1f"}
+    for row, site in zip(rows, sites):
+        assert row["site"] == site["site"]
+        for name in ("lat_deg", "lon_deg") + lnss.SITE_METRICS:
+            assert row[name] == formats.get(name, "%.5g") % site[name], name
+    with pytest.raises(lnss.InputError) as e:
+        lnss.coverage(scene, terrain="dem")
+    assert e.value.field == "shapes.moon"

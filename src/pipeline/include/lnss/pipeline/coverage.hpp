@@ -81,6 +81,9 @@ std::string coveragePartText(const CoverageResult& c);
 //! Fills `c`'s metrics from other parts' texts (their computed sites); exact (doubles round-trip).
 void mergeCoverageParts(CoverageResult& c, const std::vector<std::string>& parts);
 
+//! The `site` column of sites.csv for site i: its name, or "grid<i>" for a grid point.
+std::string siteLabel(const CoverageResult& c, std::size_t i);
+
 /*! DIR/summary.json, DIR/sites.csv (site, lat_deg, lon_deg, availability_ge1_percent,
  *  availability_ge4_percent, gdop_mean, pdop_mean, pdop_median, pdop_p95, hdop_mean, vdop_mean,
  *  tdop_mean, max_outage_s, position_error_p95_m) and DIR/series_<site>.csv per named site
