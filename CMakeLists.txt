@@ -50,6 +50,7 @@ find_package(embree 3 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
+find_package(LibXml2 REQUIRED)  # the XML form of CCSDS OEM (orbit/oem_xml.cpp)
 find_package(MPI REQUIRED COMPONENTS CXX)  # OpenMPI: lnss study across ranks
 
 include(cmake/lnss.cmake)

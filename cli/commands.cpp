@@ -101,6 +101,10 @@ void Commands::registerAll(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   orbit_->add_option("--time-system", orbit_opt_.time_system, "OEM TIME_SYSTEM: UTC (default), TDB, TT, TAI or GPS")
       ->check(CLI::IsMember({"UTC", "TDB", "TT", "TAI", "GPS"}));
+  orbit_->add_option("--oem-version", orbit_opt_.oem_version, "CCSDS_OEM_VERS: 2 (default, 502.0-B-2) or 3 (502.0-B-3)")
+      ->check(CLI::IsMember({"2", "3"}));
+  orbit_->add_option("--oem-format", orbit_opt_.oem_format, "kvn (default, key = value text) or xml (CCSDS 505.0-B NDM/XML)")
+      ->check(CLI::IsMember({"kvn", "xml"}));
   orbit_->add_option("--data-dir", orbit_opt_.data_dirs, "extra folders to resolve the scene's relative paths");
 
   check_ = app.add_subcommand("check", "Validate a scene file and print what it loads, as JSON.");
@@ -193,7 +197,8 @@ int Commands::runOrbit() {
   if (names.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite");
   const pipeline::Environment env(s);
   const json summary = pipeline::writeOrbits(env, names, pipeline::RunSpan::of(s), step,
-                                             timeScaleFromString(orbit_opt_.time_system), orbit_opt_.out, nowUtc());
+                                             timeScaleFromString(orbit_opt_.time_system), orbit_opt_.out, nowUtc(),
+                                             {orbit_opt_.oem_version + ".0", orbit_opt_.oem_format == "xml" ? orbit::OemFormat::Xml : orbit::OemFormat::Kvn});
   std::cout << summary.dump(2) << "\n";
   return 0;
 }

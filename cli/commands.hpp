@@ -28,6 +28,8 @@ struct OrbitOptions {
   double step_s = 0.0;
   double duration_days = 0.0;
   std::vector<std::string> data_dirs;
+  std::string oem_version = "2";
+  std::string oem_format = "kvn";
 };
 
 struct CheckOptions {

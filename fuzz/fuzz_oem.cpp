@@ -9,6 +9,7 @@
 
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/oem.hpp"
+#include "oem_round_trip.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -34,17 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     const lnss::orbit::OemFile back = lnss::orbit::parseOem(lnss::orbit::formatOem(file), "again");
-    if (back.segments.size() != file.segments.size()) std::abort();
-    for (std::size_t s = 0; s < back.segments.size(); ++s) {
-      const auto& a = file.segments[s].lines;
-      const auto& b = back.segments[s].lines;
-      if (a.size() != b.size()) std::abort();
-      for (std::size_t i = 0; i < a.size(); ++i) {
-        if (a[i].pv.position_m != b[i].pv.position_m || a[i].pv.velocity_mps != b[i].pv.velocity_mps) {
-          std::abort();  // the bit-identical round trip is broken
-        }
-      }
-    }
+    abortUnlessSameStates(file, back);
   } catch (const lnss::InputError&) {
   }
   return 0;

@@ -29,6 +29,7 @@ PACKAGES=(
   libtomlplusplus-dev      # scene files
   libcli11-dev             # command line
   nlohmann-json3-dev       # JSON outputs
+  libxml2-dev              # the XML form of CCSDS OEM
   zlib1g-dev               # gzipped RINEX
   libssl-dev               # SHA-256 of every loaded input (provenance)
   libembree-dev libtbb-dev  # Embree 3 ray queries, TBB threads

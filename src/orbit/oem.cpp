@@ -20,6 +20,7 @@
 #include "lnss/core/error.hpp"
 #include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
+#include "oem_internal.hpp"
 
 namespace lnss::orbit {
 
@@ -44,7 +45,7 @@ enum class Centre { Earth, Moon, SolarSystemBarycentre, EarthMoonBarycentre };
 enum class Axes { Icrs, Itrf, Teme, MoonPa, MoonMe };
 
 constexpr const char* kCentreExpected =
-    "one of EARTH, MOON, SOLAR SYSTEM BARYCENTER, EARTH-MOON BARYCENTER";
+    "one of EARTH, MOON (or LUNA), SOLAR SYSTEM BARYCENTER, EARTH-MOON BARYCENTER";
 constexpr const char* kFrameExpected =
     "one of ICRF, GCRF, EME2000, ITRF-93, ITRF-97, ITRF2000, ITRFyyyy, TEME, MOON_PA, MOON_ME";
 constexpr const char* kTimeExpected = "one of UTC, TAI, TT, TDB, GPS (CCSDS 502.0-B-2 Annex A)";
@@ -52,7 +53,7 @@ constexpr const char* kTimeExpected = "one of UTC, TAI, TT, TDB, GPS (CCSDS 502.
 std::optional<Centre> centreOf(std::string_view name) {
   const std::string u = upper(name);
   if (u == "EARTH") return Centre::Earth;
-  if (u == "MOON") return Centre::Moon;
+  if (u == "MOON" || u == "LUNA") return Centre::Moon;  // LUNA: GMAT's name for the Moon
   if (u == "SOLAR SYSTEM BARYCENTER") return Centre::SolarSystemBarycentre;
   if (u == "EARTH-MOON BARYCENTER" || u == "EARTH BARYCENTER") return Centre::EarthMoonBarycentre;
   return std::nullopt;
@@ -230,19 +231,22 @@ struct RawValue {
 
 class Parser {
  public:
-  Parser(std::string_view text, const std::string& source) : source_(source) {
+  //! `reported_lines` (the XML form): the source line to name for each text line (1-based).
+  Parser(std::string_view text, const std::string& source, const std::vector<std::size_t>* reported_lines = nullptr)
+      : source_(source) {
     std::size_t number = 0, pos = 0;
+    auto report = [&](std::size_t n) { return reported_lines && n <= reported_lines->size() ? (*reported_lines)[n - 1] : n; };
     while (pos <= text.size()) {
       const std::size_t nl = text.find('\n', pos);
       const std::string_view raw =
           text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
       ++number;
-      Line l = classify(number, raw);
+      Line l = classify(report(number), raw);
       if (!l.text.empty()) lines_.push_back(l);
       if (nl == std::string_view::npos) break;
       pos = nl + 1;
     }
-    last_line_ = lines_.empty() ? number : lines_.back().number;  // "end of file" = last non-blank line
+    last_line_ = lines_.empty() ? report(number) : lines_.back().number;  // "end of file" = last non-blank line
   }
 
   OemFile run() {
@@ -284,10 +288,12 @@ class Parser {
       fail(first, "CCSDS_OEM_VERS", "'CCSDS_OEM_VERS = 2.0' as the first line (502.0-B-2 §5.2.2)",
            gotText(first.text));
     }
-    if (first.value != "2.0" && first.value != "1.0") {
-      fail(first, "CCSDS_OEM_VERS", "version 2.0 (or 1.0)", gotText(first.value));
+    if (first.value != "3.0" && first.value != "2.0" && first.value != "1.0") {
+      fail(first, "CCSDS_OEM_VERS", "version 3.0 or 2.0 (or 1.0)", gotText(first.value));
     }
     h.version = std::string(first.value);
+    const bool v3 = h.version == "3.0";
+    std::optional<std::size_t> classification_line, message_id_line;
     std::optional<std::size_t> creation_line, originator_line;
     std::size_t i = 1;
     for (; i < lines_.size(); ++i) {
@@ -308,8 +314,18 @@ class Parser {
         } else {
           h.originator = std::string(l.value);
         }
+      } else if (l.kind == Kind::KeyValue && (l.key == "CLASSIFICATION" || l.key == "MESSAGE_ID")) {
+        // 502.0-B-3 Table 5-2: optional header keywords of version 3.0.
+        if (!v3) fail(l, l.key, "a version 2.0 header keyword (CCSDS_OEM_VERS = 3.0 has " + std::string(l.key) + ")");
+        auto& seen = l.key == "CLASSIFICATION" ? classification_line : message_id_line;
+        if (seen) fail(l, l.key, "the keyword once", "already on line " + std::to_string(*seen));
+        if (l.value.empty()) fail(l, l.key, "a value");
+        seen = l.number;
+        (l.key == "CLASSIFICATION" ? h.classification : h.message_id) = std::string(l.value);
       } else if (l.kind == Kind::KeyValue) {
-        fail(l, l.key, "a header keyword (CREATION_DATE, ORIGINATOR, COMMENT; 502.0-B-2 Table 5-2)",
+        fail(l, l.key,
+             v3 ? "a header keyword (CREATION_DATE, ORIGINATOR, CLASSIFICATION, MESSAGE_ID, COMMENT; 502.0-B-3 Table 5-2)"
+                : "a header keyword (CREATION_DATE, ORIGINATOR, COMMENT; 502.0-B-2 Table 5-2)",
              "unknown keyword here");
       } else {
         fail(l, "header", "a header line or META_START", gotText(l.text));
@@ -336,9 +352,16 @@ class Parser {
       if (l.kind == Kind::Comment) {
         if (keywords_seen) fail(l, "COMMENT", "comments only at the start of the metadata (§7.8)");
         seg.metadata.comments.emplace_back(l.value);
+      } else if (l.kind == Kind::KeyValue && l.key.rfind("USER_DEFINED_", 0) == 0 && l.key.size() > 13) {
+        // User-defined parameters (502.0-B-3 §7.5.2 style), kept in order and written back.
+        for (const auto& [k, v] : seg.metadata.user_defined) {
+          if (k == l.key) fail(l, l.key, "the keyword once");
+        }
+        seg.metadata.user_defined.emplace_back(std::string(l.key), std::string(l.value));
+        keywords_seen = true;
       } else if (l.kind == Kind::KeyValue) {
         if (!isMetadataKey(l.key)) {
-          fail(l, l.key, "an OEM metadata keyword (502.0-B-2 Table 5-3)", "unknown keyword");
+          fail(l, l.key, "an OEM metadata keyword (502.0-B-2/B-3 Table 5-3, or USER_DEFINED_*)", "unknown keyword");
         }
         if (const auto it = kv.find(l.key); it != kv.end()) {
           fail(l, l.key, "the keyword once", "already on line " + std::to_string(it->second.line));
@@ -428,8 +451,7 @@ class Parser {
   // 502.0-B-2 §5.2.4: ephemeris data lines. Returns the index of the line that ends the data.
   std::size_t parseData(std::size_t i, OemSegment& seg) {
     const OemMetadata& m = seg.metadata;
-    std::size_t columns = 0;
-    std::size_t first_line = 0;
+    // Each line carries its accelerations or not (the 502.0-B-3 example mixes them).
     for (; i < lines_.size(); ++i) {
       const Line& l = lines_[i];
       if (l.kind == Kind::MetaStart || l.kind == Kind::CovStart) break;
@@ -453,15 +475,6 @@ class Parser {
         fail(l, "ephemeris data line",
              "an epoch and 6 numbers (X Y Z X_DOT Y_DOT Z_DOT), or 9 with accelerations",
              "got " + std::to_string(tok.size()) + " columns");
-      }
-      if (columns == 0) {
-        columns = tok.size();
-        first_line = l.number;
-      } else if (tok.size() != columns) {
-        fail(l, "ephemeris data line",
-             std::to_string(columns) + " columns like the first data line (line " +
-                 std::to_string(first_line) + ")",
-             "got " + std::to_string(tok.size()));
       }
       OemDataLine d;
       d.epoch = parseCcsdsEpoch(tok[0], m.time_system, source_, l.number, "EPOCH");
@@ -627,14 +640,22 @@ Trajectory OemSegment::trajectory(std::optional<InterpolationSettings> override_
   }
   std::vector<Trajectory::Node> nodes;
   nodes.reserve(lines.size());
-  for (const OemDataLine& d : lines) nodes.push_back({d.epoch, d.pv, d.acceleration_mps2});
+  // Accelerations feed the quintic Hermite only when every line has them (else they are left out).
+  const bool all_acc = std::all_of(lines.begin(), lines.end(), [](const OemDataLine& d) { return d.acceleration_mps2.has_value(); });
+  for (const OemDataLine& d : lines) nodes.push_back({d.epoch, d.pv, all_acc ? d.acceleration_mps2 : std::nullopt});
   return Trajectory(*frame, std::move(nodes), s, source.empty() ? metadata.object_name : source);
 }
 
 // ---- reading --------------------------------------------------------------------------
 
+namespace detail {
+OemFile parseOemKvn(std::string_view text, const std::string& source, const std::vector<std::size_t>* reported_lines) {
+  return Parser(text, source, reported_lines).run();
+}
+}  // namespace detail
+
 OemFile parseOem(std::string_view text, const std::string& source) {
-  return Parser(text, source).run();
+  return detail::looksLikeXml(text) ? detail::parseOemXml(text, source) : detail::parseOemKvn(text, source);
 }
 
 OemFile readOem(const std::string& path) {
@@ -661,8 +682,10 @@ std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
   };
   kv("CCSDS_OEM_VERS", file.header.version.empty() ? "2.0" : file.header.version);
   comments(file.header.comments);
+  if (file.header.classification) kv("CLASSIFICATION", *file.header.classification);
   kv("CREATION_DATE", file.header.creation_date.toIso8601(TimeScale::UTC, dec));
   kv("ORIGINATOR", file.header.originator);
+  if (file.header.message_id) kv("MESSAGE_ID", *file.header.message_id);
   for (const OemSegment& seg : file.segments) {
     const OemMetadata& m = seg.metadata;
     const TimeScale ts = m.time_system;
@@ -681,6 +704,7 @@ std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
     kv("STOP_TIME", iso(m.stop_time));
     if (m.interpolation) kv("INTERPOLATION", *m.interpolation);
     if (m.interpolation_degree) kv("INTERPOLATION_DEGREE", std::to_string(*m.interpolation_degree));
+    for (const auto& [k, v] : m.user_defined) kv(k.c_str(), v);
     out += "META_STOP\n\n";
     comments(seg.data_comments);
     for (const OemDataLine& d : seg.lines) {
@@ -710,7 +734,12 @@ std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
     }
   }
   // The writer never emits what its reader rejects (epochs merged by rounding, empty values...).
-  (void)parseOem(out, "(OEM being written)");
+  (void)detail::parseOemKvn(out, "(OEM being written)");
+  if (options.format == OemFormat::Xml) {
+    std::string xml = detail::kvnToXml(out);
+    (void)detail::parseOemXml(xml, "(OEM XML being written)");
+    return xml;
+  }
   return out;
 }
 

@@ -83,7 +83,10 @@ nlohmann::json writeStates(const Environment& env, const RunSpan& span, const st
 }
 
 nlohmann::json writeOrbits(const Environment& env, const std::vector<std::string>& names, const RunSpan& span,
-                           const Duration& step, TimeScale ts, const std::filesystem::path& oem_path, const Epoch& creation) {
+                           const Duration& step, TimeScale ts, const std::filesystem::path& oem_path, const Epoch& creation,
+                           const OemOutput& output) {
+  if (output.version != "2.0" && output.version != "3.0")
+    throw UsageError("--oem-version: expected 2 or 3, got '" + output.version + "'");
   const scene::SceneSettings& s = env.scene();
   if (names.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite");
   std::vector<orbit::OemSegment> segments;
@@ -93,6 +96,8 @@ nlohmann::json writeOrbits(const Environment& env, const std::vector<std::string
   summary["start_utc"] = span.start.toIso8601(TimeScale::UTC, 3);
   summary["duration_s"] = span.duration.toSeconds();
   summary["step_s"] = step.toSeconds();
+  summary["oem_version"] = output.version;
+  summary["oem_format"] = output.format == orbit::OemFormat::Xml ? "xml" : "kvn";
   json sats = json::array();
   for (const std::string& name : names) {
     const LnssOrbit& lo = env.lnss(name);
@@ -112,8 +117,11 @@ nlohmann::json writeOrbits(const Environment& env, const std::vector<std::string
   summary["satellites"] = sats;
   summary["provenance"] = env.provenance();
   std::vector<std::string> comments{"Scene: " + s.file.string(), "Ephemeris: " + std::string(env.ephemeris().name())};
-  const orbit::OemFile oem = orbit::makeOem(std::move(segments), "lnss " LNSS_VERSION, creation, comments);
-  orbit::writeOem(oem_path.string(), oem);
+  orbit::OemFile oem = orbit::makeOem(std::move(segments), "lnss " LNSS_VERSION, creation, comments);
+  oem.header.version = output.version;
+  orbit::OemWriteOptions wo;
+  wo.format = output.format;
+  orbit::writeOem(oem_path.string(), oem, wo);
   return summary;
 }
 

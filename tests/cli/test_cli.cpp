@@ -212,6 +212,26 @@ TEST(Cli, OrbitWritesAnOemThatReadsBack) {
   EXPECT_EQ(f.segments[0].lines.size(), 181u);  // 6 h / 120 s + 1
 }
 
+// --oem-version 3 --oem-format xml: the same trajectory as the KVN 2.0 file, bit for bit (oracle:
+// the KVN file of the same run), in a 3.0 XML file that the reader (libxml2) takes back.
+TEST(Cli, OrbitWritesOem3XmlWithTheSameStatesAsKvn2) {
+  const std::filesystem::path kvn = std::filesystem::temp_directory_path() / "lnss_test_orbit_v2.oem";
+  const std::filesystem::path xml = std::filesystem::temp_directory_path() / "lnss_test_orbit_v3.xml";
+  const std::string args = "orbit --scene " + std::string(LNSS_SOURCE_DIR) + "/scenes/llo.toml --duration-days 0.05 --step-s 120 --out ";
+  ASSERT_EQ(run(args + kvn.string()).code, 0);
+  const Result r = run(args + xml.string() + " --oem-version 3 --oem-format xml");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["oem_format"], "xml");
+  const lnss::orbit::OemFile a = lnss::orbit::readOem(kvn.string()), b = lnss::orbit::readOem(xml.string());
+  EXPECT_EQ(b.header.version, "3.0");
+  ASSERT_EQ(a.segments.at(0).lines.size(), b.segments.at(0).lines.size());
+  for (std::size_t i = 0; i < a.segments[0].lines.size(); ++i) {
+    EXPECT_EQ(a.segments[0].lines[i].pv.position_m, b.segments[0].lines[i].pv.position_m);
+    EXPECT_EQ(a.segments[0].lines[i].pv.velocity_mps, b.segments[0].lines[i].pv.velocity_mps);
+  }
+  EXPECT_EQ(run(args + xml.string() + " --oem-version 4").code, 2);
+}
+
 TEST(Cli, OrbitRefusesAnUnknownSatellite) {
   const Result r = run("orbit --scene " + kScene + " --satellite XYZ --out /tmp/never.oem");
   EXPECT_EQ(r.code, 2) << r.out;

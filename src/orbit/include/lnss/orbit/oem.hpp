@@ -1,4 +1,5 @@
-// lnss/orbit/oem.hpp — CCSDS Orbit Ephemeris Messages (OEM 2.0, KVN), read and written.
+// lnss/orbit/oem.hpp — CCSDS Orbit Ephemeris Messages (OEM 1.0, 2.0 and 3.0; KVN and XML),
+// read and written.
 //
 // Concept: an OEM (CCSDS 502.0-B-2 "Orbit Data Messages", Blue Book issue 2, Nov. 2009,
 // section 5) is a header plus one or more segments; each segment is a metadata block
@@ -30,13 +31,23 @@
 //   read as EME2000 is written back as EME2000.
 //
 // Strictness (every problem is an InputError(file, line, field, expected)): CCSDS_OEM_VERS
-//   first (1.0 or 2.0); mandatory keywords present exactly once (header: CCSDS_OEM_VERS,
-//   CREATION_DATE, ORIGINATOR, 502.0-B-2 Table 5-2; metadata: OBJECT_NAME, OBJECT_ID,
-//   CENTER_NAME, REF_FRAME, TIME_SYSTEM, START_TIME, STOP_TIME, Table 5-3); no unknown or
-//   misplaced keyword; META_START / COVARIANCE_START closed; COMMENT lines only at the start of
-//   the header, metadata, data and covariance sections (§7.8); data lines with 7 or 10 columns,
-//   the same count through a segment (§5.2.4), finite numbers; data epochs strictly increasing
-//   and inside [START_TIME, STOP_TIME], USEABLE_* inside them too; at least one data line.
+//   first (1.0, 2.0 or 3.0); mandatory keywords present exactly once (header: CCSDS_OEM_VERS,
+//   CREATION_DATE, ORIGINATOR, 502.0-B-2 Table 5-2, and in 3.0 the optional CLASSIFICATION and
+//   MESSAGE_ID of 502.0-B-3; metadata: OBJECT_NAME, OBJECT_ID, CENTER_NAME, REF_FRAME,
+//   TIME_SYSTEM, START_TIME, STOP_TIME, Table 5-3, plus USEABLE_*, INTERPOLATION*, and
+//   USER_DEFINED_<name> parameters kept in order); no unknown or misplaced keyword; META_START /
+//   COVARIANCE_START closed; COMMENT lines only at the start of the header, metadata, data and
+//   covariance sections (§7.8); data lines with 7 or 10 columns, each line with or without its
+//   accelerations (the 502.0-B-3 example mixes them; trajectory() uses them only when every
+//   line has them), finite numbers; data epochs strictly increasing and inside [START_TIME,
+//   STOP_TIME], USEABLE_* inside them too; at least one data line. CENTER_NAME = LUNA (GMAT's
+//   name for the Moon) is read as MOON.
+// XML (CCSDS 505.0-B NDM/XML, oem_xml.cpp): the <oem> element tree, read with libxml2 (no
+//   network, no DTD) and translated element by element into the KVN statements it stands for,
+//   which the one KVN grammar above checks; errors name the XML line. Units attributes are
+//   optional and must be the standard's. Written from the KVN text, so both forms round-trip
+//   bit for bit and convert into each other. The ndmxml XSD is not available offline: the
+//   element structure is checked by the translation instead.
 //
 // Units at the edge: the file's km (km/s, km/s^2, km^2...) become SI by shifting the decimal
 //   exponent of the text (x 10^3, x 10^6 = units::kKilometre, its square) before the one
@@ -65,6 +76,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "lnss/frames/frames.hpp"
@@ -75,10 +87,12 @@ namespace lnss::orbit {
 
 //! The header (502.0-B-2 §5.2.2, Table 5-2).
 struct OemHeader {
-  std::string version = "2.0";        //!< CCSDS_OEM_VERS
+  std::string version = "2.0";        //!< CCSDS_OEM_VERS: "1.0", "2.0" or "3.0"
   std::vector<std::string> comments;  //!< COMMENT lines (text after "COMMENT ")
+  std::optional<std::string> classification;  //!< CLASSIFICATION (3.0 only, 502.0-B-3)
   Epoch creation_date;                //!< CREATION_DATE (written in UTC)
   std::string originator;             //!< ORIGINATOR
+  std::optional<std::string> message_id;      //!< MESSAGE_ID (3.0 only, 502.0-B-3)
 };
 
 //! The metadata block (502.0-B-2 §5.2.3, Table 5-3). Text values are kept as written (trimmed).
@@ -96,6 +110,8 @@ struct OemMetadata {
   Epoch stop_time;                             //!< STOP_TIME
   std::optional<std::string> interpolation;    //!< INTERPOLATION (HERMITE, LAGRANGE, LINEAR)
   std::optional<int> interpolation_degree;     //!< INTERPOLATION_DEGREE
+  //! USER_DEFINED_<name> = value, in the order read (kept and written back).
+  std::vector<std::pair<std::string, std::string>> user_defined;
 };
 
 //! One ephemeris data line (§5.2.4), SI.
@@ -142,16 +158,19 @@ struct OemObject {
   std::string id;    //!< OBJECT_ID (e.g. the international designator "2025-001A")
 };
 
-//! Reads a KVN OEM file; throws InputError (file, line, field, expected) on any violation.
+//! Reads an OEM file, KVN or XML (by its first character); throws InputError (file, line,
+//! field, expected) on any violation, in the XML form naming the element's line.
 OemFile readOem(const std::string& path);
-//! Parses KVN OEM text; `source` names it in errors.
+//! Parses OEM text (KVN, or XML if it starts with '<'); `source` names it in errors.
 OemFile parseOem(std::string_view text, const std::string& source);
 
+enum class OemFormat { Kvn, Xml };
 struct OemWriteOptions {
-  int epoch_decimals = 9;  //!< decimals of seconds in every epoch, 0..12
+  int epoch_decimals = 9;            //!< decimals of seconds in every epoch, 0..12
+  OemFormat format = OemFormat::Kvn; //!< KVN text or the XML form (CCSDS 505.0-B)
 };
-//! The KVN text of `file` (checked by parsing it back: throws InputError if the reader would
-//! reject it, e.g. epochs closer than the written resolution).
+//! The KVN (or XML) text of `file` (checked by parsing it back: throws InputError if the reader
+//! would reject it, e.g. epochs closer than the written resolution).
 std::string formatOem(const OemFile& file, const OemWriteOptions& options = {});
 //! Writes formatOem(file) to `path` atomically (temporary "<path>.tmp-<pid>" then rename).
 //! Throws InputError(path, 0, "file", ...) if the file cannot be written.

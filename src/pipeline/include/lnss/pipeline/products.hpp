@@ -9,6 +9,7 @@
 
 #include "lnss/pipeline/body_shapes.hpp"
 #include "lnss/pipeline/environment.hpp"
+#include "lnss/orbit/oem.hpp"
 #include "lnss/pipeline/observe.hpp"
 
 namespace lnss::pipeline {
@@ -22,11 +23,17 @@ nlohmann::json writeStates(const Environment& env, const RunSpan& span, const st
 //! provenance of the environment and of the body meshes (built and CGAL-checked by the caller).
 nlohmann::json checkSummary(const Environment& env, const BodyShapes& bodies);
 
-/*! One CCSDS OEM 2.0 (KVN) file with a segment per satellite of `names` (MoonInertial, km and
- *  km/s, `step`, TIME_SYSTEM `time_system`), written atomically; returns the summary (per
- *  satellite the model, samples, radius and altitude range). */
+//! The form of a written OEM: CCSDS_OEM_VERS and KVN or XML.
+struct OemOutput {
+  std::string version = "2.0";                    //!< "2.0" (502.0-B-2) or "3.0" (502.0-B-3)
+  orbit::OemFormat format = orbit::OemFormat::Kvn;
+};
+
+/*! One CCSDS OEM file (`output`: version 2.0 or 3.0, KVN or XML) with a segment per satellite
+ *  of `names` (MoonInertial, km and km/s, `step`, TIME_SYSTEM `time_system`), written
+ *  atomically; returns the summary (per satellite the model, samples, radius and altitude range). */
 nlohmann::json writeOrbits(const Environment& env, const std::vector<std::string>& names, const RunSpan& span,
                            const Duration& step, TimeScale time_system, const std::filesystem::path& oem,
-                           const Epoch& creation);
+                           const Epoch& creation, const OemOutput& output = {});
 
 }  // namespace lnss::pipeline
