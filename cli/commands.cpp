@@ -47,6 +47,11 @@ std::vector<fs::path> toPaths(const std::vector<std::string>& v) {
   return {v.begin(), v.end()};
 }
 
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
 // The wall-clock time as an Epoch (for CREATION_DATE), to the second.
 Epoch nowUtc() {
   const std::time_t now = std::time(nullptr);
@@ -56,10 +61,6 @@ Epoch nowUtc() {
                               static_cast<double>(std::min(tm.tm_sec, 59))},
                              TimeScale::UTC);
 }
-
-json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-}  // namespace
 
 void Commands::registerAll(CLI::App& app) {
   ephemeris_ = app.add_subcommand(

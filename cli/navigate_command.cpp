@@ -1,6 +1,7 @@
 // `lnss navigate`: orbit determination of one LNSS satellite from the GNSS signals its
 // visibility timeline tracks (docs/guide.md, "lnss navigate").
 #include <iostream>
+#include <optional>
 
 #include "lnss/core/error.hpp"
 #include "lnss/pipeline/navigate.hpp"
@@ -45,6 +46,12 @@ class NavigateCommand final : public Subcommand {
     c->add_option("--settle-s", settle_s_, "the convergence left out of the RMS figures [s] (default 86400; shorter than the span)")->check(CLI::NonNegativeNumber);
     c->add_option("--duration-days", duration_days_, "span [days] (default: the scene's)")->check(CLI::PositiveNumber);
     c->add_option("--data-dir", data_dirs_, "extra folders to resolve the scene's relative paths");
+    c->add_flag("--solution-oem", solution_oem_,
+                "also write the first run's solution as CCSDS OEM with its covariance (DIR/solution.oem, or .xml)");
+    c->add_option("--covariance-step-s", covariance_step_s_, "a covariance matrix in the solution OEM every this often [s] (default 3600)")
+        ->check(CLI::PositiveNumber);
+    c->add_option("--oem-version", oem_version_, "the solution OEM's CCSDS_OEM_VERS: 2 (default) or 3")->check(CLI::IsMember({"2", "3"}));
+    c->add_option("--oem-format", oem_format_, "the solution OEM's form: kvn (default) or xml")->check(CLI::IsMember({"kvn", "xml"}));
     return c;
   }
 
@@ -72,7 +79,12 @@ class NavigateCommand final : public Subcommand {
     os.rows = visibility::TimelineRows::Trackable;
     const pipeline::Observation obs = pipeline::observe(env, geo, name, traj, span, os);
     const pipeline::Navigation nav = pipeline::navigate(env, geo, obs, traj, span, ns);
-    const nlohmann::json j = pipeline::writeNavigation(nav, out_, {{"provenance", env.provenance()}});
+    std::optional<pipeline::SolutionOutput> solution;
+    if (solution_oem_)
+      solution = pipeline::SolutionOutput{covariance_step_s_,
+                                          {oem_version_ + ".0", oem_format_ == "xml" ? orbit::OemFormat::Xml : orbit::OemFormat::Kvn},
+                                          nowUtc()};
+    const nlohmann::json j = pipeline::writeNavigation(nav, out_, {{"provenance", env.provenance()}}, solution);
     nlohmann::json out = {{"out", out_}};
     for (const char* k : {"satellite", "rms_position_m", "rms_velocity_mps", "rms_clock_bias_us", "rms_along_earth_m",
                           "rms_across_earth_m", "mean_nees", "runs", "seconds_per_run", "lunar_uere_m"})
@@ -86,7 +98,9 @@ class NavigateCommand final : public Subcommand {
   std::vector<std::string> data_dirs_;
   int runs_ = 1, m_ = 1, degree_ = 8;
   std::uint64_t seed_ = 1;
-  double q_accel_ = -1.0, settle_s_ = 86400.0, duration_days_ = 0.0;
+  double q_accel_ = -1.0, settle_s_ = 86400.0, duration_days_ = 0.0, covariance_step_s_ = 3600.0;
+  bool solution_oem_ = false;
+  std::string oem_version_ = "2", oem_format_ = "kvn";
 };
 
 }  // namespace

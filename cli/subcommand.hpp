@@ -7,11 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "lnss/time/epoch.hpp"
+
 namespace lnss::scene {
 struct SceneSettings;
 }
 
 namespace lnss::cli {
+
+//! The wall-clock time as an Epoch (for CREATION_DATE), to the second (commands.cpp).
+Epoch nowUtc();
 
 class Subcommand {
  public:

@@ -183,6 +183,11 @@ NavRunResult runOne(const NavPlan& plan, const NavDynamics& dyn, const NavSettin
       ts.along_earth_m.push_back(along);
       ts.nees.push_back(nees);
       ts.measurements.push_back(used);
+      ts.estimate_rv.push_back({st.x(0), st.x(1), st.x(2), st.x(3), st.x(4), st.x(5)});
+      std::array<double, 21> lower{};
+      for (int i = 0, n = 0; i < 6; ++i)
+        for (int j = 0; j <= i; ++j) lower[static_cast<std::size_t>(n++)] = st.P(i, j);
+      ts.covariance_rv.push_back(lower);
     }
   }
   finishFigures(pool, pool.pos_norm, r.rms_position_m, r.rms_velocity_mps, r.rms_clock_bias_m, r.rms_along_earth_m,

@@ -13,6 +13,10 @@
 #include "lnss/timing/metrics.hpp"
 #include "wall_time.hpp"
 
+#ifndef LNSS_VERSION
+#define LNSS_VERSION "0.0.0"
+#endif
+
 namespace lnss::pipeline {
 namespace {
 constexpr double kC = units::kSpeedOfLight_mps;
@@ -87,6 +91,7 @@ Navigation navigate(const Environment& env, const SharedGeometry& g, const Obser
   const orbit::LunarForceModel model(fs, env.ephemeris(), span.start, span.stop());
   Navigation nav;
   nav.satellite = obs.satellite;
+  nav.start = span.start;
   nav.settings = s;
   nav.filter_earth = fs.earth;
   nav.filter_sun = fs.sun;
@@ -156,7 +161,45 @@ json Navigation::toJson() const {
             {"error_model", errorModelJson(ns.measurement.errors)}}}};
 }
 
-json writeNavigation(const Navigation& nav, const std::filesystem::path& dir, const json& extra) {
+orbit::OemFile navigationSolutionOem(const Navigation& nav, double covariance_step_s, const Epoch& creation, const std::string& version) {
+  if (nav.result.runs.empty() || nav.result.runs.front().series.t_s.empty())
+    throw InputError("navigation", 0, "series", "a run that kept its series (record_timeseries) for the solution OEM");
+  const navigation::NavSeries& s = nav.result.runs.front().series;
+  orbit::OemSegment seg;
+  orbit::OemMetadata& m = seg.metadata;
+  m.comments = {"lnss navigate: the EKF solution of run 1 (seed " + std::to_string(nav.result.runs.front().seed) + "), " +
+                std::to_string(nav.settings.gravity_degree) + "x" + std::to_string(nav.settings.gravity_degree) +
+                " filter field; covariance of position and velocity from the filter"};
+  m.object_name = nav.satellite;
+  m.object_id = "LNSS-" + nav.satellite;
+  m.center_name = "MOON";
+  m.ref_frame = "ICRF";
+  m.time_system = TimeScale::UTC;
+  m.start_time = nav.start + Duration::seconds(s.t_s.front());
+  m.stop_time = nav.start + Duration::seconds(s.t_s.back());
+  m.interpolation = "HERMITE";
+  m.interpolation_degree = 3;
+  const double step_s = s.t_s.size() > 1 ? s.t_s[1] - s.t_s[0] : 1.0;
+  const std::size_t every = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(covariance_step_s / step_s)));
+  for (std::size_t k = 0; k < s.t_s.size(); ++k) {
+    const auto& x = s.estimate_rv[k];
+    const Epoch t = nav.start + Duration::seconds(s.t_s[k]);
+    seg.lines.push_back({t, {{x[0], x[1], x[2]}, {x[3], x[4], x[5]}}, std::nullopt});
+    if (k % every != 0) continue;
+    orbit::OemCovariance c;
+    c.epoch = t;
+    c.cov_ref_frame = "ICRF";
+    for (int i = 0, n = 0; i < 6; ++i)
+      for (int j = 0; j <= i; ++j) c.covariance_si(i, j) = c.covariance_si(j, i) = s.covariance_rv[k][static_cast<std::size_t>(n++)];
+    seg.covariances.push_back(std::move(c));
+  }
+  orbit::OemFile f = orbit::makeOem({std::move(seg)}, "lnss " LNSS_VERSION, creation);
+  f.header.version = version;
+  return f;
+}
+
+json writeNavigation(const Navigation& nav, const std::filesystem::path& dir, const json& extra,
+                     const std::optional<SolutionOutput>& solution) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir.string(), 0, "--out", "a folder that can be created", ec.message());
@@ -177,6 +220,13 @@ json writeNavigation(const Navigation& nav, const std::filesystem::path& dir, co
   }
   json j = nav.toJson();
   j.update(extra, /*merge_objects=*/true);
+  if (solution) {
+    orbit::OemWriteOptions wo;
+    wo.format = solution->oem.format;
+    const std::filesystem::path oem = dir / (solution->oem.format == orbit::OemFormat::Xml ? "solution.xml" : "solution.oem");
+    orbit::writeOem(oem.string(), navigationSolutionOem(nav, solution->covariance_step_s, solution->creation, solution->oem.version), wo);
+    j["solution_oem"] = oem.filename().string();
+  }
   writeFileAtomically(dir / "summary.json", j.dump(2) + "\n");
   return j;
 }

@@ -19,6 +19,6 @@ lnss_add_cli_test(study_cli test_study_cli.cpp)
 # `lnss proper-time`: the relativistic proper time of the LNSS clocks.
 lnss_add_cli_test(proper_time_cli test_proper_time_cli.cpp)
 # `lnss navigate`: orbit determination from Earth-GNSS.
-lnss_add_cli_test(navigate_cli test_navigate_cli.cpp)
+lnss_add_cli_test(navigate_cli test_navigate_cli.cpp lnss::orbit)
 # `lnss coverage`: lunar-surface users.
 lnss_add_cli_test(coverage_cli test_coverage_cli.cpp lnss::render)

@@ -8,6 +8,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include <Eigen/Core>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "lnss/orbit/oem.hpp"
 #include "run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -48,6 +54,57 @@ TEST(NavigateCli, WritesTheContractFilesForAShortPcoRun) {
             "t_s,dx_m,dy_m,dz_m,position_3sigma_m,along_earth_m,velocity_error_mps,velocity_3sigma_mps,bias_error_m,"
             "bias_3sigma_m,nees,measurements");
   EXPECT_EQ(static_cast<int>(std::count(ts.begin(), ts.end(), '\n')), 1 + 1441);
+}
+
+// --solution-oem: the first run's solution as OEM 3.0 XML with its covariance. Oracles: the same
+// run's timeseries.csv and `lnss orbit` (the truth: the scene's trajectory on the same span and
+// step). The solution minus the truth is the series' position error (to the CSV's 6 significant
+// digits: 1e-5 relative plus 1 mm), and 3 sqrt(trace P_rr) of each covariance matrix is the
+// series' position_3sigma_m at its epoch (6 digits); a matrix every 2 h over 1 day: 13.
+TEST(NavigateCli, WritesTheSolutionAsOemWithItsCovariance) {
+  const fs::path out = fs::temp_directory_path() / "lnss_navigate_cli_oem";
+  const fs::path truth = fs::temp_directory_path() / "lnss_navigate_cli_truth.oem";
+  fs::remove_all(out);
+  const std::string scene = (kScenes / "pco.toml").string();
+  const Result r = run("navigate --scene " + scene + " --out " + out.string() +
+                       " --duration-days 1 --settle-s 21600 --solution-oem --covariance-step-s 7200 --oem-version 3 --oem-format xml");
+  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(run("orbit --scene " + scene + " --out " + truth.string() + " --duration-days 1 --step-s 60").code, 0);
+  const lnss::orbit::OemFile sol = lnss::orbit::readOem((out / "solution.xml").string());
+  const lnss::orbit::OemFile tru = lnss::orbit::readOem(truth.string());
+  EXPECT_EQ(sol.header.version, "3.0");
+  const auto& s = sol.segments.at(0);
+  const auto& t = tru.segments.at(0);
+  ASSERT_EQ(s.lines.size(), 1441u);
+  ASSERT_EQ(t.lines.size(), s.lines.size());
+  ASSERT_EQ(s.covariances.size(), 13u);
+  std::vector<std::vector<double>> rows;
+  {
+    std::istringstream ts(slurp((out / "timeseries.csv").string()));
+    std::string line;
+    std::getline(ts, line);
+    while (std::getline(ts, line)) {
+      std::vector<double> v;
+      std::istringstream ls(line);
+      for (std::string cell; std::getline(ls, cell, ',');) v.push_back(std::stod(cell));
+      rows.push_back(v);
+    }
+  }
+  ASSERT_EQ(rows.size(), s.lines.size());
+  for (std::size_t k = 0; k < s.lines.size(); k += 37) {
+    ASSERT_EQ(s.lines[k].epoch, t.lines[k].epoch);
+    const Eigen::Vector3d d = s.lines[k].pv.position_m - t.lines[k].pv.position_m;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(d[i], rows[k][1 + i], 1e-5 * std::abs(rows[k][1 + i]) + 1e-3) << k;
+  }
+  for (std::size_t c = 0; c < s.covariances.size(); ++c) {
+    const std::size_t k = c * 120;
+    EXPECT_EQ(s.covariances[c].epoch, s.lines[k].epoch);
+    EXPECT_EQ(s.covariances[c].cov_ref_frame, "ICRF");
+    const double three_sigma = 3.0 * std::sqrt(s.covariances[c].covariance_si.topLeftCorner<3, 3>().trace());
+    EXPECT_NEAR(three_sigma, rows[k][4], 1e-5 * rows[k][4]) << c;
+  }
+  const auto j = nlohmann::json::parse(slurp((out / "summary.json").string()));
+  EXPECT_EQ(j["solution_oem"], "solution.xml");
 }
 
 TEST(NavigateCli, RefusesBadInputAndReportsADivergence) {

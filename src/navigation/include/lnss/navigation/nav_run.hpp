@@ -92,6 +92,10 @@ struct NavSeries {
   std::vector<double> along_earth_m;                    //!< position error along the Earth direction
   std::vector<double> nees;
   std::vector<int> measurements;
+  //! The solution: the estimated position and velocity [m, m/s] (MoonInertial, plan.start + t_s)
+  //! and their 6 x 6 covariance, lower triangle row by row (the OEM's order) [m^2, m^2/s, m^2/s^2].
+  std::vector<std::array<double, 6>> estimate_rv;
+  std::vector<std::array<double, 21>> covariance_rv;
 };
 
 struct NavRunResult {

@@ -18,7 +18,9 @@
 #include <string>
 
 #include "lnss/navigation/nav_run.hpp"
+#include "lnss/orbit/oem.hpp"
 #include "lnss/pipeline/observe.hpp"
+#include "lnss/pipeline/products.hpp"
 
 namespace lnss::pipeline {
 
@@ -33,6 +35,7 @@ struct NavigateSettings {
 
 struct Navigation {
   std::string satellite;
+  Epoch start;                 //!< the epoch of the series' t_s = 0 (the span's start)
   NavigateSettings settings;
   bool filter_earth = true, filter_sun = true;  //!< the filter model's third bodies (the scene's)
   navigation::ModelMismatch mismatch;  //!< of the filter model along the true orbit
@@ -54,10 +57,24 @@ navigation::NavPlan navigationPlanOf(const SharedGeometry& geometry, const Obser
 Navigation navigate(const Environment& env, const SharedGeometry& geometry, const Observation& obs,
                     const orbit::Trajectory& trajectory, const RunSpan& span, const NavigateSettings& settings);
 
+/*! The first run's solution as a CCSDS OEM segment: the estimated states at every step (CENTER
+ *  MOON, REF_FRAME ICRF, i.e. MoonInertial; UTC) and the filter's 6 x 6 position-velocity
+ *  covariance (COV_REF_FRAME ICRF) every `covariance_step_s` (rounded to whole steps), in OEM
+ *  `version` ("2.0" or "3.0"). InputError if the run kept no series. */
+orbit::OemFile navigationSolutionOem(const Navigation& nav, double covariance_step_s, const Epoch& creation,
+                                     const std::string& version = "2.0");
+
 /*! DIR/summary.json (nav.toJson() with `extra` merged) and DIR/timeseries.csv (the first run:
  *  t_s, position error MoonInertial x/y/z and its 3 sigma, along-Earth error, velocity error and
- *  3 sigma, clock-bias error and 3 sigma, NEES, measurements), each written atomically. */
+ *  3 sigma, clock-bias error and 3 sigma, NEES, measurements), each written atomically; with
+ *  `solution` also DIR/solution.oem (navigationSolutionOem, in its format). */
+struct SolutionOutput {
+  double covariance_step_s = 3600.0;  //!< [s] a covariance matrix every this often
+  OemOutput oem;                      //!< version and KVN / XML
+  Epoch creation;                     //!< CREATION_DATE
+};
 nlohmann::json writeNavigation(const Navigation& nav, const std::filesystem::path& dir,
-                               const nlohmann::json& extra = nlohmann::json::object());
+                               const nlohmann::json& extra = nlohmann::json::object(),
+                               const std::optional<SolutionOutput>& solution = std::nullopt);
 
 }  // namespace lnss::pipeline
