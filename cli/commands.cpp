@@ -30,7 +30,7 @@ std::string chooseLnss(const scene::SceneSettings& s, const std::string& satelli
 
 std::vector<std::unique_ptr<Subcommand> (*)()> subcommandFactories() {
   return {&makeVisibilityCommand, &makeFilterCommand, &makeStudyCommand, &makeRenderCommand, &makeProperTimeCommand,
-          &makeNavigateCommand, &makeCoverageCommand};
+          &makeNavigateCommand, &makeCoverageCommand, &makeExportCommand};
 }
 using nlohmann::json;
 

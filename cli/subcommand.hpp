@@ -40,4 +40,6 @@ std::unique_ptr<Subcommand> makeProperTimeCommand();
 std::unique_ptr<Subcommand> makeNavigateCommand();
 //! `lnss coverage` (coverage_command.cpp): lunar-surface users, DOP and position error.
 std::unique_ptr<Subcommand> makeCoverageCommand();
+//! `lnss export` (export_command.cpp): the scene as CZML and the offline 3D viewer.
+std::unique_ptr<Subcommand> makeExportCommand();
 }  // namespace lnss::cli

@@ -2,7 +2,7 @@
 #   core <- time <- frames <- ephem <- orbit <- scene, frames <- gnss <- link; gnss <- timing;
 #   ephem <- relativity <- gnss, visibility; gnss, ephem, link, timing, orbit, shapes <- visibility;
 #   orbit, timing <- navigation; core <- coverage;
-#   all <- pipeline <- study <- cli
+#   all <- pipeline <- study <- cli; pipeline <- czml <- cli
 add_subdirectory(core)
 add_subdirectory(time)
 add_subdirectory(frames)
@@ -18,3 +18,4 @@ add_subdirectory(navigation)
 add_subdirectory(coverage)
 add_subdirectory(pipeline)
 add_subdirectory(study)
+add_subdirectory(czml)
