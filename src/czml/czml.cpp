@@ -237,7 +237,7 @@ json buildCzml(const pipeline::Environment& env, const pipeline::RunSpan& span,
                    {"position", sampledPosition(g.start, std::move(cart))},
                    {"point", {{"pixelSize", 9}, {"color", rgba(kLnssPathRgba)}}},
                    {"label",
-                    {{"text", p.name}, {"font", "14px sans-serif"}, {"fillColor", rgba(kLnssPathRgba)},
+                    {{"text", p.name}, {"font", "14px sans-serif"}, {"fillColor", rgba({255, 255, 255, 255})},
                      {"pixelOffset", {{"cartesian2", {12, 0}}}}, {"horizontalOrigin", "LEFT"}}},
                    // Path.json: the orbit one (osculating) period ahead and behind, 60 s apart.
                    {"path",
