@@ -3,7 +3,7 @@
 #
 #   bash scripts/setup.sh run    # install dependencies, build (Release), run the main job
 #   bash scripts/setup.sh test   # install dependencies, build, run the whole test suite
-#   bash scripts/setup.sh deps   # only install the Debian packages
+#   bash scripts/setup.sh deps   # only install the Debian packages (and CesiumJS from npm into web/)
 #   bash scripts/setup.sh build  # only configure and build
 #   bash scripts/setup.sh fuzz   # build the libFuzzer targets with clang and run each briefly
 #   bash scripts/setup.sh sanitize  # the whole test suite built with ASan + UBSan (GCC), run
@@ -66,6 +66,27 @@ deps() {
     as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
   else
     echo "setup: all ${#PACKAGES[@]} Debian packages present"
+  fi
+}
+
+web_deps() {
+  # The offline 3D viewer's CesiumJS (web/package.json pins it, package-lock.json fixes every
+  # file): web/node_modules/cesium/Build/Cesium, which `lnss export --viewer` and `lnss study`
+  # copy next to the page. Skipped when it is already installed at the locked version.
+  # npm from Debian (nodejs + npm) unless one is on PATH already (e.g. NodeSource's nodejs,
+  # which ships npm and conflicts with Debian's npm package).
+  if ! command -v npm > /dev/null; then
+    as_root apt-get update -qq
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs npm
+  fi
+  local want have
+  want=$(node -p "require('./web/package.json').dependencies.cesium")
+  have=$(node -p "try { require('./web/node_modules/cesium/package.json').version } catch (e) { '' }")
+  if [[ -f web/node_modules/cesium/Build/Cesium/Cesium.js && $have == "$want" ]]; then
+    echo "setup: CesiumJS $have present (web/node_modules)"
+  else
+    echo "setup: npm ci --prefix web (CesiumJS $want for the 3D viewer)"
+    npm ci --prefix web --no-audit --no-fund --loglevel=error
   fi
 }
 
@@ -152,10 +173,10 @@ fuzz_smoke() {
 }
 
 case "${1:-}" in
-  deps) deps ;;
-  build) deps; build ;;
-  run) deps; build; run_main ;;
-  test) deps; build; run_tests ;;
+  deps) deps; web_deps ;;
+  build) deps; web_deps; build ;;
+  run) deps; web_deps; build; run_main ;;
+  test) deps; web_deps; build; run_tests ;;
   fuzz) LNSS_WITH_FUZZ=1; PACKAGES+=(clang libclang-rt-14-dev); deps; fuzz_smoke ;;
   sanitize) deps; sanitize ;;
   *) echo "usage: bash scripts/setup.sh {run|test|deps|build|fuzz|sanitize}" >&2; exit 2 ;;

@@ -22,3 +22,6 @@ lnss_add_cli_test(proper_time_cli test_proper_time_cli.cpp)
 lnss_add_cli_test(navigate_cli test_navigate_cli.cpp)
 # `lnss coverage`: lunar-surface users.
 lnss_add_cli_test(coverage_cli test_coverage_cli.cpp lnss::render)
+# `lnss export`: the CZML against the pipeline and the CZML schema's shape, and the offline viewer
+# in headless Chromium (skips without chromium or the npm CesiumJS build).
+lnss_add_cli_test(export_cli test_export_cli.cpp lnss::czml lnss::render)
