@@ -14,6 +14,7 @@
 
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/core/error.hpp"
+#include "lnss/czml/czml.hpp"
 #include "lnss/scene/scene.hpp"
 #include "lnss/render/views.hpp"
 #include "lnss/study/study.hpp"
@@ -59,6 +60,22 @@ fs::path defaultScene() {
                             fs::path(LNSS_SOURCE_DIR) / "scenes/paper.toml"})
     if (fs::exists(p)) return fs::weakly_canonical(p);
   throw UsageError("no --scene given and scenes/paper.toml not found (run from the repository or give --scene)");
+}
+
+// DIR/viewer: scene.czml of the study's orbits over its first day (or its whole span if
+// shorter), the viewer page, the textures and CesiumJS (hard links to web/node_modules where the
+// file system allows: no space used; else a 12 MB copy). Without the npm build the page and
+// CZML are still written, and a warning says how to install it.
+void writeStudyViewer(const scene::SceneSettings& s, study::StudyRunner& runner, const fs::path& dir) {
+  pipeline::RunSpan span = pipeline::RunSpan::of(s);
+  if (Duration::days(1.0) < span.duration) span.duration = Duration::days(1.0);
+  czml::ExportSettings es;
+  es.satellites = runner.orbitNames();
+  const czml::Export e = czml::exportScene(runner.environment(), runner.bodies(), span, es);
+  czml::writeCzml(e.document, dir);
+  if (!czml::writeViewer(dir, czml::findViewerAssets(LNSS_SOURCE_DIR),
+                         {render::kDefaultMoonTexture, render::kDefaultEarthTexture}, /*require_cesium=*/false))
+    std::cerr << "lnss study: viewer/ has no CesiumJS (run `npm ci --prefix web`, or bash scripts/setup.sh deps)\n";
 }
 
 class StudyCommand final : public Subcommand {
@@ -141,6 +158,11 @@ class StudyCommand final : public Subcommand {
                             &runner.trajectories());
         } catch (const std::exception& e) {
           std::cerr << "lnss study: renders not drawn: " << e.what() << "\n";
+        }
+        try {  // the 3D viewer over the first day (lnss export --viewer's files, in DIR/viewer)
+          writeStudyViewer(s, runner, fs::path(out_) / "viewer");
+        } catch (const std::exception& e) {
+          std::cerr << "lnss study: 3D viewer not written: " << e.what() << "\n";
         }
         renders_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
       });

@@ -574,6 +574,11 @@ std::string reportHtml(const fs::path& dir, const json& results, const json& pro
     std::sort(r.begin(), r.end());
     for (const std::string& p : r) o << "<div><img src=\"" << escape(p) << "\" alt=\"" << escape(p) << "\"></div>\n";
   }
+  if (fs::exists(dir / "viewer" / "index.html"))  // lnss study's 3D viewer (lnss/czml/czml.hpp)
+    o << "<h2>3D viewer</h2>\n<p><a href=\"viewer/index.html\">viewer/index.html</a>: the scene's orbits, the GPS "
+         "constellation, the Earth and the lines of sight over the first day on a Moon globe (CesiumJS, offline). Open "
+         "it through a local web server: <code>python3 -m http.server -d viewer</code>, then "
+         "<code>localhost:8000</code>.</p>\n";
   o << "<h2>Scene parameters and provenance</h2>\n<pre>" << escape(provenance.dump(2)) << "</pre>\n";
   if (!results.at("failures").empty())
     o << "<h2>Failed cases</h2>\n<pre>" << escape(results.at("failures").dump(2)) << "</pre>\n";

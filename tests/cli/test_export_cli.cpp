@@ -33,9 +33,25 @@ namespace {
 const std::string kElfo = std::string(LNSS_SOURCE_DIR) + "/scenes/elfo.toml";
 constexpr double kDurationDays = 0.1;  // 145 epochs at 60 s: a second of work
 
+// Per-process folders (ctest runs the tests of this file in parallel processes), removed at
+// exit unless LNSS_KEEP_TEST_OUTPUT is set.
+std::vector<fs::path>& created() {
+  static std::vector<fs::path> v;
+  return v;
+}
+struct RemoveOutputs : ::testing::Environment {
+  void TearDown() override {
+    if (std::getenv("LNSS_KEEP_TEST_OUTPUT")) return;
+    std::error_code ec;
+    for (const fs::path& p : created()) fs::remove_all(p, ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveOutputs = ::testing::AddGlobalTestEnvironment(new RemoveOutputs);
+
 fs::path fresh(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("lnss_export_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
+  created().push_back(d);
   return d;
 }
 
@@ -217,7 +233,8 @@ TEST(ExportCli, MatchesTheCzmlSchemaShape) {
   EXPECT_EQ(ok.code, 0) << ok.out;
   json doc = readCzml(exported());
   doc[1]["position"]["interpolationDegre"] = 5;
-  const fs::path bad = fresh("bad") += ".czml";
+  const fs::path bad = fresh("bad") / "scene.czml";
+  fs::create_directories(bad.parent_path());
   std::ofstream(bad) << doc.dump();
   const auto r = lnss_test::runCommand("python3 " + checker + " " + bad.string());
   EXPECT_EQ(r.code, 1) << r.out;
@@ -323,4 +340,22 @@ TEST(ExportCli, ViewerScreenshotShowsMoonOrbitAndLinesOfSight) {
   EXPECT_GT(path, 400) << "LNSS path pixels";
   EXPECT_GT(lines, 400) << "line-of-sight pixels";
   std::cerr << "screenshot " << shot << ": " << grey << " grey centre, " << path << " path, " << lines << " line pixels\n";
+}
+
+// `lnss study` puts the viewer in its report folder: the page, the study's CZML (its orbits over
+// the first day or the study's span if shorter) and CesiumJS, linked from report.html.
+TEST(ExportCli, StudyReportFolderHoldsTheViewer) {
+  const fs::path out = fresh("study");
+  const auto r = run("study --scene " + std::string(LNSS_SOURCE_DIR) +
+                     "/scenes/paper.toml --orbits ELFO LLO --clocks CSAC --m 5 --duration-days 0.5 --no-reconcile --quiet --out " +
+                     out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"viewer/index.html", "viewer/viewer.js", "viewer/scene.czml", "viewer/moon.jpg", "viewer/earth.jpg"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  if (fs::exists(fs::path(LNSS_SOURCE_DIR) / "web/node_modules/cesium/Build/Cesium/Cesium.js"))
+    EXPECT_TRUE(fs::exists(out / "viewer/Cesium/Cesium.js"));
+  const auto ids = byId(readCzml(out / "viewer"));
+  EXPECT_TRUE(ids.count("ELFO") && ids.count("LLO") && ids.count("los-G01-LLO") && !ids.count("PCO"));
+  EXPECT_EQ(ids.at("document")["clock"]["interval"], "2025-11-09T00:00:00.000000Z/2025-11-09T12:00:00.000000Z");  // 0.5 d
+  EXPECT_NE(lnss_test::slurp((out / "report.html").string()).find("href=\"viewer/index.html\""), std::string::npos);
 }
