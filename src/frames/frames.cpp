@@ -126,6 +126,26 @@ FrameTransform FrameTransform::compose(const FrameTransform& other) const {
 
 // ---- rotation models -------------------------------------------------------------------------
 
+Matrix3d gcrsToEme2000() {
+  double rb[3][3], rp[3][3], rbp[3][3];
+  eraBp06(2451545.0, 0.0, rb, rp, rbp);  // the bias does not depend on the date
+  return fromErfa(rb);
+}
+
+Matrix3d gcrsToMeanOfDate(const Epoch& t) {
+  const Jd2 tt = t.toJd2(TimeScale::TT);
+  double rb[3][3], rp[3][3], rbp[3][3];
+  eraBp06(tt.jd1, tt.jd2, rb, rp, rbp);
+  return fromErfa(rbp);
+}
+
+Matrix3d gcrsToTrueOfDate(const Epoch& t) {
+  const Jd2 tt = t.toJd2(TimeScale::TT);
+  double rbpn[3][3];
+  eraPnm06a(tt.jd1, tt.jd2, rbpn);
+  return fromErfa(rbpn);
+}
+
 void gcrsToItrs(const Epoch& t, const EopSettings& eop, Matrix3d& R, Matrix3d& Rdot) {
   const Jd2 tt = t.toJd2(TimeScale::TT);
   const Jd2 ut1 = ut1Jd(t, eop);

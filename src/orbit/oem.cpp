@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -20,6 +21,8 @@
 #include "lnss/core/error.hpp"
 #include "lnss/core/text.hpp"
 #include "lnss/core/units.hpp"
+#include "lnss/frames/frames.hpp"
+#include "lnss/time/time_scales.hpp"
 #include "oem_internal.hpp"
 
 namespace lnss::orbit {
@@ -42,13 +45,16 @@ std::string gotText(std::string_view s) {
 // ---- the value sets of 502.0-B-2 Annex A that lnss supports --------------------------
 
 enum class Centre { Earth, Moon, SolarSystemBarycentre, EarthMoonBarycentre };
-enum class Axes { Icrs, Itrf, Teme, MoonPa, MoonMe };
+// Icrs: ICRF/GCRF axes; Eme2000, Mod, Tod: the classical equator-equinox axes, rotated to ICRS
+// axes by trajectory() (frames.hpp gcrsToEme2000 / gcrsToMeanOfDate / gcrsToTrueOfDate).
+enum class Axes { Icrs, Eme2000, Mod, Tod, Itrf, Teme, MoonPa, MoonMe };
 
 constexpr const char* kCentreExpected =
     "one of EARTH, MOON (or LUNA), SOLAR SYSTEM BARYCENTER, EARTH-MOON BARYCENTER";
 constexpr const char* kFrameExpected =
-    "one of ICRF, GCRF, EME2000, ITRF-93, ITRF-97, ITRF2000, ITRFyyyy, TEME, MOON_PA, MOON_ME";
-constexpr const char* kTimeExpected = "one of UTC, TAI, TT, TDB, GPS (CCSDS 502.0-B-2 Annex A)";
+    "one of ICRF, GCRF, EME2000, MOD, TOD, ITRF-93, ITRF-97, ITRF2000, ITRFyyyy, TEME, MOON_PA, MOON_ME";
+constexpr const char* kTimeExpected =
+    "one of UTC, TAI, TT, TDB, GPS, TCG, TCB (CCSDS 502.0-B Annex A; UT1 needs the Earth's UT1-UTC, which an OEM does not carry)";
 
 std::optional<Centre> centreOf(std::string_view name) {
   const std::string u = upper(name);
@@ -61,7 +67,10 @@ std::optional<Centre> centreOf(std::string_view name) {
 
 std::optional<Axes> axesOf(std::string_view name) {
   const std::string u = upper(name);
-  if (u == "ICRF" || u == "GCRF" || u == "EME2000") return Axes::Icrs;  // EME2000: bias ignored
+  if (u == "ICRF" || u == "GCRF") return Axes::Icrs;
+  if (u == "EME2000") return Axes::Eme2000;
+  if (u == "MOD") return Axes::Mod;
+  if (u == "TOD") return Axes::Tod;
   if (u == "ITRF-93" || u == "ITRF-97" || u == "ITRF2000") return Axes::Itrf;
   if (u.size() == 8 && u.rfind("ITRF", 0) == 0 &&
       std::all_of(u.begin() + 4, u.end(), [](char c) { return c >= '0' && c <= '9'; })) {
@@ -73,17 +82,46 @@ std::optional<Axes> axesOf(std::string_view name) {
   return std::nullopt;
 }
 
-std::optional<TimeScale> timeSystemOf(std::string_view name) {
+struct TimeSystem {
+  TimeScale scale;        //!< the scale the epoch text is read in (TT for TCG, TDB for TCB)
+  CoordinateTime coordinate;
+};
+
+std::optional<TimeSystem> timeSystemOf(std::string_view name) {
   const std::string u = upper(name);
-  if (u == "UTC") return TimeScale::UTC;
-  if (u == "TAI") return TimeScale::TAI;
-  if (u == "TT") return TimeScale::TT;
-  if (u == "TDB") return TimeScale::TDB;
-  if (u == "GPS") return TimeScale::GPST;
+  if (u == "UTC") return TimeSystem{TimeScale::UTC, CoordinateTime::None};
+  if (u == "TAI") return TimeSystem{TimeScale::TAI, CoordinateTime::None};
+  if (u == "TT") return TimeSystem{TimeScale::TT, CoordinateTime::None};
+  if (u == "TDB") return TimeSystem{TimeScale::TDB, CoordinateTime::None};
+  if (u == "GPS") return TimeSystem{TimeScale::GPST, CoordinateTime::None};
+  if (u == "TCG") return TimeSystem{TimeScale::TT, CoordinateTime::TCG};
+  if (u == "TCB") return TimeSystem{TimeScale::TDB, CoordinateTime::TCB};
   return std::nullopt;
 }
 
-const char* timeSystemName(TimeScale s) {
+/*! The instant of a file epoch: the text is read in `scale`; for TCG and TCB that reading is the
+ *  coordinate time's (IAU 2000 B1.9, IAU 2006 B3: lnss/time/time_scales.hpp). */
+Epoch fromFileTime(const Epoch& read, CoordinateTime c) {
+  switch (c) {
+    case CoordinateTime::None: return read;
+    case CoordinateTime::TCG: return timescales::fromTcgJd2(read.toJd2(TimeScale::TT));
+    case CoordinateTime::TCB: return timescales::fromTcbJd2(read.toJd2(TimeScale::TDB));
+  }
+  return read;
+}
+//! The inverse: the Epoch whose reading in the base scale is the coordinate time of `t`.
+Epoch toFileTime(const Epoch& t, CoordinateTime c) {
+  switch (c) {
+    case CoordinateTime::None: return t;
+    case CoordinateTime::TCG: { const Jd2 j = timescales::toTcgJd2(t); return Epoch::fromJd2(j.jd1, j.jd2, TimeScale::TT); }
+    case CoordinateTime::TCB: { const Jd2 j = timescales::toTcbJd2(t); return Epoch::fromJd2(j.jd1, j.jd2, TimeScale::TDB); }
+  }
+  return t;
+}
+
+const char* timeSystemName(TimeScale s, CoordinateTime c = CoordinateTime::None) {
+  if (c == CoordinateTime::TCG) return "TCG";
+  if (c == CoordinateTime::TCB) return "TCB";
   switch (s) {
     case TimeScale::UTC: return "UTC";
     case TimeScale::TAI: return "TAI";
@@ -402,11 +440,12 @@ class Parser {
     const RawValue& ts = kv.at("TIME_SYSTEM");
     const auto scale = timeSystemOf(ts.value);
     if (!scale) throw InputError(source_, ts.line, "TIME_SYSTEM", kTimeExpected, gotText(ts.value));
-    m.time_system = *scale;
+    m.time_system = scale->scale;
+    m.coordinate_time = scale->coordinate;
     auto epoch = [&](const char* key) -> std::optional<Epoch> {
       const auto it = kv.find(key);
       if (it == kv.end()) return std::nullopt;
-      return parseCcsdsEpoch(it->second.value, m.time_system, source_, it->second.line, key);
+      return fromFileTime(parseCcsdsEpoch(it->second.value, m.time_system, source_, it->second.line, key), m.coordinate_time);
     };
     m.start_time = *epoch("START_TIME");
     m.stop_time = *epoch("STOP_TIME");
@@ -477,7 +516,7 @@ class Parser {
              "got " + std::to_string(tok.size()) + " columns");
       }
       OemDataLine d;
-      d.epoch = parseCcsdsEpoch(tok[0], m.time_system, source_, l.number, "EPOCH");
+      d.epoch = fromFileTime(parseCcsdsEpoch(tok[0], m.time_system, source_, l.number, "EPOCH"), m.coordinate_time);
       double v[9];
       for (std::size_t c = 1; c < tok.size(); ++c) {
         v[c - 1] = parseSi(tok[c], kKmToM, source_, l.number, kDataFields[c - 1]);
@@ -538,7 +577,8 @@ class Parser {
         cur.emplace();
         cur->comments = std::move(pending_comments);
         pending_comments.clear();
-        cur->epoch = parseCcsdsEpoch(l.value, seg.metadata.time_system, source_, l.number, "EPOCH");
+        cur->epoch = fromFileTime(parseCcsdsEpoch(l.value, seg.metadata.time_system, source_, l.number, "EPOCH"),
+                                  seg.metadata.coordinate_time);
         row = 0;
       } else if (l.kind == Kind::KeyValue && l.key == "COV_REF_FRAME") {
         if (!cur || row != 0 || cur->cov_ref_frame) {
@@ -596,17 +636,17 @@ std::optional<FrameId> OemSegment::lnssFrame() const {
   if (!c || !a) return std::nullopt;
   switch (*c) {
     case Centre::Earth:
-      if (*a == Axes::Icrs) return FrameId::GCRF;
+      if (*a == Axes::Icrs || *a == Axes::Eme2000 || *a == Axes::Mod || *a == Axes::Tod) return FrameId::GCRF;
       if (*a == Axes::Itrf) return FrameId::ITRF;
       if (*a == Axes::Teme) return FrameId::TEME;
       return std::nullopt;
     case Centre::Moon:
-      if (*a == Axes::Icrs) return FrameId::MoonInertial;
+      if (*a == Axes::Icrs || *a == Axes::Eme2000 || *a == Axes::Mod || *a == Axes::Tod) return FrameId::MoonInertial;
       if (*a == Axes::MoonPa) return FrameId::MoonPA;
       if (*a == Axes::MoonMe) return FrameId::MoonME;
       return std::nullopt;
     case Centre::SolarSystemBarycentre:
-      if (*a == Axes::Icrs && upper(metadata.ref_frame) != "GCRF") return FrameId::ICRF;
+      if ((*a == Axes::Icrs && upper(metadata.ref_frame) != "GCRF") || *a == Axes::Eme2000) return FrameId::ICRF;
       return std::nullopt;
     case Centre::EarthMoonBarycentre:
       return std::nullopt;
@@ -643,7 +683,58 @@ Trajectory OemSegment::trajectory(std::optional<InterpolationSettings> override_
   // Accelerations feed the quintic Hermite only when every line has them (else they are left out).
   const bool all_acc = std::all_of(lines.begin(), lines.end(), [](const OemDataLine& d) { return d.acceleration_mps2.has_value(); });
   for (const OemDataLine& d : lines) nodes.push_back({d.epoch, d.pv, all_acc ? d.acceleration_mps2 : std::nullopt});
+  // EME2000 / MOD / TOD: to ICRS axes, x_ICRS = R^T x_file at each epoch (the axes' own rotation
+  // rate, < 1e-11 rad/s from precession-nutation, is left out of the velocities: < 0.1 mm/s at
+  // 7 000 km, 3 mm/s at lunar distance).
+  if (const auto a = axesOf(metadata.ref_frame); a == Axes::Eme2000 || a == Axes::Mod || a == Axes::Tod) {
+    const Eigen::Matrix3d bias = gcrsToEme2000();
+    for (Trajectory::Node& n : nodes) {
+      const Eigen::Matrix3d Rt = (*a == Axes::Eme2000 ? bias : *a == Axes::Mod ? gcrsToMeanOfDate(n.epoch) : gcrsToTrueOfDate(n.epoch)).transpose();
+      n.pv.position_m = Rt * n.pv.position_m;
+      n.pv.velocity_mps = Rt * n.pv.velocity_mps;
+      if (n.acceleration_mps2) n.acceleration_mps2 = Rt * *n.acceleration_mps2;
+    }
+  }
   return Trajectory(*frame, std::move(nodes), s, source.empty() ? metadata.object_name : source);
+}
+
+namespace {
+//! GCRS -> the classical axes of `a` at t (identity for ICRS axes).
+Eigen::Matrix3d icrsToAxes(Axes a, const Epoch& t) {
+  if (a == Axes::Eme2000) return gcrsToEme2000();
+  if (a == Axes::Mod) return gcrsToMeanOfDate(t);
+  if (a == Axes::Tod) return gcrsToTrueOfDate(t);
+  return Eigen::Matrix3d::Identity();
+}
+}  // namespace
+
+Eigen::Matrix<double, 6, 6> OemSegment::covarianceInTrajectoryAxes(std::size_t index) const {
+  const OemCovariance& c = covariances.at(index);
+  const std::string cf = upper(c.cov_ref_frame.value_or(metadata.ref_frame));
+  const auto frame = lnssFrame();
+  const bool inertial_segment = frame && (*frame == FrameId::GCRF || *frame == FrameId::MoonInertial || *frame == FrameId::ICRF);
+  Eigen::Matrix3d A;  // covariance axes -> trajectory axes
+  if (cf == "RTN" || cf == "RSW" || cf == "TNW") {
+    const PosVel pv = trajectory().state(c.epoch);  // in the trajectory's axes
+    const Eigen::Vector3d h = pv.position_m.cross(pv.velocity_mps).normalized();
+    const Eigen::Vector3d first = cf == "TNW" ? pv.velocity_mps.normalized() : pv.position_m.normalized();
+    A.col(0) = first;
+    A.col(1) = h.cross(first);
+    A.col(2) = h;
+  } else if (const auto ca = axesOf(cf);
+             inertial_segment && ca && (*ca == Axes::Icrs || *ca == Axes::Eme2000 || *ca == Axes::Mod || *ca == Axes::Tod)) {
+    A = icrsToAxes(*ca, c.epoch).transpose();
+  } else if (cf == upper(metadata.ref_frame)) {
+    A = Eigen::Matrix3d::Identity();  // the segment's own (rotating) axes, as its states
+  } else {
+    throw InputError(source, meta_start_line, "COV_REF_FRAME",
+                     "the segment's REF_FRAME, an inertial frame (ICRF, GCRF, EME2000, MOD, TOD) for an inertial segment, RTN, RSW or TNW",
+                     gotText(cf));
+  }
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+  M.topLeftCorner<3, 3>() = A;
+  M.bottomRightCorner<3, 3>() = A;
+  return M * c.covariance_si * M.transpose();
 }
 
 // ---- reading --------------------------------------------------------------------------
@@ -689,7 +780,7 @@ std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
   for (const OemSegment& seg : file.segments) {
     const OemMetadata& m = seg.metadata;
     const TimeScale ts = m.time_system;
-    auto iso = [&](const Epoch& e) { return e.toIso8601(ts, dec); };
+    auto iso = [&](const Epoch& e) { return toFileTime(e, m.coordinate_time).toIso8601(ts, dec); };
     out += "\nMETA_START\n";
     comments(m.comments);
     kv("OBJECT_NAME", m.object_name);
@@ -697,7 +788,7 @@ std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
     kv("CENTER_NAME", m.center_name);
     kv("REF_FRAME", m.ref_frame);
     if (m.ref_frame_epoch) kv("REF_FRAME_EPOCH", iso(*m.ref_frame_epoch));
-    kv("TIME_SYSTEM", timeSystemName(ts));
+    kv("TIME_SYSTEM", timeSystemName(ts, m.coordinate_time));
     kv("START_TIME", iso(m.start_time));
     if (m.useable_start_time) kv("USEABLE_START_TIME", iso(*m.useable_start_time));
     if (m.useable_stop_time) kv("USEABLE_STOP_TIME", iso(*m.useable_stop_time));

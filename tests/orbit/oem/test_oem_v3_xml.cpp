@@ -7,8 +7,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/oem.hpp"
@@ -189,4 +193,116 @@ TEST(OemXml, MalformedXmlNamesTheLineAndTheElement) {
   EXPECT_EQ(refused(edit("<oem ", "<opm ").replace(base.rfind("</oem>"), 6, "</opm>"), &line), "oem");
   EXPECT_EQ(refused(edit("<body>", "<body>stray text"), &line), "body");
   EXPECT_EQ(refused("<?xml version=\"1.0\"?>\n<!DOCTYPE oem SYSTEM \"http://example.org/x.dtd\">\n<oem/>"), "id");  // no DTD fetched
+}
+
+namespace {
+nlohmann::json framesTimes() {
+  std::ifstream f(kDir / "frames_times.json");
+  return nlohmann::json::parse(f);
+}
+
+std::string oemWith(const std::string& time_system, const std::string& ref_frame, const std::vector<std::string>& lines,
+                    const std::string& start, const std::string& stop) {
+  std::string t = "CCSDS_OEM_VERS = 3.0\nCREATION_DATE = 2025-11-09T00:00:00\nORIGINATOR = T\nMETA_START\nOBJECT_NAME = S\n"
+                  "OBJECT_ID = S\nCENTER_NAME = EARTH\nREF_FRAME = " + ref_frame + "\nTIME_SYSTEM = " + time_system +
+                  "\nSTART_TIME = " + start + "\nSTOP_TIME = " + stop + "\nMETA_STOP\n";
+  for (const std::string& l : lines) t += l + "\n";
+  return t;
+}
+
+std::string km(double m) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", m / 1000.0);
+  return b;
+}
+}  // namespace
+
+// TIME_SYSTEM TCG and TCB: an epoch written as the coordinate time's reading is the instant
+// ERFA gives (frames_times.json: erfa.tttcg, erfa.tdbtcb through pyerfa). Tolerance 5 ns: the
+// 9-decimal text (0.5 ns) and the conversion's round-off (~1 ns); TDB is lnss's own model
+// (eraDtdb at the geocentre, as the fixture). Written back, the text reads as the same instant.
+TEST(OemTimeSystems, TcgAndTcbEpochsAreTheInstantsErfaGives) {
+  const nlohmann::json j = framesTimes();
+  for (const auto& t : j["times"]) {
+    for (const auto& [ts, key, jd_key, scale] : {std::tuple{"TCG", "tcg", "tt_jd", TimeScale::TT}, std::tuple{"TCB", "tcb", "tdb_jd", TimeScale::TDB}}) {
+      const std::string e = t[key];
+      const OemFile f = parseOem(oemWith(ts, "GCRF", {e + " 7000 0 0 0 7 0"}, e, e), "t.oem");
+      const Epoch got = f.segments[0].lines[0].epoch;
+      const Jd2 want{t[jd_key][0].get<double>(), t[jd_key][1].get<double>()};
+      EXPECT_NEAR((got - Epoch::fromJd2(want.jd1, want.jd2, scale)).toSeconds(), 0.0, 5e-9) << ts << " " << e;
+      EXPECT_EQ(f.segments[0].metadata.coordinate_time, std::string(ts) == "TCG" ? CoordinateTime::TCG : CoordinateTime::TCB);
+      const std::string back = formatOem(f);
+      EXPECT_NE(back.find(std::string("TIME_SYSTEM = ") + ts), std::string::npos);
+      EXPECT_NEAR((parseOem(back, "back").segments[0].lines[0].epoch - got).toSeconds(), 0.0, 1e-9) << ts;
+    }
+  }
+  // UT1 needs the Earth's UT1 - UTC: refused, naming TIME_SYSTEM.
+  try {
+    (void)parseOem(oemWith("UT1", "GCRF", {"2025-11-09T00:00:00 7000 0 0 0 7 0"}, "2025-11-09T00:00:00", "2025-11-09T00:00:00"), "t.oem");
+    FAIL() << "UT1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "TIME_SYSTEM");
+    EXPECT_NE(std::string(e.what()).find("UT1-UTC"), std::string::npos) << e.what();
+  }
+}
+
+// REF_FRAME EME2000 / MOD / TOD: the trajectory is the GCRS state ERFA's matrices give
+// (frames_times.json: erfa.bp06 rb and rbp, erfa.pnm06a; x_frame = R x_GCRS). Tolerance 1e-6 m:
+// the 17-digit km text (1e-9 m) and the matrix round-off (1e-16 of 7.6e6 m).
+TEST(OemFrames, Eme2000ModAndTodRotateToGcrsAsErfaDoes) {
+  const nlohmann::json j = framesTimes();
+  for (const char* frame : {"EME2000", "MOD", "TOD"}) {
+    std::vector<std::string> lines;
+    for (const auto& e : j["frames"]) {
+      const auto& p = e[frame]["position_m"];
+      const auto& v = e[frame]["velocity_mps"];
+      lines.push_back(e["tt"].get<std::string>() + " " + km(p[0]) + " " + km(p[1]) + " " + km(p[2]) + " " + km(v[0]) + " " + km(v[1]) +
+                      " " + km(v[2]));
+    }
+    const OemFile f = parseOem(oemWith("TT", frame, lines, j["frames"][0]["tt"], j["frames"][1]["tt"]), "f.oem");
+    EXPECT_EQ(f.segments[0].metadata.ref_frame, frame);
+    const Trajectory t = f.segments[0].trajectory();
+    EXPECT_EQ(t.frame(), FrameId::GCRF);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto& e = j["frames"][k];
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(t.nodes()[k].pv.position_m[i], e["gcrs_position_m"][i].get<double>(), 1e-6) << frame << k << i;
+        EXPECT_NEAR(t.nodes()[k].pv.velocity_mps[i], e["gcrs_velocity_mps"][i].get<double>(), 1e-9) << frame << k << i;
+      }
+    }
+    // The file's own values are kept: written back, the same REF_FRAME and numbers.
+    expectSameData(f, parseOem(formatOem(f), "back"));
+  }
+}
+
+// COV_REF_FRAME RTN and TNW: oracle by geometry. On the state r = (7000, 0, 0) km, v = (0, 7.5, 0)
+// km/s the radial, transverse and normal axes are x, y, z; a diagonal RTN covariance (1, 10,
+// 100 m)^2 is diag(1, 100, 1e4) m^2 in GCRF. TNW on v = (0, 5.3, 5.3) km/s: T = (0, 1, 1)/sqrt2.
+// EME2000 covariances are rotated by the frame bias like the states; ITRF ones are refused.
+TEST(OemCovariance, RtnTnwAndInertialFramesConvert) {
+  auto oem = [](const std::string& vel, const std::string& cov_frame) {
+    std::string t = oemWith("UTC", "GCRF",
+                            {"2025-11-09T00:00:00 7000 0 0 " + vel, "2025-11-09T00:01:00 6999 420 0 " + vel},
+                            "2025-11-09T00:00:00", "2025-11-09T00:01:00");
+    t += "COVARIANCE_START\nEPOCH = 2025-11-09T00:00:00\nCOV_REF_FRAME = " + cov_frame +
+         "\n1e-6\n0 1e-4\n0 0 1e-2\n0 0 0 1e-8\n0 0 0 0 1e-8\n0 0 0 0 0 1e-8\nCOVARIANCE_STOP\n";
+    return parseOem(t, "c.oem");
+  };
+  const Eigen::Matrix<double, 6, 6> rtn = oem("0 7.5 0", "RTN").segments[0].covarianceInTrajectoryAxes(0);
+  EXPECT_NEAR(rtn(0, 0), 1.0, 1e-12);
+  EXPECT_NEAR(rtn(1, 1), 100.0, 1e-10);
+  EXPECT_NEAR(rtn(2, 2), 1e4, 1e-8);
+  EXPECT_NEAR(rtn(0, 1), 0.0, 1e-10);
+  const Eigen::Matrix<double, 6, 6> tnw = oem("0 5.3 5.3", "TNW").segments[0].covarianceInTrajectoryAxes(0);
+  // sigma_T = 1 m along (0, 1, 1)/sqrt2, sigma_N = 10 m along W x T, sigma_W = 100 m along the
+  // orbit normal r x v ~ (0, -1, 1)/sqrt2: the y-z block is (1 + 1e4)/2 on the diagonal.
+  EXPECT_NEAR(tnw(0, 0), 100.0, 1e-8);
+  EXPECT_NEAR(tnw(1, 1), 0.5 * (1.0 + 1e4), 1e-8);
+  EXPECT_NEAR(tnw(1, 2), 0.5 * (1.0 - 1e4), 1e-8);
+  const Eigen::Matrix<double, 6, 6> same = oem("0 7.5 0", "GCRF").segments[0].covarianceInTrajectoryAxes(0);
+  EXPECT_EQ(same(1, 1), 100.0);
+  const Eigen::Matrix<double, 6, 6> eme = oem("0 7.5 0", "EME2000").segments[0].covarianceInTrajectoryAxes(0);
+  EXPECT_NEAR(eme(1, 1), 100.0, 1e-9 * 1e4);  // a 1e-7 rad rotation moves 1e-7 of the z variance
+  EXPECT_GT(std::abs(eme(1, 2)), 0.0);
+  EXPECT_THROW((void)oem("0 7.5 0", "ITRF2000").segments[0].covarianceInTrajectoryAxes(0), InputError);
 }

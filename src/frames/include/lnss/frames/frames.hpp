@@ -108,6 +108,15 @@ void temeToItrs(const Epoch& t, const EopSettings& eop, Eigen::Matrix3d& R, Eige
 //! ICRF -> Moon mean-Earth axes from the IAU WGCCRE 2009 model (Archinal et al. 2011,
 //! Table 2), and its derivative.
 void icrfToMoonMe(const Epoch& t, Eigen::Matrix3d& R, Eigen::Matrix3d& Rdot);
+//! The celestial axes of the classical equator and equinox, for files that use them (CCSDS OEM
+//! REF_FRAME EME2000, MOD, TOD), as GCRS -> that frame matrices, IAU 2006/2000A (ERFA; IERS
+//! Conventions 2010 §5.5): the constant frame bias B to the mean equator and equinox of J2000
+//! (EME2000: eraBp06's rb, 23 mas), the bias-precession P B to the mean of date t (MOD: rbp),
+//! and bias-precession-nutation N P B to the true equator and equinox of date (TOD: eraPnm06a),
+//! t in TT.
+Eigen::Matrix3d gcrsToEme2000();
+Eigen::Matrix3d gcrsToMeanOfDate(const Epoch& t);
+Eigen::Matrix3d gcrsToTrueOfDate(const Epoch& t);
 //! Constant MoonME -> MoonPA rotation (DE440, Park et al. 2021; NAIF moon_de440_200625.tf).
 Eigen::Matrix3d moonMeToPa();
 //! The IAU lunar pole and prime meridian [rad]: right ascension, declination, W.

@@ -10,25 +10,29 @@
 // trajectory() when its CENTER_NAME/REF_FRAME pair maps onto an lnss FrameId.
 //
 // Supported values (the rest of CCSDS 502.0-B-2 Annex A is an InputError naming the field):
-//   TIME_SYSTEM  UTC, TAI, TT, TDB, GPS (-> TimeScale::GPST). Epochs are "YYYY-MM-DDThh:mm:ss[.d..]"
+//   TIME_SYSTEM  UTC, TAI, TT, TDB, GPS (-> TimeScale::GPST), TCG and TCB (coordinate times,
+//                converted at this edge: CoordinateTime). UT1 is refused: it needs the Earth's
+//                UT1 - UTC, which an OEM does not carry. Epochs are "YYYY-MM-DDThh:mm:ss[.d..]"
 //                or day-of-year "YYYY-DDDThh:mm:ss[.d..]", optional trailing "Z" (502.0-B-2
 //                §7.5.10), always read in the segment's TIME_SYSTEM. CREATION_DATE is UTC.
 //   CENTER_NAME  EARTH, MOON, SOLAR SYSTEM BARYCENTER, EARTH-MOON BARYCENTER (alias EARTH
 //                BARYCENTER). The last is read and written but has no lnss frame: trajectory()
 //                throws InputError for it (lnss cannot convert barycentric-EMB states).
-//   REF_FRAME    ICRF, GCRF, EME2000, ITRF-93, ITRF-97, ITRF2000, ITRFyyyy, TEME, and the lnss
+//   REF_FRAME    ICRF, GCRF, EME2000, MOD, TOD, ITRF-93, ITRF-97, ITRF2000, ITRFyyyy, TEME, and the lnss
 //                extensions MOON_PA, MOON_ME (not in Annex A of 502.0-B-2 nor in the SANA
 //                registry used by 502.0-B-2; named after the NAIF frames MOON_PA/MOON_ME, i.e.
 //                the DE440 principal-axis and mean-Earth lunar frames of frames.hpp).
 //                "MCI" is *Mars* centred inertial in Annex A, so it is rejected, not mapped to
 //                lnss's Moon-centred inertial frame.
-// Centre/frame -> FrameId: EARTH+{ICRF,GCRF,EME2000} -> GCRF; EARTH+ITRF* -> ITRF;
-//   EARTH+TEME -> TEME; MOON+{ICRF,GCRF,EME2000} -> MoonInertial; MOON+MOON_PA -> MoonPA;
+// Centre/frame -> FrameId: EARTH+{ICRF,GCRF,EME2000,MOD,TOD} -> GCRF; EARTH+ITRF* -> ITRF;
+//   EARTH+TEME -> TEME; MOON+{ICRF,GCRF,EME2000,MOD,TOD} -> MoonInertial; MOON+MOON_PA -> MoonPA;
 //   MOON+MOON_ME -> MoonME; SOLAR SYSTEM BARYCENTER+{ICRF,EME2000} -> ICRF; others none.
-// EME2000 decision: read as ICRS axes, the 23 mas IAU 2000 frame bias is NOT applied
-//   (|bias| = 1.1e-7 rad: 0.2 m at the LLO radius, 2 m at the ELFO apolune, 0.8 m for LEO and
-//   43 m at lunar distance for Earth-centred states); the REF_FRAME text is kept, so a file
-//   read as EME2000 is written back as EME2000.
+// EME2000, MOD, TOD: the classical mean equator and equinox of J2000, the mean and the true
+//   equator and equinox of date (IAU 2006/2000A, ERFA). trajectory() rotates them to ICRS axes
+//   (GCRF about the Earth, MoonInertial about the Moon, ICRF about the SSB): EME2000 by the
+//   23 mas frame bias (|bias| = 1.1e-7 rad: 0.2 m at the LLO radius, 0.8 m for LEO, 43 m at
+//   lunar distance), MOD/TOD by the bias-precession(-nutation) of each epoch. The segment keeps
+//   the file's values and REF_FRAME text, so a file is written back as it was read.
 //
 // Strictness (every problem is an InputError(file, line, field, expected)): CCSDS_OEM_VERS
 //   first (1.0, 2.0 or 3.0); mandatory keywords present exactly once (header: CCSDS_OEM_VERS,
@@ -95,6 +99,11 @@ struct OemHeader {
   std::optional<std::string> message_id;      //!< MESSAGE_ID (3.0 only, 502.0-B-3)
 };
 
+//! TIME_SYSTEM values that are coordinate times (no lnss TimeScale): TCG (IAU 2000 B1.9), TCB
+//! (IAU 2006 B3). Their epoch text is read as a TT (TCG) or TDB (TCB) reading of the coordinate
+//! time and converted at this edge.
+enum class CoordinateTime { None, TCG, TCB };
+
 //! The metadata block (502.0-B-2 §5.2.3, Table 5-3). Text values are kept as written (trimmed).
 struct OemMetadata {
   std::vector<std::string> comments;
@@ -103,7 +112,8 @@ struct OemMetadata {
   std::string center_name;                     //!< CENTER_NAME, one of the supported values
   std::string ref_frame;                       //!< REF_FRAME, one of the supported values
   std::optional<Epoch> ref_frame_epoch;        //!< REF_FRAME_EPOCH (kept, unused by lnss frames)
-  TimeScale time_system = TimeScale::UTC;      //!< TIME_SYSTEM
+  TimeScale time_system = TimeScale::UTC;      //!< TIME_SYSTEM (TT for TCG, TDB for TCB)
+  CoordinateTime coordinate_time = CoordinateTime::None;  //!< TIME_SYSTEM TCG or TCB
   Epoch start_time;                            //!< START_TIME
   std::optional<Epoch> useable_start_time;     //!< USEABLE_START_TIME
   std::optional<Epoch> useable_stop_time;      //!< USEABLE_STOP_TIME
@@ -146,6 +156,14 @@ struct OemSegment {
    *  meta_start_line, "CENTER_NAME"/"REF_FRAME") when no lnss frame matches, and the
    *  Trajectory's InputError when there are too few lines. */
   Trajectory trajectory(std::optional<InterpolationSettings> override_settings = std::nullopt) const;
+  /*! Covariance `index` in the axes of trajectory() (ICRS axes for EME2000/MOD/TOD segments):
+   *  COV_REF_FRAME absent or an inertial frame of the list above is rotated like the states;
+   *  RTN (alias RSW: radial, transverse, normal) and TNW (along the velocity, the orbit
+   *  normal, W x T; 502.0-B-3 Annex A) are rotated by the local axes of the state interpolated at
+   *  the covariance's epoch, C = M C_local M^T with M = diag(A, A) (the frame's rotation rate
+   *  left out of the velocity block). InputError (source, line of META_START, "COV_REF_FRAME")
+   *  for any other frame. */
+  Eigen::Matrix<double, 6, 6> covarianceInTrajectoryAxes(std::size_t index) const;
 };
 
 struct OemFile {

@@ -58,4 +58,16 @@ Jd2 toTcgJd2(const Epoch& t);
 //! division by 1 - L_G is done on the day fraction since T0).
 Epoch fromTcgJd2(const Jd2& tcg);
 
+//! L_B = 1 - dTDB/dTCB [-] and TDB0 [s]: IAU 2006 Resolution B3 (defining constants).
+inline constexpr double kLB = 1.550519768e-8;
+inline constexpr double kTdb0_s = -6.55e-5;
+
+/*! TCB - TDB [s] at t: (L_B (JD_TCB - T0) 86400 - TDB0), i.e. TDB = TCB - L_B (JD_TCB - T0) 86400
+ *  + TDB0 (IAU 2006 Resolution B3; ERFA eraTdbtcb): ~20.3 s in 2025. */
+double tcbMinusTdb_s(const Epoch& t);
+//! TCB as a two-part Julian Date (jd1 = TDB's jd1, jd2 carries the offset).
+Jd2 toTcbJd2(const Epoch& t);
+//! The instant whose TCB reading is `tcb` (inverse of toTcbJd2, exact to ~1e-9 s).
+Epoch fromTcbJd2(const Jd2& tcb);
+
 }  // namespace lnss::timescales
