@@ -2,7 +2,7 @@
 # the CR3BP / ephemeris-model NRHO, sampled trajectories and CCSDS OEM.
 file(GLOB LNSS_ORBIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 lnss_add_module(orbit SOURCES ${LNSS_ORBIT_SOURCES} LINKS lnss::frames lnss::ephem Boost::headers
-                PRIVATE_LINKS LibXml2::LibXml2)
+                PRIVATE_LINKS LibXml2::LibXml2 TBB::tbb)
 # GCC 12 reports -W(maybe-)uninitialized inside Boost.Odeint's stepper copy constructors (a
 # false positive in boost/numeric/odeint/stepper/explicit_error_generic_rk.hpp, instantiated by
 # the files that integrate); silence it there only.

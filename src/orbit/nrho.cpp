@@ -7,7 +7,11 @@
 #include <functional>
 #include <string>
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
@@ -120,24 +124,35 @@ struct Gaps {
   double velocity_mps = 0.0;
 };
 
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
 // Continuity residuals F_k = phi(X_k, t_k -> t_k+1) - X_k+1 and, if wanted, their Jacobian in
-// scaled variables. Unknown order: [X_0 .. X_N-1 | t_0 .. t_N-1] (epochs only if free).
+// scaled variables. Unknown order: [X_0 .. X_N-1 | t_0 .. t_N-1] (epochs only if free). The
+// Jacobian is block-banded (row block k touches patches k, k+1 and their epochs): it is built
+// sparse, 48 or 60 entries per row block, so its size and the solves stay linear in the span.
 Eigen::VectorXd residuals(const EphemerisPointMassModel& m, const std::vector<Patch>& p,
                           double rel, const Vector6d& D, double T_s, bool free_epochs,
-                          Eigen::MatrixXd* J, Gaps* gaps) {
+                          SparseMatrix* J, Gaps* gaps) {
   const int N = static_cast<int>(p.size());
   Eigen::VectorXd F(6 * (N - 1));
-  if (J) J->setZero(6 * (N - 1), free_epochs ? 7 * N : 6 * N);
+  std::vector<Eigen::Triplet<double>> entries;
+  if (J) entries.reserve(static_cast<std::size_t>(N) * (free_epochs ? 54 : 42));
   if (gaps) *gaps = {};
   const Eigen::DiagonalMatrix<double, 6> Dm(D), Dinv(D.cwiseInverse());
-  for (int k = 0; k + 1 < N; ++k) {
-    Vector6d xf;
-    Matrix6d Phi;
+  // The segments are independent: propagated in parallel (TBB), assembled in order (the result
+  // does not depend on the threads).
+  std::vector<Vector6d> ends(static_cast<std::size_t>(std::max(N - 1, 0)));
+  std::vector<Matrix6d> stms(J ? ends.size() : 0);
+  tbb::parallel_for(0, N - 1, [&](int k) {
     if (J) {
-      propagate42(m, p[k].x, p[k].t_s, p[k + 1].t_s, rel, xf, Phi);
+      propagate42(m, p[k].x, p[k].t_s, p[k + 1].t_s, rel, ends[k], stms[k]);
     } else {
-      xf = propagate6(m, p[k].x, p[k].t_s, p[k + 1].t_s, rel);
+      ends[k] = propagate6(m, p[k].x, p[k].t_s, p[k + 1].t_s, rel);
     }
+  });
+  for (int k = 0; k + 1 < N; ++k) {
+    const Vector6d& xf = ends[k];
+    const Matrix6d Phi = J ? stms[k] : Matrix6d::Zero();
     const Vector6d Fk = xf - p[k + 1].x;
     F.segment<6>(6 * k) = Dinv * Fk;
     if (gaps) {
@@ -145,16 +160,41 @@ Eigen::VectorXd residuals(const EphemerisPointMassModel& m, const std::vector<Pa
       gaps->velocity_mps = std::max(gaps->velocity_mps, Fk.tail<3>().norm());
     }
     if (!J) continue;
-    J->block<6, 6>(6 * k, 6 * k) = Dinv * Phi * Dm;
-    J->block<6, 6>(6 * k, 6 * (k + 1)) = -Matrix6d::Identity();
+    const Matrix6d B = Dinv * Phi * Dm;
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) entries.emplace_back(6 * k + i, 6 * k + j, B(i, j));
+      entries.emplace_back(6 * k + i, 6 * (k + 1) + i, -1.0);
+    }
     if (free_epochs) {
       // d phi / d t_end = f(x_f, t_end); d phi / d t_start = -Phi f(x_0, t_start).
-      J->col(6 * N + k + 1).segment<6>(6 * k) = Dinv * derivative(m, xf, p[k + 1].t_s) * T_s;
-      J->col(6 * N + k).segment<6>(6 * k) =
-          -(Dinv * Phi * derivative(m, p[k].x, p[k].t_s)) * T_s;
+      const Vector6d end = Dinv * derivative(m, xf, p[k + 1].t_s) * T_s;
+      const Vector6d start = -(Dinv * Phi * derivative(m, p[k].x, p[k].t_s)) * T_s;
+      for (int i = 0; i < 6; ++i) {
+        entries.emplace_back(6 * k + i, 6 * N + k + 1, end[i]);
+        entries.emplace_back(6 * k + i, 6 * N + k, start[i]);
+      }
     }
   }
+  if (J) {
+    J->resize(6 * (N - 1), free_epochs ? 7 * N : 6 * N);
+    J->setFromTriplets(entries.begin(), entries.end());
+  }
   return F;
+}
+
+// The minimum-norm solution y of A y = b for a wide A of full row rank: y = A^T (A A^T)^-1 b,
+// with A A^T (block-banded here) factorised by a sparse LDL^T (Eigen SimplicialLDLT, AMD
+// ordering): linear in the number of patches where a dense QR or complete orthogonal
+// decomposition is cubic. Falls back to the dense complete orthogonal decomposition when the
+// factorisation fails (rank-deficient constraints).
+Eigen::VectorXd minimumNormSolve(const SparseMatrix& A, const Eigen::VectorXd& b) {
+  const SparseMatrix AAt = A * A.transpose();
+  const Eigen::SimplicialLDLT<SparseMatrix> ldlt(AAt);
+  if (ldlt.info() == Eigen::Success) {
+    const Eigen::VectorXd w = ldlt.solve(b);
+    if (ldlt.info() == Eigen::Success && w.allFinite()) return A.transpose() * w;
+  }
+  return Eigen::MatrixXd(A).completeOrthogonalDecomposition().solve(b);
 }
 
 std::vector<Patch> applyStep(const std::vector<Patch>& p, const Eigen::VectorXd& dz,
@@ -234,6 +274,20 @@ struct NewtonResult {
 using ExtraConstraints =
     std::function<void(const std::vector<Patch>&, Eigen::VectorXd& G, Eigen::MatrixXd& C)>;
 
+// [J; C]: the sparse continuity Jacobian with the (few, dense-stored) extra constraint rows.
+SparseMatrix stackRows(const SparseMatrix& J, const Eigen::MatrixXd& C) {
+  std::vector<Eigen::Triplet<double>> e;
+  e.reserve(static_cast<std::size_t>(J.nonZeros()) + 8 * static_cast<std::size_t>(C.rows()));
+  for (int k = 0; k < J.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(J, k); it; ++it) e.emplace_back(it.row(), it.col(), it.value());
+  for (Eigen::Index i = 0; i < C.rows(); ++i)
+    for (Eigen::Index j = 0; j < C.cols(); ++j)
+      if (C(i, j) != 0.0) e.emplace_back(J.rows() + i, j, C(i, j));
+  SparseMatrix out(J.rows() + C.rows(), J.cols());
+  out.setFromTriplets(e.begin(), e.end());
+  return out;
+}
+
 // Weighted minimum-norm Newton on the continuity of `p` (and `extra`, if given), with
 // backtracking (the best of up to 8 halvings is taken).
 NewtonResult solveMultipleShooting(const EphemerisPointMassModel& m, std::vector<Patch>& p,
@@ -243,7 +297,7 @@ NewtonResult solveMultipleShooting(const EphemerisPointMassModel& m, std::vector
   const double rel = settings.integration_relative_tolerance;
   const bool free = settings.free_epochs;
   NewtonResult r;
-  auto evaluate = [&](const std::vector<Patch>& q, Eigen::MatrixXd& J, Gaps& g) {
+  auto evaluate = [&](const std::vector<Patch>& q, SparseMatrix& J, Gaps& g) {
     Eigen::VectorXd F = residuals(m, q, rel, D, T_s, free, &J, &g);
     if (!extra) return F;
     Eigen::VectorXd G;
@@ -251,16 +305,14 @@ NewtonResult solveMultipleShooting(const EphemerisPointMassModel& m, std::vector
     extra(q, G, C);
     Eigen::VectorXd FG(F.size() + G.size());
     FG << F, G;
-    Eigen::MatrixXd JC(J.rows() + C.rows(), J.cols());
-    JC << J, C;
-    J = std::move(JC);
+    J = stackRows(J, C);
     return FG;
   };
   const auto extraMax = [&](const Eigen::VectorXd& FG) {
     const Eigen::Index n_extra = FG.size() - 6 * (static_cast<Eigen::Index>(p.size()) - 1);
     return n_extra > 0 ? FG.tail(n_extra).cwiseAbs().maxCoeff() : 0.0;
   };
-  Eigen::MatrixXd J;
+  SparseMatrix J;
   Eigen::VectorXd F = evaluate(p, J, r.gaps);
   for (int it = 0;; ++it) {
     r.iterations = it;
@@ -273,17 +325,16 @@ NewtonResult solveMultipleShooting(const EphemerisPointMassModel& m, std::vector
     }
     if (it == settings.max_iterations) return r;
     // dz = W^-1 y with y the minimum-norm solution of (J W^-1) y = -F.
-    const Eigen::MatrixXd Jw = J * weight.cwiseInverse().asDiagonal();
-    const Eigen::VectorXd dz =
-        weight.cwiseInverse().cwiseProduct(Jw.completeOrthogonalDecomposition().solve(-F));
+    const SparseMatrix Jw = J * weight.cwiseInverse().asDiagonal();
+    const Eigen::VectorXd dz = weight.cwiseInverse().cwiseProduct(minimumNormSolve(Jw, -F));
     double lambda = 1.0, best_norm = INFINITY;
     std::vector<Patch> best;
-    Eigen::MatrixXd best_J;
+    SparseMatrix best_J;
     Eigen::VectorXd best_F;
     Gaps best_gaps;
     for (int ls = 0; ls < 8; ++ls, lambda *= 0.5) {
       std::vector<Patch> trial = applyStep(p, dz, lambda, D, T_s, free);
-      Eigen::MatrixXd J_trial;
+      SparseMatrix J_trial;
       Gaps g;
       Eigen::VectorXd F_trial = evaluate(trial, J_trial, g);
       if (!F_trial.allFinite()) continue;
@@ -379,8 +430,9 @@ int holdBands(const EphemerisPointMassModel& m, std::vector<Patch>& p, const std
                            std::to_string(outer) + " steps (worst " + std::to_string(worst) +
                            " half-bands beyond the target)");
     }
-    Eigen::MatrixXd J;
-    residuals(m, p, s.integration_relative_tolerance, D, T_s, true, &J, nullptr);
+    SparseMatrix Js;
+    residuals(m, p, s.integration_relative_tolerance, D, T_s, true, &Js, nullptr);
+    Eigen::MatrixXd J(Js);
     {
       Eigen::VectorXd G;
       Eigen::MatrixXd R;
