@@ -51,6 +51,7 @@ find_package(CGAL REQUIRED)
 find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
 find_package(LibXml2 REQUIRED)  # the XML form of CCSDS OEM (orbit/oem_xml.cpp)
+find_package(HDF5 REQUIRED COMPONENTS C)  # columnar timeline output (visibility/hdf5_output.cpp)
 find_package(MPI REQUIRED COMPONENTS CXX)  # OpenMPI: lnss study across ranks
 
 include(cmake/lnss.cmake)

@@ -30,6 +30,11 @@ class VisibilityCommand final : public Subcommand {
                   "also report every metric for these transmit-power offsets [dB] (e.g. -2 2)");
     c->add_option("--duration-days", duration_days_, "span [days] (default: the scene's)")->check(CLI::PositiveNumber);
     c->add_option("--step-s", step_s_, "grid step [s] (default: the scene's)")->check(CLI::PositiveNumber);
+    c->add_option("--format", format_,
+                  "csv (default: schedule.csv, intervals.csv, timeline.csv), hdf5 (one columnar DIR/observation.h5 "
+                  "for numpy, pandas, MATLAB), hdf5-deflate (the same, shuffled and deflated: half the size, slower) or both "
+                  "(csv and hdf5)")
+        ->check(CLI::IsMember({"csv", "hdf5", "hdf5-deflate", "both"}));
     c->add_option("--data-dir", data_dirs_, "extra folders to resolve the scene's relative paths");
     return c;
   }
@@ -59,7 +64,11 @@ class VisibilityCommand final : public Subcommand {
     }
     extra["stage_times_s"]["total_command"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    const nlohmann::json summary = pipeline::writeObservation(obs, out_, /*with_schedule=*/true, extra);
+    const pipeline::ObservationFiles files = format_ == "hdf5"           ? pipeline::ObservationFiles::Hdf5
+                                             : format_ == "hdf5-deflate" ? pipeline::ObservationFiles::Hdf5Compressed
+                                             : format_ == "both"         ? pipeline::ObservationFiles::CsvAndHdf5
+                                                                         : pipeline::ObservationFiles::Csv;
+    const nlohmann::json summary = pipeline::writeObservation(obs, out_, /*with_schedule=*/true, extra, files);
     std::cout << nlohmann::json{{"satellite", name},
                                 {"visible_ge1_percent", summary["visible_ge1_percent"]},
                                 {"visible_ge4_percent", summary["visible_ge4_percent"]},
@@ -71,7 +80,7 @@ class VisibilityCommand final : public Subcommand {
   }
 
  private:
-  std::string scene_, out_, satellite_, engine_ = "embree";
+  std::string scene_, out_, satellite_, engine_ = "embree", format_ = "csv";
   double power_offset_db_ = 0.0, duration_days_ = 0.0, step_s_ = 0.0;
   std::vector<double> sensitivity_db_;
   std::vector<std::string> data_dirs_;

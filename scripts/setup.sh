@@ -30,6 +30,7 @@ PACKAGES=(
   libcli11-dev             # command line
   nlohmann-json3-dev       # JSON outputs
   libxml2-dev              # the XML form of CCSDS OEM
+  libhdf5-dev python3-h5py  # columnar timeline output (--format hdf5) and its test
   zlib1g-dev               # gzipped RINEX
   libssl-dev               # SHA-256 of every loaded input (provenance)
   libembree-dev libtbb-dev  # Embree 3 ray queries, TBB threads

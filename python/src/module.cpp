@@ -358,17 +358,16 @@ py::array scheduleArray(const ObservationHandle& o) {
 py::array intervalsArray(const ObservationHandle& o) {
   const visibility::Timeline& tl = o.tl();
   std::vector<IntervalRecord> v;
-  for (std::size_t k = 0; k < tl.sats.size(); ++k)
-    for (const visibility::Interval& i : tl.access[k].intervals()) {
-      IntervalRecord r{};
-      r.prn = static_cast<std::int16_t>(tl.sats[k].prn);
-      copyText(r.block, gnss::toString(tl.sats[k].block));
-      copyText(r.system, gnss::toString(tl.sats[k].system));
-      r.start_t_s = i.start_s;
-      r.stop_t_s = i.stop_s;
-      r.duration_s = i.duration_s();
-      v.push_back(r);
-    }
+  for (const visibility::IntervalRow& i : visibility::intervalRows(tl)) {
+    IntervalRecord r{};
+    r.prn = static_cast<std::int16_t>(i.prn);
+    copyText(r.block, gnss::toString(i.block));
+    copyText(r.system, gnss::toString(i.system));
+    r.start_t_s = i.start_t_s;
+    r.stop_t_s = i.stop_t_s;
+    r.duration_s = i.duration_s;
+    v.push_back(r);
+  }
   return ownedArray(std::move(v));
 }
 

@@ -55,12 +55,14 @@ nlohmann::json Observation::toJson() const {
 }
 
 nlohmann::json writeObservation(const Observation& obs, const std::filesystem::path& dir, bool with_schedule,
-                                const nlohmann::json& extra) {
+                                const nlohmann::json& extra, ObservationFiles files) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir.string(), 0, "--out", "a folder that can be created", ec.message());
   const auto t0 = std::chrono::steady_clock::now();
-  visibility::writeTimelineFiles(obs.timeline, dir, with_schedule);
+  if (files == ObservationFiles::Csv || files == ObservationFiles::CsvAndHdf5) visibility::writeTimelineFiles(obs.timeline, dir, with_schedule);
+  if (files != ObservationFiles::Csv)
+    visibility::writeTimelineHdf5(obs.timeline, dir / "observation.h5", with_schedule, files == ObservationFiles::Hdf5Compressed);
   nlohmann::json j = obs.toJson();
   j.update(extra, /*merge_objects=*/true);
   j["stage_times_s"]["output"] = secondsSince(t0);

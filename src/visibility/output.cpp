@@ -180,23 +180,30 @@ std::string scheduleCsv(const Timeline& tl) {
   return o;
 }
 
+std::vector<IntervalRow> intervalRows(const Timeline& tl) {
+  std::vector<IntervalRow> out;
+  for (std::size_t k = 0; k < tl.sats.size(); ++k)
+    for (const Interval& i : tl.access[k].intervals())
+      out.push_back({tl.sats[k].prn, tl.sats[k].block, tl.sats[k].system, i.start_s, i.stop_s, i.duration_s()});
+  return out;
+}
+
 std::string intervalsCsv(const Timeline& tl) {
   std::string o = "prn,block,start_utc,stop_utc,start_t_s,stop_t_s,duration_s,system\n";
-  for (std::size_t k = 0; k < tl.sats.size(); ++k)
-    for (const Interval& i : tl.access[k].intervals()) {
-      put(o, tl.sats[k].prn);
-      o += ',';
-      o += gnss::toString(tl.sats[k].block);
-      o += ',' + utcAt(tl, i.start_s) + ',' + utcAt(tl, i.stop_s) + ',';
-      put(o, i.start_s);
-      o += ',';
-      put(o, i.stop_s);
-      o += ',';
-      put(o, i.duration_s());
-      o += ',';
-      o += gnss::toString(tl.sats[k].system);
-      o += '\n';
-    }
+  for (const IntervalRow& r : intervalRows(tl)) {
+    put(o, r.prn);
+    o += ',';
+    o += gnss::toString(r.block);
+    o += ',' + utcAt(tl, r.start_t_s) + ',' + utcAt(tl, r.stop_t_s) + ',';
+    put(o, r.start_t_s);
+    o += ',';
+    put(o, r.stop_t_s);
+    o += ',';
+    put(o, r.duration_s);
+    o += ',';
+    o += gnss::toString(r.system);
+    o += '\n';
+  }
   return o;
 }
 

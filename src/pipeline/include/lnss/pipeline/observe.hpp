@@ -66,10 +66,14 @@ struct Observation {
 Observation observe(const Environment& env, const SharedGeometry& geometry, const std::string& satellite,
                     const orbit::Trajectory& trajectory, const RunSpan& span, const ObserveSettings& settings = {});
 
-/*! DIR/intervals.csv, DIR/timeline.csv, DIR/schedule.csv (with_schedule) and last
- *  DIR/summary.json (obs.toJson() with `extra` merged in), each through a temporary name and a
- *  rename. Creates DIR. Returns the summary written. */
+//! Which files hold the timeline: the CSVs, one columnar HDF5 file, or both.
+enum class ObservationFiles { Csv, Hdf5, CsvAndHdf5, Hdf5Compressed };
+
+/*! DIR/intervals.csv, DIR/timeline.csv, DIR/schedule.csv (with_schedule) and/or DIR/observation.h5
+ *  (visibility::writeTimelineHdf5), and last DIR/summary.json (obs.toJson() with `extra` merged
+ *  in), each through a temporary name and a rename. Creates DIR. Returns the summary. */
 nlohmann::json writeObservation(const Observation& obs, const std::filesystem::path& dir, bool with_schedule,
-                                const nlohmann::json& extra = nlohmann::json::object());
+                                const nlohmann::json& extra = nlohmann::json::object(),
+                                ObservationFiles files = ObservationFiles::Csv);
 
 }  // namespace lnss::pipeline

@@ -259,6 +259,24 @@ double quantize(double v, int decimals);
 //! schedule-range values (how schedule.csv writes its columns).
 void appendFixed(std::string& out, double v, int decimals);
 
+/*! The timeline as one HDF5 file (`--format hdf5`): compound datasets /schedule (with_schedule:
+ *  t_s, epoch, prn, block, system, visible and the link columns, the values schedule.csv
+ *  holds), /intervals (prn, block, system, start_t_s, stop_t_s, duration_s) and /timeline (t_s,
+ *  visible_count, unblocked_count, empty_cause); file attributes format (kHdf5Format),
+ *  schedule_format, start_utc, step_s. Chunked; `compress`: shuffled and deflated (level 1).
+ *  Written to a temporary name and renamed. InputError naming the file if it cannot be written. */
+void writeTimelineHdf5(const Timeline& tl, const std::filesystem::path& file, bool with_schedule, bool compress = false);
+inline constexpr const char* kHdf5Format = "lnss-observation-h5/1";
+
+//! One access interval of one satellite (a row of intervals.csv), satellites in order, then time.
+struct IntervalRow {
+  int prn = 0;
+  gnss::GpsBlock block = gnss::GpsBlock::IIR;
+  gnss::GnssSystem system = gnss::GnssSystem::Gps;
+  double start_t_s = 0.0, stop_t_s = 0.0, duration_s = 0.0;
+};
+std::vector<IntervalRow> intervalRows(const Timeline& tl);
+
 std::string scheduleCsv(const Timeline& tl);
 std::string intervalsCsv(const Timeline& tl);
 std::string timelineCsv(const Timeline& tl);
