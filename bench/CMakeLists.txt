@@ -16,7 +16,7 @@ target_include_directories(bench_occlusion PRIVATE ${PROJECT_SOURCE_DIR}/tests/s
 
 # A full 61-day visibility timeline per paper orbit, by stage (tables, timeline, outputs).
 add_executable(bench_visibility bench_visibility.cpp)
-target_link_libraries(bench_visibility PRIVATE lnss::pipeline benchmark::benchmark)
+target_link_libraries(bench_visibility PRIVATE lnss::pipeline TBB::tbb benchmark::benchmark)
 target_compile_definitions(bench_visibility PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One 61-day timing-filter run (87,840 steps), synthetic 5-10 satellite pattern with outages.

@@ -8,6 +8,9 @@
 // The LNSS propagation (bench_orbit) is done once, outside the timings. Counters: lines of
 // sight per second (grid + refinement) and the share of each stage.
 //
+// BM_Roofline61d (issue 20): each stage's lines of sight per second against the analytic floor
+// measured in the same run.
+//
 //   build/bin/bench_visibility --benchmark_format=json --benchmark_out=vis.json
 #include <benchmark/benchmark.h>
 
@@ -15,6 +18,10 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <vector>
 
 #include "paper_orbits.hpp"
 
@@ -64,6 +71,89 @@ void BM_Timeline61d(benchmark::State& st) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_Timeline61d)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+
+// The floor: the same number of lines of sight as the orbit's grid (epochs x satellites) tested
+// against an analytic Earth and Moon (two spheres: the segment's closest approach to each centre
+// against its radius), structure of arrays, the loop vectorised by the compiler, over all the
+// threads TBB has (the same as the timeline's). Synthetic segments (LNSS near the Moon, GPS on a
+// 26 600 km shell about an Earth 384 400 km away): the analytic test costs the same whatever the
+// geometry, so this is the rate no visibility stage can beat on this machine.
+double analyticFloorLosPerS(std::size_t n) {
+  std::vector<double> ax(n), ay(n), az(n), bx(n), by(n), bz(n);
+  std::uint64_t x = 0x9E3779B97F4A7C15ull;
+  auto u = [&] {  // splitmix64 in [-1, 1)
+    x += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = x;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    ax[i] = 384.4e6 + 3e6 * u(); ay[i] = 3e6 * u(); az[i] = 3e6 * u();
+    bx[i] = 26.6e6 * u(); by[i] = 26.6e6 * u(); bz[i] = 26.6e6 * u();
+  }
+  std::vector<std::uint8_t> blocked(n);
+  const double re2 = 6378137.0 * 6378137.0, rm2 = 1737400.0 * 1737400.0, mx = 384.4e6;
+  auto kernel = [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double dx = bx[i] - ax[i], dy = by[i] - ay[i], dz = bz[i] - az[i];
+      const double dd = dx * dx + dy * dy + dz * dz;
+      // Earth at the origin, Moon at (mx, 0, 0): t of closest approach clamped to [0, 1].
+      double te = -(ax[i] * dx + ay[i] * dy + az[i] * dz) / dd;
+      te = te < 0.0 ? 0.0 : te > 1.0 ? 1.0 : te;
+      const double ex = ax[i] + te * dx, ey = ay[i] + te * dy, ez = az[i] + te * dz;
+      double tm = -((ax[i] - mx) * dx + ay[i] * dy + az[i] * dz) / dd;
+      tm = tm < 0.0 ? 0.0 : tm > 1.0 ? 1.0 : tm;
+      const double qx = ax[i] - mx + tm * dx, qy = ay[i] + tm * dy, qz = az[i] + tm * dz;
+      blocked[i] = static_cast<std::uint8_t>((ex * ex + ey * ey + ez * ez < re2) | ((qx * qx + qy * qy + qz * qz < rm2) << 1));
+    }
+  };
+  double best = 0.0;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) { kernel(r.begin(), r.end()); });
+    benchmark::DoNotOptimize(blocked.data());
+    best = std::max(best, static_cast<double>(n) / since(t0));
+  }
+  return best;
+}
+
+// The roofline: per stage, lines of sight per second against the analytic floor measured in
+// the same run (same machine, same threads). grid_los = epochs x satellites; the geometry stage
+// (lines, link budgets, occlusion on the grid) and the whole timeline (+ event refinement,
+// metrics) and the timeline with its outputs, each as a rate and as a fraction of the floor.
+void BM_Roofline61d(benchmark::State& st) {
+  OrbitSetup& s = setup(static_cast<int>(st.range(0)));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lnss_bench_roofline";
+  const pipeline::SharedGeometry geo = pipeline::prepareGeometry(*s.env, *s.bodies, pipeline::OcclusionEngine::Embree, s.span);
+  double geometry = 0, timeline = 0, outputs = 0, grid = 0, all = 0, floor = 0;
+  for (auto _ : st) {
+    auto t0 = std::chrono::steady_clock::now();
+    const pipeline::Observation obs = pipeline::observe(*s.env, geo, s.name, *s.traj, s.span);
+    timeline += since(t0);
+    geometry += obs.timeline.times.geometry_s;
+    grid = static_cast<double>(obs.timeline.epochs) * static_cast<double>(obs.timeline.sats.size());
+    all = static_cast<double>(obs.timeline.lines_of_sight);
+    t0 = std::chrono::steady_clock::now();
+    pipeline::writeObservation(obs, dir, /*with_schedule=*/true);
+    outputs += since(t0);
+    floor = std::max(floor, analyticFloorLosPerS(static_cast<std::size_t>(grid)));
+  }
+  const double n = static_cast<double>(st.iterations());
+  st.SetLabel(kPaperOrbits[st.range(0)]);
+  st.counters["threads"] = static_cast<double>(tbb::this_task_arena::max_concurrency());
+  st.counters["grid_los"] = grid;
+  st.counters["floor_los_per_s"] = floor;
+  st.counters["geometry_los_per_s"] = grid / (geometry / n);
+  st.counters["timeline_los_per_s"] = grid / (timeline / n);
+  st.counters["with_outputs_los_per_s"] = grid / ((timeline + outputs) / n);
+  st.counters["geometry_of_floor"] = grid / (geometry / n) / floor;
+  st.counters["timeline_of_floor"] = grid / (timeline / n) / floor;
+  st.counters["with_outputs_of_floor"] = grid / ((timeline + outputs) / n) / floor;
+  st.counters["refinement_los"] = all - grid;
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_Roofline61d)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
 }  // namespace
 
