@@ -41,3 +41,8 @@ target_compile_definitions(bench_navigation PRIVATE LNSS_SOURCE_DIR="${PROJECT_S
 add_executable(bench_coverage bench_coverage.cpp)
 target_link_libraries(bench_coverage PRIVATE lnss::pipeline benchmark::benchmark)
 target_compile_definitions(bench_coverage PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Orbit-family sweep throughput: lnss study over an [[lnss_family]] of 16 ELFOs (orbits/min).
+add_executable(bench_sweep bench_sweep.cpp)
+target_link_libraries(bench_sweep PRIVATE lnss::study benchmark::benchmark)
+target_compile_definitions(bench_sweep PRIVATE LNSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

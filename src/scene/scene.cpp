@@ -724,6 +724,83 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
       }
     }
   }
+  // [[lnss_family]]: a sweep of Keplerian orbits (issue 20): every element given as a number or
+  // an array of numbers; the family is their Cartesian product (the last key varying fastest),
+  // each a keplerian [[lnss]] named NAME, then "_<key><value>" for every swept key (e.g.
+  // ELFO_e0.6_i57), at most 1000 orbits.
+  if (const toml::node* n = top.get("lnss_family")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) {
+      top.problem("lnss_family", n, "an array of tables [[lnss_family]]");
+    } else {
+      std::size_t i = 0;
+      for (const toml::node& e : *arr) {
+        const toml::table& ft = *e.as_table();
+        const std::string where = "lnss_family[" + std::to_string(i++) + "]";
+        TableReader f(ft, where, name, problems);
+        const std::string prefix = f.requireString("name", "a name prefix such as \"ELFO\"");
+        struct Axis {
+          const char* key;
+          const char* tag;
+          std::vector<double> values;
+        };
+        std::vector<Axis> axes;
+        bool ok = true;
+        for (const auto& [key, tag] : {std::pair{"semi_major_axis_km", "a"}, std::pair{"altitude_km", "alt"},
+                                       std::pair{"eccentricity", "e"}, std::pair{"inclination_deg", "i"},
+                                       std::pair{"arg_periapsis_deg", "w"}, std::pair{"raan_deg", "raan"},
+                                       std::pair{"mean_anomaly_deg", "M"}}) {
+          const toml::node* v = f.get(key);
+          const toml::array* va = v ? v->as_array() : nullptr;
+          if (!va) continue;
+          Axis ax{key, tag, {}};
+          for (const toml::node& x : *va) {
+            const auto d = x.value<double>();
+            if (!d) {
+              f.problem(key, &x, "numbers (one value, or an array of values to sweep)", "an entry is not a number");
+              ok = false;
+              break;
+            }
+            ax.values.push_back(*d);
+          }
+          if (ax.values.empty()) {
+            f.problem(key, v, "a non-empty array of values to sweep");
+            ok = false;
+          }
+          axes.push_back(std::move(ax));
+        }
+        for (const char* k : {"frame", "epoch", "orbit"}) f.get(k);  // read below, per orbit
+        f.finish();
+        std::size_t count = 1;
+        for (const Axis& ax : axes) count *= std::max<std::size_t>(ax.values.size(), 1);
+        if (count > 1000) {
+          f.problem("name", ft.get("name"), "a family of at most 1000 orbits (the product of the swept arrays)", "got " + std::to_string(count));
+          ok = false;
+        }
+        if (!ok) continue;
+        for (std::size_t k = 0; k < count; ++k) {
+          toml::table t = ft;
+          std::string orbit_name = prefix;
+          std::size_t rest = k;
+          for (std::size_t a = axes.size(); a-- > 0;) {  // the last key fastest
+            const Axis& ax = axes[a];
+            const double v = ax.values[rest % ax.values.size()];
+            rest /= ax.values.size();
+            t.insert_or_assign(ax.key, v);
+          }
+          for (const Axis& ax : axes) {
+            char buf[48];
+            std::snprintf(buf, sizeof buf, "_%s%g", ax.tag, t[ax.key].value<double>().value_or(0.0));
+            orbit_name += buf;
+          }
+          t.insert_or_assign("orbit", "keplerian");
+          t.insert_or_assign("name", orbit_name);
+          TableReader r(t, where, name, problems);
+          readLnss(r, s.scenario, s.lnss.emplace_back(), base_dir, data_dirs);
+        }
+      }
+    }
+  }
   if (const toml::node* n = top.get("users")) {
     const toml::array* arr = n->as_array();
     if (!arr || !arr->is_array_of_tables()) {

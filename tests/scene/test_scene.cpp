@@ -283,3 +283,32 @@ TEST(SceneSchema, WalkerConstellationsExpandIntoKeplerianSatellites) {
   const InputError e = parseError(bad);
   EXPECT_NE(std::string(e.what()).find("planes"), std::string::npos) << e.what();
 }
+
+// Oracle: the family's definition (the Cartesian product of the swept arrays, the last key
+// fastest, names NAME_<key><value>): 2 x 3 orbits with the elements they name.
+TEST(SceneSchema, OrbitFamiliesExpandIntoTheProductOfTheSweptElements) {
+  std::string text = minimal();
+  text += "\n[[lnss_family]]\nname = \"F\"\nsemi_major_axis_km = 9750.5\neccentricity = [0.6, 0.7]\n"
+          "inclination_deg = [50.0, 57.0, 63.5]\narg_periapsis_deg = 90.0\nraan_deg = 0.0\nmean_anomaly_deg = 0.0\n";
+  const SceneSettings s = parseScene(text, "f.toml", ".");
+  std::vector<const LnssSatellite*> f;
+  for (const LnssSatellite& o : s.lnss)
+    if (o.name.rfind("F_", 0) == 0) f.push_back(&o);
+  ASSERT_EQ(f.size(), 6u);
+  EXPECT_EQ(f[0]->name, "F_e0.6_i50");
+  EXPECT_EQ(f[4]->name, "F_e0.7_i57");
+  const auto& k = std::get<KeplerianOrbit>(f[4]->orbit);
+  EXPECT_NEAR(k.eccentricity, 0.7, 1e-15);
+  EXPECT_NEAR(k.inclination_rad / lnss::units::kDegree, 57.0, 1e-12);
+  EXPECT_NEAR(k.semi_major_axis_m, 9750.5e3, 1e-6);
+  std::string empty = text;
+  empty.replace(empty.find("[0.6, 0.7]"), 10, "[]");
+  EXPECT_NE(std::string(parseError(empty).what()).find("eccentricity"), std::string::npos);
+  std::string many = minimal() + "\n[[lnss_family]]\nname = \"G\"\nsemi_major_axis_km = 9750.5\neccentricity = [";
+  for (int i = 0; i < 40; ++i) many += (i ? ", " : "") + std::to_string(0.01 * i);
+  many += "]\ninclination_deg = [";
+  for (int i = 0; i < 30; ++i) many += (i ? ", " : "") + std::to_string(40.0 + i);
+  many += "]\narg_periapsis_deg = 90.0\nraan_deg = 0.0\nmean_anomaly_deg = 0.0\n";
+  const InputError e = parseError(many);  // 1200 orbits
+  EXPECT_NE(std::string(e.what()).find("at most 1000"), std::string::npos) << e.what();
+}
