@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -229,6 +230,8 @@ bool looksLikeXml(std::string_view text) {
 }
 
 OemFile parseOemXml(std::string_view text, const std::string& source) {
+  if (text.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw InputError(source, 0, "XML", "an XML file under 2 GiB (libxml2's in-memory limit)", "got " + std::to_string(text.size()) + " bytes");
   xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
   if (!ctxt) throw InputError(source, 0, "XML", "memory for an XML parser");
   xmlDocPtr doc = xmlCtxtReadMemory(ctxt, text.data(), static_cast<int>(text.size()), source.c_str(), nullptr,
