@@ -79,8 +79,9 @@ web_deps() {
   # which ships npm and conflicts with Debian's npm package).
   if ! command -v npm > /dev/null; then
     as_root apt-get update -qq
-    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs npm
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs npm || true
   fi
+  command -v node > /dev/null || { echo "setup: no node/npm: the 3D viewer will lack CesiumJS" >&2; return 0; }
   local want have
   want=$(node -p "require('./web/package.json').dependencies.cesium")
   have=$(node -p "try { require('./web/node_modules/cesium/package.json').version } catch (e) { '' }")
@@ -88,7 +89,10 @@ web_deps() {
     echo "setup: CesiumJS $have present (web/node_modules)"
   else
     echo "setup: npm ci --prefix web (CesiumJS $want for the 3D viewer)"
-    npm ci --prefix web --no-audit --no-fund --loglevel=error
+    # Without the npm registry the rest still builds and runs: the viewer page is written
+    # without Cesium (with a warning) and its headless-Chromium test skips.
+    npm ci --prefix web --no-audit --no-fund --loglevel=error ||
+      echo "setup: npm ci failed (no npm registry?): the 3D viewer will lack CesiumJS" >&2
   fi
 }
 
