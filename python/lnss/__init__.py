@@ -47,7 +47,7 @@ __all__ = [
     "__version__", "Epoch", "Scene", "Trajectory", "Observation", "FilterResult", "ProperTime",
     "Error", "InputError", "UsageError", "CoverageError", "NumericalError",
     "load_scene", "states", "propagate", "read_oem", "write_orbits", "visibility", "filter",
-    "study", "proper_time", "navigate", "coverage", "SITE_METRICS", "FRAMES", "TIME_SCALES",
+    "study", "proper_time", "navigate", "coverage", "render", "SITE_METRICS", "FRAMES", "TIME_SCALES",
 ]
 
 #: Frame names accepted by states() (pipeline::outputFrameAbout; "ICRF" means ICRF axes about
@@ -363,3 +363,26 @@ def coverage(scene: Scene, *, terrain: str = "sphere"):
     for name, _ in dtype[1:]:
         out[name] = cols[name]
     return summary, out
+
+
+def render(scene: Scene, utc: str, *, width: int = 1280, height: int = 720, view: str = "snapshot",
+           satellite: str = "", samples: int = 4, earth_texture: Optional[str] = None,
+           moon_texture: Optional[str] = None) -> _np.ndarray:
+    """``lnss render`` as an image: one picture of the scene at ``utc`` (UTC, ISO 8601), drawn
+    off-screen (OSMesa) by render::SceneViews, as the CLI draws it.
+
+    Args:
+        view: snapshot (default), lnss, orbits, nrho-rotating or gps-shell.
+        satellite: the LNSS satellite (default: the first; nrho-rotating: the first NRHO).
+        samples: MSAA samples; earth_texture, moon_texture: equirectangular maps or "none"
+            (default: Debian's xplanet and openuniverse maps).
+
+    Returns:
+        an (height, width, 4) uint8 RGBA array, rows top to bottom (matplotlib's imshow order).
+    """
+    kw = {}
+    if earth_texture is not None:
+        kw["earth_texture"] = str(earth_texture)
+    if moon_texture is not None:
+        kw["moon_texture"] = str(moon_texture)
+    return _lnss._render(scene, utc, int(width), int(height), view, satellite, int(samples), **kw)

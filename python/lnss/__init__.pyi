@@ -184,3 +184,7 @@ def navigate(scene: Scene, satellite: str = "LNSS", *, clock: str = "CSAC", m: i
 
 SITE_METRICS: tuple[str, ...]
 def coverage(scene: Scene, *, terrain: Literal["sphere", "dem"] = "sphere") -> tuple[dict[str, Any], np.ndarray]: ...
+def render(scene: Scene, utc: str, *, width: int = 1280, height: int = 720,
+           view: Literal["snapshot", "lnss", "orbits", "nrho-rotating", "gps-shell"] = "snapshot",
+           satellite: str = "", samples: int = 4, earth_texture: Optional[str] = None,
+           moon_texture: Optional[str] = None) -> np.ndarray: ...

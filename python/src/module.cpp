@@ -30,6 +30,11 @@
 #include "lnss/orbit/oem.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/pipeline/coverage.hpp"
+#include "lnss/render/figures.hpp"
+#include "lnss/render/font.hpp"
+#include "lnss/render/image.hpp"
+#include "lnss/render/renderer.hpp"
+#include "lnss/render/views.hpp"
 #include "lnss/pipeline/navigate.hpp"
 #include "lnss/pipeline/pipeline.hpp"
 #include "lnss/study/study.hpp"
@@ -555,6 +560,29 @@ CoverageHandle coverageOf(const ScenePtr& scene, const std::string& terrain) {
   });
 }
 
+// `lnss render`'s steps (cli/render_command.cpp) for one picture, as an (H, W, 4) RGBA array:
+// the OSMesa context is made, used and destroyed on the worker thread (contexts are per thread).
+py::array renderImage(const ScenePtr& scene, const std::string& utc, int width, int height, const std::string& view,
+                      const std::string& satellite, int samples, const std::string& earth_texture, const std::string& moon_texture) {
+  const render::View v = render::viewFromString(view);
+  const Epoch t0 = Epoch::parse(utc, TimeScale::UTC);
+  render::Image img = runInterruptible([=] {
+    render::Renderer renderer({width, height, samples});
+    const render::Font font(render::findFont());
+    const scene::LnssSatellite& sat = render::viewSatellite(scene->settings(), v, satellite);
+    render::ViewSettings vs;
+    vs.width_px = width;
+    vs.height_px = height;
+    vs.earth_texture = earth_texture;
+    vs.moon_texture = moon_texture;
+    render::SceneViews views(*scene->env, scene->shapes(), vs);
+    views.prepare(v, sat, t0, t0);
+    return render::renderFigure(renderer, font, views.figure(t0));
+  });
+  const py::ssize_t h = img.height, w = img.width;
+  return ownedArray(std::move(img.rgba), {h, w, 4});
+}
+
 Epoch toEpoch(const py::handle& h, TimeScale scale) {
   if (py::isinstance<Epoch>(h)) return h.cast<Epoch>();
   return Epoch::parse(h.cast<std::string>(), scale);
@@ -884,6 +912,10 @@ PYBIND11_MODULE(_lnss, m) {
           return py::make_tuple(toPython(h.summary), columns);
         },
         py::arg("scene"), py::arg("terrain") = "sphere");
+
+  m.def("_render", &renderImage, py::arg("scene"), py::arg("utc"), py::arg("width") = 1280, py::arg("height") = 720,
+        py::arg("view") = "snapshot", py::arg("satellite") = "", py::arg("samples") = 4,
+        py::arg("earth_texture") = render::kDefaultEarthTexture, py::arg("moon_texture") = render::kDefaultMoonTexture);
 
   m.def("_abandoned_workers", &abandonedCount, "Interrupted calls whose worker thread has not been joined yet.");
   m.def("_join_abandoned", &joinAbandoned, "Waits for the worker threads of interrupted calls (run at exit).");

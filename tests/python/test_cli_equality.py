@@ -224,3 +224,20 @@ def test_coverage_equals_cli_summary_and_sites_csv(tmp_path):
     with pytest.raises(lnss.InputError) as e:
         lnss.coverage(scene, terrain="dem")
     assert e.value.field == "shapes.moon"
+
+
+def test_render_equals_cli_png(tmp_path):
+    """lnss.render against `lnss render` on scenes/elfo.toml at 06:00 UTC (the README's picture,
+    320 x 180): the PNG the CLI writes, decoded by matplotlib, equals the array pixel for pixel
+    (the same SceneViews figure on the same OSMesa rasteriser)."""
+    mpimg = pytest.importorskip("matplotlib.image")
+    scene = lnss.load_scene(SCENES / "elfo.toml")
+    img = lnss.render(scene, "2025-11-09T06:00:00", width=320, height=180)
+    assert img.shape == (180, 320, 4) and img.dtype == np.uint8
+    png = tmp_path / "r.png"
+    run_cli("render", "--scene", SCENES / "elfo.toml", "--utc", "2025-11-09T06:00:00", "--width", 320, "--height", 180,
+            "--out", png)
+    cli = np.round(mpimg.imread(png) * 255).astype(np.uint8)
+    np.testing.assert_array_equal(cli, img)
+    with pytest.raises(lnss.UsageError):
+        lnss.render(scene, "2025-11-09T06:00:00", view="sideways")
