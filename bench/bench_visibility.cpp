@@ -72,48 +72,59 @@ void BM_Timeline61d(benchmark::State& st) {
 }
 BENCHMARK(BM_Timeline61d)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
-// The floor: the same number of lines of sight as the orbit's grid (epochs x satellites) tested
+// The floor: the same lines of sight as the orbit's grid (epochs x satellites), each tested
 // against an analytic Earth and Moon (two spheres: the segment's closest approach to each centre
-// against its radius), structure of arrays, the loop vectorised by the compiler, over all the
-// threads TBB has (the same as the timeline's). Synthetic segments (LNSS near the Moon, GPS on a
-// 26 600 km shell about an Earth 384 400 km away): the analytic test costs the same whatever the
-// geometry, so this is the rate no visibility stage can beat on this machine.
-double analyticFloorLosPerS(std::size_t n) {
-  std::vector<double> ax(n), ay(n), az(n), bx(n), by(n), bz(n);
+// against its radius), laid out as the problem is: per epoch one LNSS position and the
+// satellites' positions (structure of arrays, single precision: 4 SSE2 lanes, the portable
+// baseline of this build), the per-epoch count of blocked lines kept; over all the threads TBB
+// has (the same as the timeline's). Synthetic positions (LNSS near the Moon, GPS on a 26 600 km
+// shell about an Earth 384 400 km away): the analytic test costs the same whatever the geometry,
+// so this is the rate no visibility stage can beat on this machine.
+double analyticFloorLosPerS(std::size_t epochs, std::size_t sats) {
+  std::vector<float> lx(epochs), ly(epochs), lz(epochs), gx(epochs * sats), gy(epochs * sats), gz(epochs * sats);
+  std::vector<int> blocked(epochs);
   std::uint64_t x = 0x9E3779B97F4A7C15ull;
   auto u = [&] {  // splitmix64 in [-1, 1)
     x += 0x9E3779B97F4A7C15ull;
     std::uint64_t z = x;
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0;
+    return static_cast<float>(static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0);
   };
-  for (std::size_t i = 0; i < n; ++i) {
-    ax[i] = 384.4e6 + 3e6 * u(); ay[i] = 3e6 * u(); az[i] = 3e6 * u();
-    bx[i] = 26.6e6 * u(); by[i] = 26.6e6 * u(); bz[i] = 26.6e6 * u();
+  // Positions in units of 1000 km (float keeps 7 digits: metres at the Earth, 0.1 km at the Moon).
+  for (std::size_t e = 0; e < epochs; ++e) {
+    lx[e] = 384.4f + 3.0f * u(); ly[e] = 3.0f * u(); lz[e] = 3.0f * u();
+    for (std::size_t k = 0; k < sats; ++k) {
+      gx[e * sats + k] = 26.6f * u(); gy[e * sats + k] = 26.6f * u(); gz[e * sats + k] = 26.6f * u();
+    }
   }
-  std::vector<std::uint8_t> blocked(n);
-  const double re2 = 6378137.0 * 6378137.0, rm2 = 1737400.0 * 1737400.0, mx = 384.4e6;
+  const float re2 = 6.378137f * 6.378137f, rm2 = 1.7374f * 1.7374f, mx = 384.4f;
   auto kernel = [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double dx = bx[i] - ax[i], dy = by[i] - ay[i], dz = bz[i] - az[i];
-      const double dd = dx * dx + dy * dy + dz * dz;
-      // Earth at the origin, Moon at (mx, 0, 0): t of closest approach clamped to [0, 1].
-      double te = -(ax[i] * dx + ay[i] * dy + az[i] * dz) / dd;
-      te = te < 0.0 ? 0.0 : te > 1.0 ? 1.0 : te;
-      const double ex = ax[i] + te * dx, ey = ay[i] + te * dy, ez = az[i] + te * dz;
-      double tm = -((ax[i] - mx) * dx + ay[i] * dy + az[i] * dz) / dd;
-      tm = tm < 0.0 ? 0.0 : tm > 1.0 ? 1.0 : tm;
-      const double qx = ax[i] - mx + tm * dx, qy = ay[i] + tm * dy, qz = az[i] + tm * dz;
-      blocked[i] = static_cast<std::uint8_t>((ex * ex + ey * ey + ez * ez < re2) | ((qx * qx + qy * qy + qz * qz < rm2) << 1));
+    for (std::size_t e = lo; e < hi; ++e) {
+      const float ax = lx[e], ay = ly[e], az = lz[e], amx = ax - mx;
+      const float* __restrict bx = gx.data() + e * sats;
+      const float* __restrict by = gy.data() + e * sats;
+      const float* __restrict bz = gz.data() + e * sats;
+      int count = 0;
+      for (std::size_t k = 0; k < sats; ++k) {
+        const float dx = bx[k] - ax, dy = by[k] - ay, dz = bz[k] - az;
+        const float inv = 1.0f / (dx * dx + dy * dy + dz * dz);
+        // Earth at the origin, Moon at (mx, 0, 0): t of closest approach clamped to [0, 1].
+        const float te = std::min(1.0f, std::max(0.0f, -(ax * dx + ay * dy + az * dz) * inv));
+        const float ex = ax + te * dx, ey = ay + te * dy, ez = az + te * dz;
+        const float tm = std::min(1.0f, std::max(0.0f, -(amx * dx + ay * dy + az * dz) * inv));
+        const float qx = amx + tm * dx, qy = ay + tm * dy, qz = az + tm * dz;
+        count += (ex * ex + ey * ey + ez * ez < re2) | (qx * qx + qy * qy + qz * qz < rm2);
+      }
+      blocked[e] = count;
     }
   };
   double best = 0.0;
-  for (int rep = 0; rep < 3; ++rep) {
+  for (int rep = 0; rep < 5; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) { kernel(r.begin(), r.end()); });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, epochs, 1024), [&](const tbb::blocked_range<std::size_t>& r) { kernel(r.begin(), r.end()); });
     benchmark::DoNotOptimize(blocked.data());
-    best = std::max(best, static_cast<double>(n) / since(t0));
+    best = std::max(best, static_cast<double>(epochs * sats) / since(t0));
   }
   return best;
 }
@@ -137,7 +148,7 @@ void BM_Roofline61d(benchmark::State& st) {
     t0 = std::chrono::steady_clock::now();
     pipeline::writeObservation(obs, dir, /*with_schedule=*/true);
     outputs += since(t0);
-    floor = std::max(floor, analyticFloorLosPerS(static_cast<std::size_t>(grid)));
+    floor = std::max(floor, analyticFloorLosPerS(static_cast<std::size_t>(obs.timeline.epochs), obs.timeline.sats.size()));
   }
   const double n = static_cast<double>(st.iterations());
   st.SetLabel(kPaperOrbits[st.range(0)]);
