@@ -42,12 +42,12 @@ void renderMetric(const pipeline::CoverageResult& c, const pipeline::BodyShapes&
   // Each disc reaches the site's nearest neighbour (the grid has no holes; an isolated site a
   // 100 km disc).
   for (std::size_t i = 0; i < n; ++i) {
-    double best = units::kPi;
+    double nearest_cos = -1.0;  // the largest cosine is the nearest site; one acos per site
     const Eigen::Vector3d ui = c.sites[i].enu_me.col(2);
     for (std::size_t j = 0; j < n; ++j) {
-      if (j != i) best = std::min(best, std::acos(std::clamp(ui.dot(c.sites[j].enu_me.col(2)), -1.0, 1.0)));
+      if (j != i) nearest_cos = std::max(nearest_cos, ui.dot(c.sites[j].enu_me.col(2)));
     }
-    samples[i].radius_rad = std::min(best, 100e3 / coverage::kMoonRadius_m);
+    samples[i].radius_rad = std::min(std::acos(std::clamp(nearest_cos, -1.0, 1.0)), 100e3 / coverage::kMoonRadius_m);
   }
   std::optional<render::Texture> base;
   if (fs::exists(render::kDefaultMoonTexture)) base = render::loadTexture(render::kDefaultMoonTexture);
@@ -122,24 +122,16 @@ class CoverageCommand final : public Subcommand {
     Mpi mpi;
     scene::SceneSettings s = scene::loadScene(scene_, {data_dirs_.begin(), data_dirs_.end()});
     if (duration_days_ > 0) s.scenario.duration = Duration::days(duration_days_);
-    pipeline::sceneSites(s);  // refuses a scene without users before the (seconds-long) setup
-    if (s.lnss.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite for coverage", "none");
-    timing::builtinClock(s.coverage.clock);  // an unknown [coverage] clock, likewise
-    if (terrain_ == "dem" && s.shapes.moon != scene::ShapesChoice::Moon::Dem)
-      throw InputError(s.file.string(), 0, "shapes.moon", "moon = \"dem\" (with moon_dem) for --terrain dem", "the scene's Moon is not a DEM");
+    pipeline::checkCoverageScene(s, terrain_ == "dem");  // before the (seconds-long) setup
     const pipeline::BodyShapes bodies = pipeline::buildBodyShapes(s);
+    // A site outside the DEM is refused before the environment is built.
     if (terrain_ == "dem") pipeline::requireSitesOnTerrain(pipeline::sceneSites(s), bodies, s.file.string());
     const pipeline::Environment env(s);
-    const pipeline::RunSpan span = pipeline::RunSpan::of(s);
-    const pipeline::SharedGeometry geo = pipeline::prepareGeometry(env, bodies, pipeline::OcclusionEngine::Embree, span);
-    std::vector<std::pair<std::string, orbit::Trajectory>> trajs;
-    for (const auto& o : s.lnss) trajs.emplace_back(o.name, pipeline::propagateOver(env.lnss(o.name), s, span));
-    double uere_s = 0.0;
-    const std::vector<double> uere = pipeline::lnssUere(env, geo, span, trajs, &uere_s);
     // Under mpirun each rank takes every size-th grid site (and all named ones); rank 0 gathers
     // the metrics (exact) and writes.
-    pipeline::CoverageResult c =
-        pipeline::computeCoverage(env, geo, span, trajs, uere, terrain_ == "dem" ? &bodies : nullptr, mpi.rank, mpi.size);
+    pipeline::CoverageRun run = pipeline::runCoverage(env, bodies, terrain_ == "dem", mpi.rank, mpi.size);
+    pipeline::CoverageResult& c = run.result;
+    const double uere_s = run.uere_runs_s;
     const std::vector<std::string> parts = mpi.gather(pipeline::coveragePartText(c));
     if (mpi.rank != 0) return 0;
     pipeline::mergeCoverageParts(c, parts);

@@ -4,7 +4,7 @@
 # into its site-packages; docs/python.md).
 # NO_EXTRAS: no LTO or strip (the static libraries it links are not LTO objects anyway).
 pybind11_add_module(_lnss MODULE NO_EXTRAS src/module.cpp)
-target_link_libraries(_lnss PRIVATE lnss::pipeline lnss::study lnss::render TBB::tbb)
+target_link_libraries(_lnss PRIVATE lnss::pipeline lnss::study lnss::render)
 target_compile_definitions(_lnss PRIVATE LNSS_VERSION="${PROJECT_VERSION}")
 target_compile_options(_lnss PRIVATE ${LNSS_WARNINGS})
 set(LNSS_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)

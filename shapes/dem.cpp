@@ -288,6 +288,10 @@ bool Dem::covers(double lat_rad, double lon_rad) const {
   if (projection == DemProjection::SimpleCylindrical) return true;
   if ((polar.south && lat_rad > 0.0) || (!polar.south && lat_rad < 0.0)) return false;
   const auto [line, sample] = capPixel(lat_rad, lon_rad);
+  return inImage(line, sample);
+}
+
+bool Dem::inImage(double line, double sample) const {
   constexpr double kEps = 1e-9;  // [px] round-off of the projection at the image's edge
   return line >= -kEps && line <= lines - 1.0 + kEps && sample >= -kEps && sample <= samples - 1.0 + kEps;
 }
@@ -299,25 +303,13 @@ double Dem::capEdgeLatitude_rad() const {
   return kPi / 2.0 - 2.0 * std::atan(0.5 * inscribed_px * polar.map_scale_m / polar.sphere_radius_m);
 }
 
-double Dem::radiusAt_m(double lat_rad, double lon_rad) const {
-  double x = 0.0, y = 0.0;  // fractional (sample, line), pixel centres at integers
-  bool wrap = false;
-  if (projection == DemProjection::PolarStereographic) {
-    const auto [line, sample] = capPixel(lat_rad, lon_rad);
-    y = std::clamp(line, 0.0, lines - 1.0);
-    x = std::clamp(sample, 0.0, samples - 1.0);
-  } else {
-    y = std::clamp((kPi / 2.0 - lat_rad) / kPi * lines - 0.5, 0.0, static_cast<double>(lines - 1));
-    double lon = std::fmod(lon_rad, 2.0 * kPi);
-    if (lon < 0.0) lon += 2.0 * kPi;
-    x = lon / (2.0 * kPi) * samples - 0.5;
-    wrap = true;
-  }
-  const int l0 = std::min(static_cast<int>(std::floor(y)), lines - 1);
+double Dem::radiusAtPixel_m(double line, double sample, bool wrap) const {
+  // Bilinear between pixel centres at integers; `line` within [0, lines - 1].
+  const int l0 = std::min(static_cast<int>(std::floor(line)), lines - 1);
   const int l1 = std::min(l0 + 1, lines - 1);
-  const double fy = y - l0;
-  const double xf = std::floor(x);
-  const double fx = x - xf;
+  const double fy = line - l0;
+  const double xf = std::floor(sample);
+  const double fx = sample - xf;
   int s0 = 0, s1 = 0;
   if (wrap) {
     s0 = ((static_cast<int>(xf) % samples) + samples) % samples;
@@ -329,6 +321,25 @@ double Dem::radiusAt_m(double lat_rad, double lon_rad) const {
   const double top = (1 - fx) * radius_m(l0, s0) + fx * radius_m(l0, s1);
   const double bot = (1 - fx) * radius_m(l1, s0) + fx * radius_m(l1, s1);
   return (1 - fy) * top + fy * bot;
+}
+
+double Dem::radiusAt_m(double lat_rad, double lon_rad) const {
+  if (projection == DemProjection::PolarStereographic) {
+    const auto [line, sample] = capPixel(lat_rad, lon_rad);
+    return radiusAtPixel_m(std::clamp(line, 0.0, lines - 1.0), std::clamp(sample, 0.0, samples - 1.0), false);
+  }
+  const double y = std::clamp((kPi / 2.0 - lat_rad) / kPi * lines - 0.5, 0.0, static_cast<double>(lines - 1));
+  double lon = std::fmod(lon_rad, 2.0 * kPi);
+  if (lon < 0.0) lon += 2.0 * kPi;
+  return radiusAtPixel_m(y, lon / (2.0 * kPi) * samples - 0.5, true);
+}
+
+std::optional<double> Dem::capRadiusAt_m(double lat_rad, double lon_rad) const {
+  if (projection != DemProjection::PolarStereographic || (polar.south && lat_rad > 0.0) || (!polar.south && lat_rad < 0.0))
+    return std::nullopt;
+  const auto [line, sample] = capPixel(lat_rad, lon_rad);
+  if (!inImage(line, sample)) return std::nullopt;
+  return radiusAtPixel_m(std::clamp(line, 0.0, lines - 1.0), std::clamp(sample, 0.0, samples - 1.0), false);
 }
 
 double Dem::minHeight_m() const {
@@ -385,7 +396,7 @@ const Dem* DemSurface::global() const {
 
 double DemSurface::radiusAt_m(double lat_rad, double lon_rad) const {
   for (const Dem& d : dems) {
-    if (d.projection == DemProjection::PolarStereographic && d.covers(lat_rad, lon_rad)) return d.radiusAt_m(lat_rad, lon_rad);
+    if (const std::optional<double> r = d.capRadiusAt_m(lat_rad, lon_rad)) return *r;  // one projection per cap
   }
   const Dem* g = global();
   return g != nullptr ? g->radiusAt_m(lat_rad, lon_rad) : sphere_radius_m;
@@ -403,7 +414,11 @@ DemCoverage DemSurface::coverage() const {
 std::string DemSurface::name() const {
   std::string n;
   for (const Dem& d : dems) n += (n.empty() ? "" : " + ") + d.name;
-  if (global() == nullptr) n += " over a " + std::to_string(sphere_radius_m / 1000.0).substr(0, 8) + " km sphere";
+  if (global() == nullptr) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, " over a %.3f km sphere", sphere_radius_m / 1000.0);
+    n += buf;
+  }
   return n;
 }
 

@@ -117,7 +117,7 @@ class Observation:
         tx_gain_dbi, rx_gain_dbi (f8)."""
     @property
     def intervals(self) -> np.ndarray:
-        """Structured: prn i2, block S8 ... start_t_s, stop_t_s, duration_s (f8)."""
+        """Structured: prn i2, block S8, system S8, start_t_s, stop_t_s, duration_s (f8)."""
     @property
     def timeline(self) -> np.ndarray:
         """Structured: t_s f8, visible_count u1, unblocked_count u1, empty_cause S12."""

@@ -11,7 +11,6 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -30,6 +29,7 @@
 #include "lnss/orbit/oem.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/pipeline/coverage.hpp"
+#include "lnss/visibility/records.hpp"
 #include "lnss/render/figures.hpp"
 #include "lnss/render/font.hpp"
 #include "lnss/render/image.hpp"
@@ -264,37 +264,14 @@ py::array_t<double> trajectoryTimes(const TrajectoryHandle& t) {
 
 //! One schedule.csv row; the numbers are visibility::scheduleRow's (quantized as the file's
 //! columns, so each equals the value the CSV holds).
-struct ScheduleRecord {
-  double t_s;          //!< [s] since the run's start
-  std::int32_t epoch;  //!< grid index
-  std::int16_t prn;
-  char block[8];   //!< "IIR-M" ...: 8 bytes (NUL-padded), so a column reads as one uint64 per row
-  char system[8];  //!< "GPS", "Galileo"
-  bool visible;
-  double cn0_dbhz, range_m, range_rate_mps, off_boresight_deg, tx_azimuth_deg, rx_off_boresight_deg, tx_gain_dbi,
-      rx_gain_dbi;
-};
-struct IntervalRecord {
-  std::int16_t prn;
-  char block[5];
-  char system[7];
-  double start_t_s, stop_t_s, duration_s;
-};
-struct EpochRecord {
-  double t_s;
-  std::uint8_t visible_count, unblocked_count;
-  char empty_cause[12];
-};
+using visibility::EpochRecord;
+using visibility::IntervalRecord;
+using visibility::ScheduleRecord;
 struct SeriesRecord {
   double t_s, bias_error_m, drift_error_mps, bias_3sigma_m, drift_3sigma_mps, nees;
   std::int32_t satellites_used;
 };
 
-template <std::size_t N>
-void copyText(char (&dst)[N], std::string_view s) {
-  std::memset(dst, 0, N);
-  std::memcpy(dst, s.data(), std::min(N, s.size()));
-}
 
 struct ObservationHandle {
   ScenePtr scene;
@@ -334,57 +311,22 @@ ObservationHandle observe(const ScenePtr& scene, const std::string& satellite, c
 py::array scheduleArray(const ObservationHandle& o) {
   const visibility::Timeline& tl = o.tl();
   py::array_t<ScheduleRecord> a = hugeArray<ScheduleRecord>(tl.rows.size());
-  ScheduleRecord* const v = a.mutable_data();
   {
     py::gil_scoped_release release;
-    tbb::parallel_for(std::size_t{0}, tl.rows.size(), [&](std::size_t i) {
-      const visibility::Timeline::Row& r = tl.rows[i];
-      const timing::ScheduleRow s = visibility::scheduleRow(tl, r);
-      ScheduleRecord& d = v[i];
-      d.t_s = s.t_s;
-      d.epoch = r.epoch;
-      d.prn = static_cast<std::int16_t>(s.prn);
-      copyText(d.block, gnss::toString(s.block));
-      copyText(d.system, gnss::toString(s.system));
-      d.visible = s.visible;
-      d.cn0_dbhz = s.cn0_dbhz;
-      d.range_m = s.range_m;
-      d.range_rate_mps = s.range_rate_mps;
-      d.off_boresight_deg = s.off_boresight_deg;
-      d.tx_azimuth_deg = s.tx_azimuth_deg;
-      d.rx_off_boresight_deg = s.rx_off_boresight_deg;
-      d.tx_gain_dbi = s.tx_gain_dbi;
-      d.rx_gain_dbi = s.rx_gain_dbi;
-    });
+    visibility::fillScheduleRecords(tl, a.mutable_data());
   }
   return a;
 }
 
 py::array intervalsArray(const ObservationHandle& o) {
   const visibility::Timeline& tl = o.tl();
-  std::vector<IntervalRecord> v;
-  for (const visibility::IntervalRow& i : visibility::intervalRows(tl)) {
-    IntervalRecord r{};
-    r.prn = static_cast<std::int16_t>(i.prn);
-    copyText(r.block, gnss::toString(i.block));
-    copyText(r.system, gnss::toString(i.system));
-    r.start_t_s = i.start_t_s;
-    r.stop_t_s = i.stop_t_s;
-    r.duration_s = i.duration_s;
-    v.push_back(r);
-  }
+  std::vector<IntervalRecord> v = visibility::intervalRecords(tl);
   return ownedArray(std::move(v));
 }
 
 py::array timelineArray(const ObservationHandle& o) {
   const visibility::Timeline& tl = o.tl();
-  std::vector<EpochRecord> v(static_cast<std::size_t>(tl.epochs));
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    v[i].t_s = static_cast<double>(i) * tl.step_s;
-    v[i].visible_count = tl.visible_count[i];
-    v[i].unblocked_count = tl.unblocked_count[i];
-    copyText(v[i].empty_cause, visibility::toString(tl.cause[i]));
-  }
+  std::vector<EpochRecord> v = visibility::epochRecords(tl);
   return ownedArray(std::move(v));
 }
 
@@ -524,23 +466,12 @@ struct CoverageHandle {
 
 CoverageHandle coverageOf(const ScenePtr& scene, const std::string& terrain) {
   if (terrain != "sphere" && terrain != "dem") throw UsageError("terrain: expected sphere or dem, got '" + terrain + "'");
-  const scene::SceneSettings& s = scene->settings();
-  pipeline::sceneSites(s);  // refuses a scene without users before the setup
-  if (s.lnss.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite for coverage", "none");
-  timing::builtinClock(s.coverage.clock);
-  if (terrain == "dem" && s.shapes.moon != scene::ShapesChoice::Moon::Dem)
-    throw InputError(s.file.string(), 0, "shapes.moon", "moon = \"dem\" (with moon_dem) for --terrain dem", "the scene's Moon is not a DEM");
+  pipeline::checkCoverageScene(scene->settings(), terrain == "dem");
   return runInterruptible([=] {
     const pipeline::Environment& env = *scene->env;
-    const pipeline::BodyShapes& bodies = scene->shapes();
-    if (terrain == "dem") pipeline::requireSitesOnTerrain(pipeline::sceneSites(s), bodies, s.file.string());
-    const pipeline::RunSpan span = scene->span();
-    const pipeline::SharedGeometry geo = pipeline::prepareGeometry(env, bodies, pipeline::OcclusionEngine::Embree, span);
-    std::vector<std::pair<std::string, orbit::Trajectory>> trajs;
-    for (const auto& o : s.lnss) trajs.emplace_back(o.name, pipeline::propagateOver(env.lnss(o.name), s, span));
-    double uere_s = 0.0;
-    const std::vector<double> uere = pipeline::lnssUere(env, geo, span, trajs, &uere_s);
-    const pipeline::CoverageResult c = pipeline::computeCoverage(env, geo, span, trajs, uere, terrain == "dem" ? &bodies : nullptr);
+    const pipeline::CoverageRun run = pipeline::runCoverage(env, scene->shapes(), terrain == "dem");
+    const pipeline::CoverageResult& c = run.result;
+    const double uere_s = run.uere_runs_s;
     CoverageHandle h;
     h.summary = c.toJson();
     h.summary.update(json{{"uere_runs_s", uere_s}, {"ranks", 1}, {"provenance", env.provenance()}}, /*merge_objects=*/true);

@@ -708,14 +708,14 @@ Eigen::Matrix3d icrsToAxes(Axes a, const Epoch& t) {
 }
 }  // namespace
 
-Eigen::Matrix<double, 6, 6> OemSegment::covarianceInTrajectoryAxes(std::size_t index) const {
+Eigen::Matrix<double, 6, 6> OemSegment::covarianceInTrajectoryAxes(std::size_t index, const Trajectory& trajectory) const {
   const OemCovariance& c = covariances.at(index);
   const std::string cf = upper(c.cov_ref_frame.value_or(metadata.ref_frame));
   const auto frame = lnssFrame();
   const bool inertial_segment = frame && (*frame == FrameId::GCRF || *frame == FrameId::MoonInertial || *frame == FrameId::ICRF);
   Eigen::Matrix3d A;  // covariance axes -> trajectory axes
   if (cf == "RTN" || cf == "RSW" || cf == "TNW") {
-    const PosVel pv = trajectory().state(c.epoch);  // in the trajectory's axes
+    const PosVel pv = trajectory.state(c.epoch);  // in the trajectory's axes
     const Eigen::Vector3d h = pv.position_m.cross(pv.velocity_mps).normalized();
     const Eigen::Vector3d first = cf == "TNW" ? pv.velocity_mps.normalized() : pv.position_m.normalized();
     A.col(0) = first;
@@ -825,12 +825,13 @@ std::string formatOem(const OemFile& file, const OemWriteOptions& options) {
     }
   }
   // The writer never emits what its reader rejects (epochs merged by rounding, empty values...).
-  (void)detail::parseOemKvn(out, "(OEM being written)");
+  // (The XML check parses the translated KVN with the same grammar, so one parse covers both.)
   if (options.format == OemFormat::Xml) {
     std::string xml = detail::kvnToXml(out);
     (void)detail::parseOemXml(xml, "(OEM XML being written)");
     return xml;
   }
+  (void)detail::parseOemKvn(out, "(OEM being written)");
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include "wall_time.hpp"
 #include "lnss/core/units.hpp"
 #include "lnss/pipeline/estimate.hpp"
+#include "lnss/timing/clock.hpp"
 
 namespace lnss::pipeline {
 namespace {
@@ -243,6 +244,26 @@ json CoverageResult::toJson() const {
     }
   j["named_sites"] = named;
   return j;
+}
+
+void checkCoverageScene(const scene::SceneSettings& s, bool terrain) {
+  sceneSites(s);  // refuses a scene without users
+  if (s.lnss.empty()) throw InputError(s.file.string(), 0, "lnss", "at least one [[lnss]] satellite for coverage", "none");
+  timing::builtinClock(s.coverage.clock);  // an unknown [coverage] clock
+  if (terrain && s.shapes.moon != scene::ShapesChoice::Moon::Dem)
+    throw InputError(s.file.string(), 0, "shapes.moon", "moon = \"dem\" (with moon_dem) for --terrain dem", "the scene's Moon is not a DEM");
+}
+
+CoverageRun runCoverage(const Environment& env, const BodyShapes& bodies, bool terrain, int part, int parts) {
+  const scene::SceneSettings& s = env.scene();
+  const RunSpan span = RunSpan::of(s);
+  const SharedGeometry geo = prepareGeometry(env, bodies, OcclusionEngine::Embree, span);
+  std::vector<std::pair<std::string, orbit::Trajectory>> trajs;
+  for (const auto& o : s.lnss) trajs.emplace_back(o.name, propagateOver(env.lnss(o.name), s, span));
+  CoverageRun run;
+  const std::vector<double> uere = lnssUere(env, geo, span, trajs, &run.uere_runs_s);
+  run.result = computeCoverage(env, geo, span, trajs, uere, terrain ? &bodies : nullptr, part, parts);
+  return run;
 }
 
 std::string siteLabel(const CoverageResult& c, std::size_t i) {

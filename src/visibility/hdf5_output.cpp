@@ -1,11 +1,11 @@
 // The timeline as one HDF5 file (columnar, for numpy/h5py, pandas, MATLAB h5read): the same
 // columns as schedule.csv, intervals.csv and timeline.csv, each a compound dataset, chunked;
-// optionally byte-shuffled and deflated (level 1: 61-day ELFO 156 -> 73 MB, 0.6 -> 2.9 s to
+// optionally byte-shuffled and deflated (level 1: 61-day ELFO 142 -> 73 MB, 0.5 -> 2.7 s to
 // write; the CSV is 176 MB). The values are the CSV's quantized values (scheduleRow), so a reader gets exactly the
 // numbers schedule.csv holds. Written to a temporary name and renamed (HDF5 writes in place).
 #include <hdf5.h>
 
-#include <array>
+#include <utility>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -13,39 +13,10 @@
 #include <vector>
 
 #include "lnss/core/error.hpp"
-#include "lnss/visibility/visibility.hpp"
+#include "lnss/visibility/records.hpp"
 
 namespace lnss::visibility {
 namespace {
-
-// Fixed-width strings in the compound rows (NUL-padded, h5py reads them as bytes).
-template <std::size_t N>
-void copyText(std::array<char, N>& dst, std::string_view s) {
-  dst.fill('\0');
-  std::memcpy(dst.data(), s.data(), std::min(N, s.size()));
-}
-
-struct ScheduleRecord {
-  double t_s;
-  std::int32_t epoch, prn;
-  std::array<char, 8> block;
-  std::array<char, 8> system;
-  std::uint8_t visible;
-  double cn0_dbhz, range_m, range_rate_mps, off_boresight_deg, tx_azimuth_deg, rx_off_boresight_deg, tx_gain_dbi, rx_gain_dbi;
-};
-
-struct IntervalRecord {
-  std::int32_t prn;
-  std::array<char, 8> block;
-  std::array<char, 8> system;
-  double start_t_s, stop_t_s, duration_s;
-};
-
-struct TimelineRecord {
-  double t_s;
-  std::uint8_t visible_count, unblocked_count;
-  std::array<char, 24> empty_cause;
-};
 
 //! An HDF5 handle closed on scope exit.
 struct Handle {
@@ -115,78 +86,44 @@ void writeTimelineHdf5(const Timeline& tl, const std::filesystem::path& file, bo
     attribute(f, "schedule_format", std::string(kScheduleFormat));
     attribute(f, "start_utc", tl.start.toIso8601(TimeScale::UTC, 3) + "Z");
     attribute(f, "step_s", tl.step_s);
-    Handle s8(stringType(8), H5Tclose), s24(stringType(24), H5Tclose);
+    Handle s8(stringType(8), H5Tclose), s12(stringType(12), H5Tclose);
     if (with_schedule) {
       Handle t(H5Tcreate(H5T_COMPOUND, sizeof(ScheduleRecord)), H5Tclose);
       H5Tinsert(t, "t_s", HOFFSET(ScheduleRecord, t_s), H5T_NATIVE_DOUBLE);
       H5Tinsert(t, "epoch", HOFFSET(ScheduleRecord, epoch), H5T_NATIVE_INT32);
-      H5Tinsert(t, "prn", HOFFSET(ScheduleRecord, prn), H5T_NATIVE_INT32);
+      H5Tinsert(t, "prn", HOFFSET(ScheduleRecord, prn), H5T_NATIVE_INT16);
       H5Tinsert(t, "block", HOFFSET(ScheduleRecord, block), s8);
       H5Tinsert(t, "system", HOFFSET(ScheduleRecord, system), s8);
       H5Tinsert(t, "visible", HOFFSET(ScheduleRecord, visible), H5T_NATIVE_UINT8);
-      H5Tinsert(t, "cn0_dbhz", HOFFSET(ScheduleRecord, cn0_dbhz), H5T_NATIVE_DOUBLE);
-      H5Tinsert(t, "range_m", HOFFSET(ScheduleRecord, range_m), H5T_NATIVE_DOUBLE);
-      H5Tinsert(t, "range_rate_mps", HOFFSET(ScheduleRecord, range_rate_mps), H5T_NATIVE_DOUBLE);
-      H5Tinsert(t, "off_boresight_deg", HOFFSET(ScheduleRecord, off_boresight_deg), H5T_NATIVE_DOUBLE);
-      H5Tinsert(t, "tx_azimuth_deg", HOFFSET(ScheduleRecord, tx_azimuth_deg), H5T_NATIVE_DOUBLE);
-      H5Tinsert(t, "rx_off_boresight_deg", HOFFSET(ScheduleRecord, rx_off_boresight_deg), H5T_NATIVE_DOUBLE);
-      H5Tinsert(t, "tx_gain_dbi", HOFFSET(ScheduleRecord, tx_gain_dbi), H5T_NATIVE_DOUBLE);
-      H5Tinsert(t, "rx_gain_dbi", HOFFSET(ScheduleRecord, rx_gain_dbi), H5T_NATIVE_DOUBLE);
+      for (const auto& [name, offset] :
+           {std::pair{"cn0_dbhz", HOFFSET(ScheduleRecord, cn0_dbhz)}, std::pair{"range_m", HOFFSET(ScheduleRecord, range_m)},
+            std::pair{"range_rate_mps", HOFFSET(ScheduleRecord, range_rate_mps)},
+            std::pair{"off_boresight_deg", HOFFSET(ScheduleRecord, off_boresight_deg)},
+            std::pair{"tx_azimuth_deg", HOFFSET(ScheduleRecord, tx_azimuth_deg)},
+            std::pair{"rx_off_boresight_deg", HOFFSET(ScheduleRecord, rx_off_boresight_deg)},
+            std::pair{"tx_gain_dbi", HOFFSET(ScheduleRecord, tx_gain_dbi)}, std::pair{"rx_gain_dbi", HOFFSET(ScheduleRecord, rx_gain_dbi)}})
+        H5Tinsert(t, name, offset, H5T_NATIVE_DOUBLE);
       std::vector<ScheduleRecord> rows(tl.rows.size());
-      for (std::size_t i = 0; i < rows.size(); ++i) {
-        const timing::ScheduleRow r = scheduleRow(tl, tl.rows[i]);
-        ScheduleRecord& o = rows[i];
-        o.t_s = r.t_s;
-        o.epoch = tl.rows[i].epoch;
-        o.prn = r.prn;
-        copyText(o.block, gnss::toString(r.block));
-        copyText(o.system, gnss::toString(r.system));
-        o.visible = r.visible ? 1 : 0;
-        o.cn0_dbhz = r.cn0_dbhz;
-        o.range_m = r.range_m;
-        o.range_rate_mps = r.range_rate_mps;
-        o.off_boresight_deg = r.off_boresight_deg;
-        o.tx_azimuth_deg = r.tx_azimuth_deg;
-        o.rx_off_boresight_deg = r.rx_off_boresight_deg;
-        o.tx_gain_dbi = r.tx_gain_dbi;
-        o.rx_gain_dbi = r.rx_gain_dbi;
-      }
+      fillScheduleRecords(tl, rows.data());
       writeTable(f, "schedule", t, rows, file, compress);
     }
     {
       Handle t(H5Tcreate(H5T_COMPOUND, sizeof(IntervalRecord)), H5Tclose);
-      H5Tinsert(t, "prn", HOFFSET(IntervalRecord, prn), H5T_NATIVE_INT32);
+      H5Tinsert(t, "prn", HOFFSET(IntervalRecord, prn), H5T_NATIVE_INT16);
       H5Tinsert(t, "block", HOFFSET(IntervalRecord, block), s8);
       H5Tinsert(t, "system", HOFFSET(IntervalRecord, system), s8);
       H5Tinsert(t, "start_t_s", HOFFSET(IntervalRecord, start_t_s), H5T_NATIVE_DOUBLE);
       H5Tinsert(t, "stop_t_s", HOFFSET(IntervalRecord, stop_t_s), H5T_NATIVE_DOUBLE);
       H5Tinsert(t, "duration_s", HOFFSET(IntervalRecord, duration_s), H5T_NATIVE_DOUBLE);
-      std::vector<IntervalRecord> rows;
-      for (const IntervalRow& r : intervalRows(tl)) {
-        IntervalRecord& o = rows.emplace_back();
-        o.prn = r.prn;
-        copyText(o.block, gnss::toString(r.block));
-        copyText(o.system, gnss::toString(r.system));
-        o.start_t_s = r.start_t_s;
-        o.stop_t_s = r.stop_t_s;
-        o.duration_s = r.duration_s;
-      }
-      writeTable(f, "intervals", t, rows, file, compress);
+      writeTable(f, "intervals", t, intervalRecords(tl), file, compress);
     }
     {
-      Handle t(H5Tcreate(H5T_COMPOUND, sizeof(TimelineRecord)), H5Tclose);
-      H5Tinsert(t, "t_s", HOFFSET(TimelineRecord, t_s), H5T_NATIVE_DOUBLE);
-      H5Tinsert(t, "visible_count", HOFFSET(TimelineRecord, visible_count), H5T_NATIVE_UINT8);
-      H5Tinsert(t, "unblocked_count", HOFFSET(TimelineRecord, unblocked_count), H5T_NATIVE_UINT8);
-      H5Tinsert(t, "empty_cause", HOFFSET(TimelineRecord, empty_cause), s24);
-      std::vector<TimelineRecord> rows(static_cast<std::size_t>(tl.epochs));
-      for (int i = 0; i < tl.epochs; ++i) {
-        rows[i].t_s = i * tl.step_s;
-        rows[i].visible_count = tl.visible_count[i];
-        rows[i].unblocked_count = tl.unblocked_count[i];
-        copyText(rows[i].empty_cause, toString(tl.cause[i]));
-      }
-      writeTable(f, "timeline", t, rows, file, compress);
+      Handle t(H5Tcreate(H5T_COMPOUND, sizeof(EpochRecord)), H5Tclose);
+      H5Tinsert(t, "t_s", HOFFSET(EpochRecord, t_s), H5T_NATIVE_DOUBLE);
+      H5Tinsert(t, "visible_count", HOFFSET(EpochRecord, visible_count), H5T_NATIVE_UINT8);
+      H5Tinsert(t, "unblocked_count", HOFFSET(EpochRecord, unblocked_count), H5T_NATIVE_UINT8);
+      H5Tinsert(t, "empty_cause", HOFFSET(EpochRecord, empty_cause), s12);
+      writeTable(f, "timeline", t, epochRecords(tl), file, compress);
     }
     if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) fail(file, "cannot flush " + tmp.string());
   }

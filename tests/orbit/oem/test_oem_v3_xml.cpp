@@ -280,6 +280,7 @@ TEST(OemFrames, Eme2000ModAndTodRotateToGcrsAsErfaDoes) {
 // 100 m)^2 is diag(1, 100, 1e4) m^2 in GCRF. TNW on v = (0, 5.3, 5.3) km/s: T = (0, 1, 1)/sqrt2.
 // EME2000 covariances are rotated by the frame bias like the states; ITRF ones are refused.
 TEST(OemCovariance, RtnTnwAndInertialFramesConvert) {
+  auto cov = [](const OemFile& f) { return f.segments[0].covarianceInTrajectoryAxes(0, f.segments[0].trajectory()); };
   auto oem = [](const std::string& vel, const std::string& cov_frame) {
     std::string t = oemWith("UTC", "GCRF",
                             {"2025-11-09T00:00:00 7000 0 0 " + vel, "2025-11-09T00:01:00 6999 420 0 " + vel},
@@ -288,21 +289,21 @@ TEST(OemCovariance, RtnTnwAndInertialFramesConvert) {
          "\n1e-6\n0 1e-4\n0 0 1e-2\n0 0 0 1e-8\n0 0 0 0 1e-8\n0 0 0 0 0 1e-8\nCOVARIANCE_STOP\n";
     return parseOem(t, "c.oem");
   };
-  const Eigen::Matrix<double, 6, 6> rtn = oem("0 7.5 0", "RTN").segments[0].covarianceInTrajectoryAxes(0);
+  const Eigen::Matrix<double, 6, 6> rtn = cov(oem("0 7.5 0", "RTN"));
   EXPECT_NEAR(rtn(0, 0), 1.0, 1e-12);
   EXPECT_NEAR(rtn(1, 1), 100.0, 1e-10);
   EXPECT_NEAR(rtn(2, 2), 1e4, 1e-8);
   EXPECT_NEAR(rtn(0, 1), 0.0, 1e-10);
-  const Eigen::Matrix<double, 6, 6> tnw = oem("0 5.3 5.3", "TNW").segments[0].covarianceInTrajectoryAxes(0);
+  const Eigen::Matrix<double, 6, 6> tnw = cov(oem("0 5.3 5.3", "TNW"));
   // sigma_T = 1 m along (0, 1, 1)/sqrt2, sigma_N = 10 m along W x T, sigma_W = 100 m along the
   // orbit normal r x v ~ (0, -1, 1)/sqrt2: the y-z block is (1 + 1e4)/2 on the diagonal.
   EXPECT_NEAR(tnw(0, 0), 100.0, 1e-8);
   EXPECT_NEAR(tnw(1, 1), 0.5 * (1.0 + 1e4), 1e-8);
   EXPECT_NEAR(tnw(1, 2), 0.5 * (1.0 - 1e4), 1e-8);
-  const Eigen::Matrix<double, 6, 6> same = oem("0 7.5 0", "GCRF").segments[0].covarianceInTrajectoryAxes(0);
+  const Eigen::Matrix<double, 6, 6> same = cov(oem("0 7.5 0", "GCRF"));
   EXPECT_EQ(same(1, 1), 100.0);
-  const Eigen::Matrix<double, 6, 6> eme = oem("0 7.5 0", "EME2000").segments[0].covarianceInTrajectoryAxes(0);
+  const Eigen::Matrix<double, 6, 6> eme = cov(oem("0 7.5 0", "EME2000"));
   EXPECT_NEAR(eme(1, 1), 100.0, 1e-9 * 1e4);  // a 1e-7 rad rotation moves 1e-7 of the z variance
   EXPECT_GT(std::abs(eme(1, 2)), 0.0);
-  EXPECT_THROW((void)oem("0 7.5 0", "ITRF2000").segments[0].covarianceInTrajectoryAxes(0), InputError);
+  EXPECT_THROW((void)cov(oem("0 7.5 0", "ITRF2000")), InputError);
 }

@@ -41,6 +41,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -109,12 +110,19 @@ struct Dem {
   double radiusAt_m(double lat_rad, double lon_rad) const;
   //! Whether the grid covers the point (always for a cylindrical grid).
   bool covers(double lat_rad, double lon_rad) const;
+  //! A cap's radius where it covers the point (one projection), else nullopt; nullopt for a
+  //! cylindrical grid.
+  std::optional<double> capRadiusAt_m(double lat_rad, double lon_rad) const;
   //! Fractional 0-based (line, sample) of a point in a cap (pixel centres at integers).
   std::pair<double, double> capPixel(double lat_rad, double lon_rad) const;
   //! [rad] |latitude| of the largest polar circle a cap covers (its inscribed circle).
   double capEdgeLatitude_rad() const;
   double minHeight_m() const;  //!< [m]
   double maxHeight_m() const;  //!< [m]
+
+ private:
+  bool inImage(double line, double sample) const;
+  double radiusAtPixel_m(double line, double sample, bool wrap) const;
 };
 
 //! Where a surface has terrain: everywhere (a global grid) or only inside polar caps.

@@ -156,14 +156,15 @@ struct OemSegment {
    *  meta_start_line, "CENTER_NAME"/"REF_FRAME") when no lnss frame matches, and the
    *  Trajectory's InputError when there are too few lines. */
   Trajectory trajectory(std::optional<InterpolationSettings> override_settings = std::nullopt) const;
-  /*! Covariance `index` in the axes of trajectory() (ICRS axes for EME2000/MOD/TOD segments):
+  /*! Covariance `index` in the axes of `trajectory` (this segment's trajectory(): ICRS axes for
+   *  EME2000/MOD/TOD segments; built once by the caller for all its covariances):
    *  COV_REF_FRAME absent or an inertial frame of the list above is rotated like the states;
    *  RTN (alias RSW: radial, transverse, normal) and TNW (along the velocity, the orbit
    *  normal, W x T; 502.0-B-3 Annex A) are rotated by the local axes of the state interpolated at
    *  the covariance's epoch, C = M C_local M^T with M = diag(A, A) (the frame's rotation rate
    *  left out of the velocity block). InputError (source, line of META_START, "COV_REF_FRAME")
    *  for any other frame. */
-  Eigen::Matrix<double, 6, 6> covarianceInTrajectoryAxes(std::size_t index) const;
+  Eigen::Matrix<double, 6, 6> covarianceInTrajectoryAxes(std::size_t index, const Trajectory& trajectory) const;
 };
 
 struct OemFile {

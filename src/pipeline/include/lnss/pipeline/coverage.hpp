@@ -76,6 +76,20 @@ CoverageResult computeCoverage(const Environment& env, const SharedGeometry& geo
                                const std::vector<double>& uere_m, const BodyShapes* terrain = nullptr, int part = 0,
                                int parts = 1);
 
+/*! The checks `lnss coverage` makes before any work (cheap, naming the field, exit 2): users in
+ *  the scene, at least one LNSS satellite, a known [coverage] clock and, for `terrain`, a DEM Moon. */
+void checkCoverageScene(const scene::SceneSettings& scene, bool terrain);
+
+//! A whole coverage run and the time its UERE timing runs took.
+struct CoverageRun {
+  CoverageResult result;
+  double uere_runs_s = 0.0;
+};
+/*! The steps of `lnss coverage` after the scene checks: the shared geometry, each LNSS
+ *  trajectory, each satellite's UERE (lnssUere) and computeCoverage of part `part` of `parts`
+ *  (which refuses sites outside the terrain's coverage). */
+CoverageRun runCoverage(const Environment& env, const BodyShapes& bodies, bool terrain, int part = 0, int parts = 1);
+
 //! The metrics this part computed (grid sites), as text for an MPI gather.
 std::string coveragePartText(const CoverageResult& c);
 //! Fills `c`'s metrics from other parts' texts (their computed sites); exact (doubles round-trip).
