@@ -140,26 +140,17 @@ struct EmbreeOccluder::Impl {
   // Decides one body for one segment (o, d in the body frame, double). Fills `ray` if pending.
   std::uint8_t prepare(const Body& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                        RTCRay& ray) const {
-    const double dd = d.squaredNorm();
-    const double len = std::sqrt(dd);
-    double t_lo = 0.0, t_hi = 1.0;
-    const double m = settings.endpoint_margin_m;
-    if (len > 2.0 * m) {
-      t_lo = m / len;
-      t_hi = 1.0 - t_lo;
-    } else {
-      t_lo = t_hi = 0.5;
-    }
+    const InnerSpan span = innerSpan(d.norm(), settings.endpoint_margin_m);
     if (settings.mode == EmbreeMode::EmbreeOnly) {
-      fill(ray, o, d, static_cast<float>(t_lo), static_cast<float>(t_hi));
+      fill(ray, o, d, static_cast<float>(span.t_lo), static_cast<float>(span.t_hi));
       return kPending;
     }
-    const double tc = dd > 0.0 ? -o.dot(d) / dd : t_lo;  // unclamped closest approach
-    const double tm = std::clamp(tc, t_lo, t_hi);
-    const double rho2 = (o + tm * d).squaredNorm();
-    if (rho2 >= b.r_out_m * b.r_out_m) return kClear;
-    if (rho2 < b.r_in_m * b.r_in_m) return kBlocked;
-    const std::optional<Chord> c = clipSegmentToBall(o, d, b.r_out_m, t_lo, t_hi);
+    switch (shellVerdict(o, d, span, b.r_in_m, b.r_out_m)) {
+      case ShellVerdict::Clear: return kClear;
+      case ShellVerdict::Blocked: return kBlocked;
+      case ShellVerdict::Straddles: break;
+    }
+    const std::optional<Chord> c = clipSegmentToBall(o, d, b.r_out_m, span.t_lo, span.t_hi);
     if (!c) return kClear;
     fill(ray, o + c->t0 * d, (c->t1 - c->t0) * d, 0.0f, 1.0f);
     return kPending;
@@ -296,6 +287,12 @@ EmbreeOccluder::EmbreeOccluder(EmbreeOccluder&&) noexcept = default;
 EmbreeOccluder& EmbreeOccluder::operator=(EmbreeOccluder&&) noexcept = default;
 
 void EmbreeOccluder::setPoses(const BodyPose& earth, const BodyPose& moon) { poses_ = {earth, moon}; }
+
+std::optional<BoundingShells> EmbreeOccluder::shells() const {
+  if (impl_->settings.mode != EmbreeMode::Hybrid) return std::nullopt;
+  return BoundingShells{impl_->earth.r_in_m, impl_->earth.r_out_m, impl_->moon.r_in_m, impl_->moon.r_out_m,
+                        impl_->settings.endpoint_margin_m};
+}
 
 std::string_view EmbreeOccluder::name() const {
   return impl_->settings.mode == EmbreeMode::Hybrid ? "embree-hybrid" : "embree-only";

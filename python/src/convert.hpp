@@ -5,7 +5,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include <sys/mman.h>
+#include "lnss/core/huge_pages.hpp"
 
 #include <cstdlib>
 #include <new>
@@ -56,18 +56,14 @@ py::array_t<T> ownedArray(std::vector<T>&& v) {
 }
 
 /*! An uninitialised array of n T (trivially copyable) for a large table the caller fills at
- *  once: 2 MiB-aligned and advised as transparent huge pages, so that touching it first costs
- *  64 page faults per 128 MiB instead of 32 768 (on the 2-core VM of docs/python.md that is
- *  most of the conversion time of a 61-day schedule). Freed with the array. */
+ *  once, on huge pages (core/huge_pages.hpp: 64 page faults per 128 MiB instead of 32 768, on
+ *  the 2-core VM of docs/python.md most of the conversion time of a 61-day schedule). Freed
+ *  with the array. */
 template <class T>
 py::array_t<T> hugeArray(std::size_t n) {
   static_assert(std::is_trivially_copyable_v<T>);
-  constexpr std::size_t kHuge = std::size_t{1} << 21;
-  const std::size_t bytes = std::max<std::size_t>(kHuge, (n * sizeof(T) + kHuge - 1) / kHuge * kHuge);
-  void* p = std::aligned_alloc(kHuge, bytes);
-  if (!p) throw std::bad_alloc();
-  madvise(p, bytes, MADV_HUGEPAGE);  // advice only: ignored where THP is off
-  py::capsule owner(p, [](void* q) { std::free(q); });
+  void* p = allocateHuge(n * sizeof(T));
+  py::capsule owner(p, [](void* q) { freeHuge(q); });
   return py::array_t<T>({static_cast<py::ssize_t>(n)}, static_cast<T*>(p), owner);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -37,6 +38,9 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
   g.trackable.assign(N * S, 0);
   g.above.assign(N * S, 0);
   g.unblocked_count.assign(N, 0);
+  // The occluder's bounding shells, tested per line in the batch: most lines are decided there
+  // by distance alone, and only those in a shell's band reach the occluder.
+  const std::optional<shapes::BoundingShells> shells = occ.shells();
   // In chunks of epochs: lines and link budgets in parallel (TBB), then one occlusion batch per
   // chunk (the engines thread it themselves).
   constexpr std::size_t kChunk = 2048;
@@ -48,8 +52,12 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
   for (std::size_t c0 = 0; c0 < N; c0 += kChunk) {
     const std::size_t n = std::min(kChunk, N - c0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t j = r.begin(); j != r.end(); ++j)
-        model.evaluateLines(static_cast<double>(c0 + j) * step_s, std::span<LosSample>(&buf[j * S], S), poses[j]);
+      for (std::size_t j = r.begin(); j != r.end(); ++j) {
+        const double t_s = static_cast<double>(c0 + j) * step_s;
+        const std::span<LosSample> out(&buf[j * S], S);
+        if (shells) model.evaluateLinesShelled(t_s, out, poses[j], *shells);
+        else model.evaluateLines(t_s, out, poses[j]);
+      }
     });
     // The chunk's bookkeeping in parallel too (per-epoch counts, then prefix offsets), so that
     // only the occlusion batch itself is one call.
@@ -59,8 +67,9 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
         for (std::size_t j = r.begin(); j != r.end(); ++j) f(j);
       });
     };
+    const auto toOcclude = [](const LosSample& b) { return b.block == Block::None && b.needs_occluder; };
     perEpoch([&](std::size_t j) {
-      for (std::size_t k = 0; k < S; ++k) nseg[j + 1] += buf[j * S + k].block == Block::None;
+      for (std::size_t k = 0; k < S; ++k) nseg[j + 1] += toOcclude(buf[j * S + k]);
     });
     for (std::size_t j = 0; j < n; ++j) nseg[j + 1] += nseg[j];
     segs.resize(nseg[n]);
@@ -70,24 +79,35 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
       std::size_t q = nseg[j];
       for (std::size_t k = 0; k < S; ++k) {
         const LosSample& b = buf[j * S + k];
-        if (b.block != Block::None) continue;
+        if (!toOcclude(b)) continue;
         segs[q] = {b.gps_m, b.lnss_m};
         pose_index[q] = static_cast<std::uint32_t>(j);
         line_index[q++] = static_cast<std::uint32_t>(j * S + k);
       }
     });
     blockers.assign(segs.size(), shapes::Blocker::None);
-    occ.occludedPosed(segs, pose_index, std::span<const shapes::EpochPoses>(poses.data(), n), blockers);
+    if (!segs.empty()) occ.occludedPosed(segs, pose_index, std::span<const shapes::EpochPoses>(poses.data(), n), blockers);
     perEpoch([&](std::size_t j) {
       const std::size_t i = c0 + j;
       for (std::size_t q = nseg[j]; q < nseg[j + 1]; ++q) buf[line_index[q]].block = blockOf(blockers[q], Block::None);
+      bool any_trackable = false, any_unknown = false;
       for (std::size_t k = 0; k < S; ++k) {
         const LosSample& s = buf[j * S + k];
-        g.above[i * S + k] = s.link.cn0_dbhz > thr[k] && s.block != Block::GpsBody;
+        g.above[i * S + k] = s.link_known && s.link.cn0_dbhz > thr[k] && s.block != Block::GpsBody;
+        any_unknown |= !s.link_known;
         if (s.block != Block::None) continue;
         g.trackable[i * S + k] = s.link.cn0_dbhz > thr[k];
+        any_trackable |= g.trackable[i * S + k] != 0;
         ++g.unblocked_count[i];
         nrow[j + 1] += which_rows == TimelineRows::Unblocked || g.trackable[i * S + k];
+      }
+      // Where nothing is trackable, whether a blocked line was above the threshold names the
+      // epoch's cause if it turns out empty (computeMetrics): the link budgets the shells skipped.
+      if (!any_trackable && any_unknown) {
+        shapes::EpochPoses p;
+        for (std::size_t k = 0; k < S; ++k)
+          if (!buf[j * S + k].link_known)
+            g.above[i * S + k] = model.evaluateLine(static_cast<double>(i) * step_s, k, p).link.cn0_dbhz > thr[k];
       }
     });
     for (std::size_t j = 0; j < n; ++j) nrow[j + 1] += nrow[j];

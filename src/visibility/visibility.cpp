@@ -13,6 +13,7 @@
 #include "lnss/core/units.hpp"
 #include "lnss/link/attitude.hpp"
 #include "lnss/orbit/kepler.hpp"
+#include "lnss/shapes/segment_clip.hpp"
 
 namespace lnss::visibility {
 namespace {
@@ -150,10 +151,13 @@ UniformHermiteTable::UniformHermiteTable(double t0_s, double step_s, std::vector
 }
 
 PosVel UniformHermiteTable::at(double t_s) const {
-  const interp::GridPoint g = interp::UniformGrid{t0_s_, h_s_, n_.size()}.locate(t_s);  // clamped to the end intervals
+  const interp::GridPoint g = locate(t_s);  // clamped to the end intervals
+  return at(g, interp::cubicHermite(g.s, h_s_));
+}
+
+PosVel UniformHermiteTable::at(const interp::GridPoint& g, const interp::CubicHermite& w) const {
   const PosVel& a = n_[g.interval];
   const PosVel& b = n_[g.interval + 1];
-  const interp::CubicHermite w = interp::cubicHermite(g.s, h_s_);
   return {interp::apply(w.value, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps),
           interp::apply(w.derivative, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps)};
 }
@@ -178,27 +182,23 @@ Eigen::Vector3d VisibilityModel::sunAt(double t_s) const {
   return env_->sun.position_m(t_s - 1.3);
 }
 
-LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,
-                                shapes::Occluder* single) const {
+PosVel VisibilityModel::transmitter(const PosVel& G1, const PosVel& L, double dt1_s) const {
   // Light time: t_tx = t_rx - |r_L(t_rx) - r_G(t_tx)| / c by one fixed-point step from the
-  // Earth-centre light time |r_L|/c, which is within 0.09 s (26 560 km / c) of the solution:
-  // the step contracts the error by |v_G| / c = 1.3e-5, to 1.2e-6 s, i.e. < 5 mm of GPS motion.
-  // The state at the stepped time comes from the first one by a second-order Taylor step with
-  // the two-body acceleration (|tau| < 0.09 s: the J2 part left out moves the GPS satellite by
-  // < 5 um and its velocity by < 1e-4 m/s), not by a second table lookup.
-  PosVel G;
-  if (settings_.light_time) {
-    const double dt1_s = L.position_m.norm() / kC;
-    G = gpsGcrf(k, t_s - dt1_s);
-    const double tau_s = dt1_s - (L.position_m - G.position_m).norm() / kC;
-    const double r2 = G.position_m.squaredNorm();
-    const Eigen::Vector3d acc = (-constants::kEarthGm_m3ps2 / (r2 * std::sqrt(r2))) * G.position_m;
-    G.position_m += tau_s * G.velocity_mps + (0.5 * tau_s * tau_s) * acc;
-    G.velocity_mps += tau_s * acc;
-  } else {
-    G = gpsGcrf(k, t_s);
-  }
-  LosSample s;
+  // Earth-centre light time dt1 = |r_L|/c, which is within 0.09 s (26 560 km / c) of the
+  // solution: the step contracts the error by |v_G| / c = 1.3e-5, to 1.2e-6 s, i.e. < 5 mm of
+  // GPS motion. The state at the stepped time comes from G1 = r_G(t_rx - dt1) by a second-order
+  // Taylor step with the two-body acceleration (|tau| < 0.09 s: the J2 part left out moves the
+  // GPS satellite by < 5 um and its velocity by < 1e-4 m/s), not by a second table lookup.
+  PosVel G = G1;
+  const double tau_s = dt1_s - (L.position_m - G.position_m).norm() / kC;
+  const double r2 = G.position_m.squaredNorm();
+  const Eigen::Vector3d acc = (-constants::kEarthGm_m3ps2 / (r2 * std::sqrt(r2))) * G.position_m;
+  G.position_m += tau_s * G.velocity_mps + (0.5 * tau_s * tau_s) * acc;
+  G.velocity_mps += tau_s * acc;
+  return G;
+}
+
+bool VisibilityModel::lineGeometry(LosSample& s, const PosVel& G, const PosVel& L) const {
   const Eigen::Vector3d d = L.position_m - G.position_m;
   s.range_m = d.norm();
   s.gps_m = G.position_m;
@@ -213,16 +213,37 @@ LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, cons
   // these lines skip the yaw-steering frame, the azimuth and the receive angle (left 0).
   if (G.position_m.dot(d) > 0.0) {
     s.block = Block::GpsBody;
-    s.tx_off_boresight_rad = link::offBoresight(-G.position_m, d);
     s.link.cn0_dbhz = -std::numeric_limits<double>::infinity();
-    return s;
+    return false;
   }
-  const link::BodyAngles a = link::gpsBodyAngles(G.position_m, sun, L.position_m);
+  return true;
+}
+
+void VisibilityModel::lineLink(LosSample& s, std::size_t k, const Eigen::Vector3d& sun) const {
+  const Eigen::Vector3d d = s.lnss_m - s.gps_m;
+  const link::BodyAngles a = link::gpsBodyAngles(s.gps_m, sun, s.lnss_m);
   s.tx_off_boresight_rad = a.off_boresight_rad;
   s.tx_azimuth_rad = a.azimuth_rad;
-  s.rx_off_boresight_rad = link::offBoresight(-L.position_m, -d);
+  s.rx_off_boresight_rad = link::offBoresight(-s.lnss_m, -d);
   s.link = link_.evaluate(env_->sats[k].block, s.tx_off_boresight_rad, s.tx_azimuth_rad, s.rx_off_boresight_rad, s.range_m,
                           settings_.power_offset_db);
+}
+
+LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,
+                                shapes::Occluder* single) const {
+  PosVel G;
+  if (settings_.light_time) {
+    const double dt1_s = L.position_m.norm() / kC;
+    G = transmitter(gpsGcrf(k, t_s - dt1_s), L, dt1_s);
+  } else {
+    G = gpsGcrf(k, t_s);
+  }
+  LosSample s;
+  if (!lineGeometry(s, G, L)) {
+    s.tx_off_boresight_rad = link::offBoresight(-G.position_m, L.position_m - G.position_m);
+    return s;
+  }
+  lineLink(s, k, sun);
   if (single && s.block == Block::None) {
     const shapes::Segment seg{G.position_m, L.position_m};
     shapes::Blocker b = shapes::Blocker::None;
@@ -233,11 +254,56 @@ LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, cons
   return s;
 }
 
-void VisibilityModel::evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& p) const {
+void VisibilityModel::batch(double t_s, std::span<LosSample> out, shapes::EpochPoses& p,
+                            const shapes::BoundingShells* shells) const {
+  // One epoch, every satellite: the LNSS state, poses, Sun and the GPS tables' node interval
+  // and Hermite weights are computed once (every GPS table shares one grid), then each line
+  // as line() computes it. A GPS-bus line skips its transmit angle (only line() reports it);
+  // with shells, a line they block skips its link budget and one they clear skips the occluder.
   const PosVel L = lnssGcrf(t_s);
   p = poses(t_s, L);
   const Eigen::Vector3d sun = sunAt(t_s);
-  for (std::size_t k = 0; k < env_->sats.size(); ++k) out[k] = line(t_s, k, L, sun, nullptr);
+  const double dt1_s = settings_.light_time ? L.position_m.norm() / kC : 0.0;
+  const std::vector<UniformHermiteTable>& gps = env_->gps;
+  if (out.empty()) return;
+  const interp::GridPoint g = gps.front().locate(t_s - dt1_s);
+  const interp::CubicHermite w = interp::cubicHermite(g.s, gps.front().step_s());
+  const Eigen::Vector3d& earth_c = p.earth.translation_m;
+  const Eigen::Vector3d& moon_c = p.moon.translation_m;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    LosSample& s = out[k];
+    s = LosSample{};
+    const PosVel G1 = gps[k].at(g, w);
+    const PosVel G = settings_.light_time ? transmitter(G1, L, dt1_s) : G1;
+    if (!lineGeometry(s, G, L)) continue;
+    if (shells) {
+      const Eigen::Vector3d d = L.position_m - G.position_m;
+      const shapes::InnerSpan span = shapes::innerSpan(s.range_m, shells->endpoint_margin_m);
+      const shapes::ShellVerdict e = shapes::shellVerdict(G.position_m - earth_c, d, span, shells->earth_in_m, shells->earth_out_m);
+      const shapes::ShellVerdict m = e == shapes::ShellVerdict::Blocked
+                                         ? shapes::ShellVerdict::Clear
+                                         : shapes::shellVerdict(G.position_m - moon_c, d, span, shells->moon_in_m, shells->moon_out_m);
+      // The Earth is tested before the Moon (occluder.hpp): a Moon verdict counts only when the
+      // Earth's is Clear; anything undecided goes to the occluder whole.
+      if (e == shapes::ShellVerdict::Blocked || (e == shapes::ShellVerdict::Clear && m == shapes::ShellVerdict::Blocked)) {
+        s.block = e == shapes::ShellVerdict::Blocked ? Block::Earth : Block::Moon;
+        s.link_known = false;
+        s.needs_occluder = false;
+        continue;
+      }
+      s.needs_occluder = e == shapes::ShellVerdict::Straddles || m == shapes::ShellVerdict::Straddles;
+    }
+    lineLink(s, k, sun);
+  }
+}
+
+void VisibilityModel::evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& p) const {
+  batch(t_s, out, p, nullptr);
+}
+
+void VisibilityModel::evaluateLinesShelled(double t_s, std::span<LosSample> out, shapes::EpochPoses& p,
+                                           const shapes::BoundingShells& shells) const {
+  batch(t_s, out, p, &shells);
 }
 
 void VisibilityModel::evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const {

@@ -311,3 +311,52 @@ TEST(Visibility, AnalyticAndEmbreeEnginesAgree) {
   EXPECT_NEAR(a.tl.metrics.visible_ge4_percent_exact, e.tl.metrics.visible_ge4_percent_exact, 0.05);
   EXPECT_EQ(a.tl.metrics.access_intervals, e.tl.metrics.access_intervals);
 }
+
+namespace {
+// The same engine with its bounding shells hidden: every unblocked line goes to it whole.
+class WithoutShells final : public shapes::Occluder {
+ public:
+  explicit WithoutShells(shapes::Occluder& inner) : inner_(inner) {}
+  void setPoses(const shapes::BodyPose& e, const shapes::BodyPose& m) override { inner_.setPoses(e, m); }
+  void occluded(std::span<const shapes::Segment> s, std::span<shapes::Blocker> out) const override { inner_.occluded(s, out); }
+  void occludedPosed(std::span<const shapes::Segment> s, std::span<const std::uint32_t> i,
+                     std::span<const shapes::EpochPoses> p, std::span<shapes::Blocker> out) const override {
+    inner_.occludedPosed(s, i, p, out);
+  }
+  std::string_view name() const override { return "without-shells"; }
+
+ private:
+  shapes::Occluder& inner_;
+};
+}  // namespace
+
+// Oracle: the engine itself on every line. The grid scan tests the engine's bounding shells in
+// the line batch and skips the link budget of lines they block (segment_clip.hpp); the timeline
+// must be the same as when the engine sees every unblocked line and every link budget is
+// computed: rows, counts, causes of empty epochs (which read the skipped budgets back) and
+// metrics, exactly. Both scenes, so that Earth and Moon blocks are both exercised.
+TEST(Visibility, ShellPretestInTheScanChangesNothing) {
+  static VisRun elfo = make("elfo", 24.0);
+  for (const char* name : {"llo", "elfo"}) {
+    VisRun& r = std::string(name) == "llo" ? llo() : elfo;
+    ASSERT_TRUE(r.occ->shells().has_value()) << name;
+    WithoutShells plain(*r.occ);
+    const Timeline a = computeTimeline(*r.model, plain, 60.0, r.tl.duration_s);
+    const Timeline& b = r.tl;
+    ASSERT_EQ(a.rows.size(), b.rows.size()) << name;
+    for (std::size_t i = 0; i < a.rows.size(); ++i) {
+      ASSERT_EQ(a.rows[i].epoch, b.rows[i].epoch);
+      ASSERT_EQ(a.rows[i].sat, b.rows[i].sat);
+      ASSERT_EQ(a.rows[i].visible, b.rows[i].visible);
+      ASSERT_EQ(a.rows[i].los.cn0_dbhz, b.rows[i].los.cn0_dbhz);
+      ASSERT_EQ(a.rows[i].los.range_m, b.rows[i].los.range_m);
+    }
+    EXPECT_EQ(a.unblocked_count, b.unblocked_count) << name;
+    EXPECT_EQ(a.visible_count, b.visible_count) << name;
+    EXPECT_EQ(a.cause, b.cause) << name;
+    EXPECT_EQ(a.metrics.empty_occulted, b.metrics.empty_occulted) << name;
+    EXPECT_EQ(a.metrics.empty_link_limited, b.metrics.empty_link_limited) << name;
+    EXPECT_EQ(a.metrics.max_ecop_exact_s, b.metrics.max_ecop_exact_s) << name;
+    EXPECT_EQ(a.metrics.visible_ge4_percent_exact, b.metrics.visible_ge4_percent_exact) << name;
+  }
+}

@@ -101,6 +101,8 @@ class EmbreeOccluder final : public Occluder {
   void setPoses(const BodyPose& earth, const BodyPose& moon) override;
   void occluded(std::span<const Segment> segs, std::span<Blocker> out) const override;
   std::string_view name() const override;
+  //! Hybrid mode: the r_in / r_out shells it tests before casting; EmbreeOnly casts everything.
+  std::optional<BoundingShells> shells() const override;
 
   //! Many epochs in one batch: segs[i] is posed by poses[pose_index[i]].
   void occludedPosed(std::span<const Segment> segs, std::span<const std::uint32_t> pose_index,

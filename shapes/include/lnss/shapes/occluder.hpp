@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 
@@ -40,6 +41,15 @@ struct EpochPoses {
   BodyPose moon;
 };
 
+//! An engine's bounding shells of both bodies about their pose centres (segment_clip.hpp's
+//! shellVerdict with these radii and margin decides every segment the engine does not cast):
+//! the test a caller may run itself, by distance alone, before batching the rest.
+struct BoundingShells {
+  double earth_in_m = 0.0, earth_out_m = 0.0;  //!< [m]
+  double moon_in_m = 0.0, moon_out_m = 0.0;    //!< [m]
+  double endpoint_margin_m = 0.0;              //!< [m]
+};
+
 class Occluder {
  public:
   virtual ~Occluder() = default;
@@ -52,6 +62,8 @@ class Occluder {
   virtual void occludedPosed(std::span<const Segment> segs, std::span<const std::uint32_t> pose_index,
                              std::span<const EpochPoses> poses, std::span<Blocker> out) const = 0;
   virtual std::string_view name() const = 0;
+  //! The shells this engine tests first, if it has such a test (nullopt: send every segment).
+  virtual std::optional<BoundingShells> shells() const { return std::nullopt; }
 };
 
 }  // namespace lnss::shapes

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 
 namespace lnss::shapes {
@@ -44,6 +45,36 @@ inline std::optional<Chord> clipSegmentToBall(const Eigen::Vector3d& o, const Ei
   const double t0 = std::max(tc - h, t_lo), t1 = std::min(tc + h, t_hi);
   if (!(t1 > t0)) return std::nullopt;
   return Chord{t0, t1};
+}
+
+//! The part t in [t_lo, t_hi] of a segment of length `len_m` that an engine considers: the
+//! first and last `margin_m` are left out (an endpoint on a body's surface does not block it).
+struct InnerSpan {
+  double t_lo, t_hi;
+};
+inline InnerSpan innerSpan(double len_m, double margin_m) {
+  if (len_m > 2.0 * margin_m) return {margin_m / len_m, 1.0 - margin_m / len_m};
+  return {0.5, 0.5};
+}
+
+//! What a body's bounding shells say of a segment: every point of the body lies within r_out of
+//! its centre and the ball of radius r_in lies inside it, so the closest approach of the span
+//! decides the segment unless it falls in between.
+enum class ShellVerdict : std::uint8_t { Clear = 0, Blocked = 1, Straddles = 2 };
+
+/*! Given:    o, d   segment start and direction (end - start) [m], body-centred, any axes
+ *            span   innerSpan of the segment; r_in_m <= r_out_m the shells [m]
+ *  Returned: Clear when the span's closest approach to the centre is >= r_out, Blocked when it
+ *            is < r_in, else Straddles (the mesh decides). */
+inline ShellVerdict shellVerdict(const Eigen::Vector3d& o, const Eigen::Vector3d& d, InnerSpan span, double r_in_m,
+                                 double r_out_m) {
+  const double dd = d.squaredNorm();
+  const double tc = dd > 0.0 ? -o.dot(d) / dd : span.t_lo;  // unclamped closest approach
+  const double tm = std::clamp(tc, span.t_lo, span.t_hi);
+  const double rho2 = (o + tm * d).squaredNorm();
+  if (rho2 >= r_out_m * r_out_m) return ShellVerdict::Clear;
+  if (rho2 < r_in_m * r_in_m) return ShellVerdict::Blocked;
+  return ShellVerdict::Straddles;
 }
 
 }  // namespace lnss::shapes

@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "lnss/core/huge_pages.hpp"
+#include "lnss/core/interpolation.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
 #include "lnss/gnss/orbit_provider.hpp"
@@ -65,6 +67,10 @@ struct LosSample {
   link::LinkTerms link{};
   Eigen::Vector3d gps_m = Eigen::Vector3d::Zero();   //!< GPS antenna at transmission, GCRF
   Eigen::Vector3d lnss_m = Eigen::Vector3d::Zero();  //!< LNSS antenna at reception, GCRF
+  //! False for a line a bounding shell blocked (evaluateLinesShelled): no link budget computed.
+  bool link_known = true;
+  //! False when the bounding shells already decided the line: the occluder need not see it.
+  bool needs_occluder = true;
 };
 
 /*! States on a uniform time grid, cubic Hermite between nodes (positions and velocities):
@@ -75,6 +81,11 @@ class UniformHermiteTable {
   UniformHermiteTable() = default;
   UniformHermiteTable(double t0_s, double step_s, std::vector<PosVel> nodes);
   PosVel at(double t_s) const;  //!< clamped to the first / last interval
+  //! The node interval and Hermite weights of t_s: tables on the same grid share them.
+  interp::GridPoint locate(double t_s) const { return interp::UniformGrid{t0_s_, h_s_, n_.size()}.locate(t_s); }
+  //! at(t_s) from locate(t_s) and cubicHermite(g.s, step_s()) (the same arithmetic).
+  PosVel at(const interp::GridPoint& g, const interp::CubicHermite& w) const;
+  double step_s() const { return h_s_; }
 
  private:
   double t0_s_ = 0.0, h_s_ = 1.0;
@@ -125,6 +136,13 @@ class LineModel {
   //! All satellites at origin + t_s without the Earth/Moon test; `poses` receives the body
   //! poses for the occluder and `out[k].block` is None or GpsBody.
   virtual void evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses) const = 0;
+  /*! As evaluateLines, with the occluder's bounding shells tested first (segment_clip.hpp): a
+   *  line they block gets block Earth or Moon and no link budget (link_known false), one they
+   *  clear keeps None with needs_occluder false. The default ignores the shells. */
+  virtual void evaluateLinesShelled(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses,
+                                    const shapes::BoundingShells& /*shells*/) const {
+    evaluateLines(t_s, out, poses);
+  }
   //! One satellite, likewise.
   virtual LosSample evaluateLine(double t_s, std::size_t sat, shapes::EpochPoses& poses) const = 0;
   virtual double cn0ThresholdDbhz(std::size_t sat) const = 0;  //!< [dB-Hz] satellite `sat` trackable above it
@@ -151,6 +169,8 @@ class VisibilityModel final : public LineModel {
   //! All satellites at reception time origin + t_s, without the Earth/Moon test; `poses`
   //! receives the body poses for it and `out[k].block` is None or GpsBody. Thread-safe.
   void evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses) const override;
+  void evaluateLinesShelled(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses,
+                            const shapes::BoundingShells& shells) const override;
   //! All satellites at reception time origin + t_s (poses the occluder once).
   void evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const;
   //! One satellite (poses the occluder).
@@ -168,6 +188,12 @@ class VisibilityModel final : public LineModel {
   shapes::EpochPoses poses(double t_s, const PosVel& lnss) const;
   LosSample line(double t_s, std::size_t sat, const PosVel& lnss, const Eigen::Vector3d& sun_m,
                  shapes::Occluder* occ_single) const;
+  // The steps of a line, shared by line() and the per-epoch batch (the same arithmetic).
+  PosVel transmitter(const PosVel& gps_at_centre_light_time, const PosVel& lnss, double dt1_s) const;
+  //! Range, range rate and the GPS-bus test; false if the line ends in the bus.
+  bool lineGeometry(LosSample& s, const PosVel& gps, const PosVel& lnss) const;
+  void lineLink(LosSample& s, std::size_t sat, const Eigen::Vector3d& sun_m) const;
+  void batch(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses, const shapes::BoundingShells* shells) const;
   Eigen::Vector3d sunAt(double t_s) const;
   std::shared_ptr<const SharedTables> env_;
   const orbit::Trajectory& lnss_;  //!< MoonInertial
@@ -233,7 +259,9 @@ struct Timeline {
     bool visible = false;
     RowTerms los;  //!< of an unblocked line (Block::None)
   };
-  std::vector<Row> rows;                 //!< unblocked (or trackable) lines, by epoch then PRN
+  //! On huge pages (core/huge_pages.hpp): a 61-day schedule is ~1.4 M rows, 134 MB.
+  using Rows = std::vector<Row, HugePageAllocator<Row>>;
+  Rows rows;                             //!< unblocked (or trackable) lines, by epoch then PRN
   std::vector<IntervalSet> trackable;    //!< per satellite, event-exact, before the duration rule
   std::vector<IntervalSet> access;       //!< per satellite, >= min tracking duration
   std::vector<std::uint8_t> visible_count;  //!< per epoch
@@ -307,9 +335,11 @@ struct GridScan {
   std::size_t epochs = 0, sats = 0;
   double step_s = 60.0;
   std::vector<std::uint8_t> trackable;        //!< unblocked and above the threshold
-  std::vector<std::uint8_t> above;            //!< above the threshold and not through the GPS bus
+  //! Above the threshold and not through the GPS bus, at the epochs where no line is trackable
+  //! (the causes of empty epochs need it only there: elsewhere a shell-blocked line reads 0).
+  std::vector<std::uint8_t> above;
   std::vector<std::uint8_t> unblocked_count;  //!< per epoch
-  std::vector<Timeline::Row> rows;            //!< as Timeline::rows (visible not yet set)
+  Timeline::Rows rows;                        //!< as Timeline::rows (visible not yet set)
   std::size_t lines_of_sight = 0;
 };
 GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, std::size_t epochs, TimelineRows rows);
