@@ -146,37 +146,158 @@ std::vector<EdgeBracket> findEdges(const GridScan& g) {
   return edges;
 }
 
-std::size_t refineEdges(const LineModel& model, shapes::Occluder& occ, std::vector<EdgeBracket>& edges) {
-  const double tol = model.refineTolerance_s();
-  std::size_t lines = 0;
-  std::vector<LosSample> mid(edges.size());
-  std::vector<shapes::EpochPoses> mposes(edges.size());
+namespace {
+
+// The lines of satellites sat[e] at times t_s[e], occluded in one batch (the engines thread it).
+struct EdgeSamples {
+  std::vector<LosSample> line;
+  std::vector<shapes::EpochPoses> poses;
   std::vector<shapes::Segment> segs;
   std::vector<std::uint32_t> idx;
   std::vector<shapes::Blocker> blockers;
-  // Every edge starts one grid step wide, so all halve together: each step evaluates every
-  // midpoint in parallel and sends their lines to the occluder in one batch.
-  while (!edges.empty() && edges.front().hi_s - edges.front().lo_s > tol) {
-    tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t e) {
-      mid[e] = model.evaluateLine(edges[e].edge_s(), edges[e].sat, mposes[e]);
-    });
+
+  void evaluate(const LineModel& model, shapes::Occluder& occ, const std::vector<double>& t_s,
+                const std::vector<std::size_t>& sat) {
+    const std::size_t n = t_s.size();
+    line.resize(n);
+    poses.resize(n);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t e) { line[e] = model.evaluateLine(t_s[e], sat[e], poses[e]); });
     segs.clear();
     idx.clear();
-    for (std::size_t e = 0; e < edges.size(); ++e)
-      if (mid[e].block == Block::None) {
-        segs.push_back({mid[e].gps_m, mid[e].lnss_m});
+    for (std::size_t e = 0; e < n; ++e)
+      if (line[e].block == Block::None) {
+        segs.push_back({line[e].gps_m, line[e].lnss_m});
         idx.push_back(static_cast<std::uint32_t>(e));
       }
     blockers.assign(segs.size(), shapes::Blocker::None);
-    occ.occludedPosed(segs, idx, mposes, blockers);
-    for (std::size_t q = 0; q < segs.size(); ++q) mid[idx[q]].block = blockOf(blockers[q], mid[idx[q]].block);
-    for (EdgeBracket& e : edges) {
-      const double m = e.edge_s();
-      (model.trackable(mid[static_cast<std::size_t>(&e - edges.data())], e.sat) == e.before ? e.lo_s : e.hi_s) = m;
-    }
+    if (!segs.empty()) occ.occludedPosed(segs, idx, poses, blockers);
+    for (std::size_t q = 0; q < segs.size(); ++q) line[idx[q]].block = blockOf(blockers[q], line[idx[q]].block);
+  }
+};
+
+std::size_t bisectEdges(const LineModel& model, shapes::Occluder& occ, std::vector<EdgeBracket>& edges) {
+  const double tol = model.refineTolerance_s();
+  std::size_t lines = 0;
+  EdgeSamples mid;
+  std::vector<double> t(edges.size());
+  std::vector<std::size_t> sat(edges.size());
+  for (std::size_t e = 0; e < edges.size(); ++e) sat[e] = edges[e].sat;
+  // Every edge starts one grid step wide, so all halve together: each step evaluates every
+  // midpoint in parallel and sends their lines to the occluder in one batch.
+  while (!edges.empty() && edges.front().hi_s - edges.front().lo_s > tol) {
+    for (std::size_t e = 0; e < edges.size(); ++e) t[e] = edges[e].edge_s();
+    mid.evaluate(model, occ, t, sat);
+    for (std::size_t e = 0; e < edges.size(); ++e)
+      (model.trackable(mid.line[e], edges[e].sat) == edges[e].before ? edges[e].lo_s : edges[e].hi_s) = t[e];
     lines += edges.size();
   }
   return lines;
+}
+
+// Root finding on the trackable predicate with C/N0 - threshold as its continuous guide.
+// Every sample's predicate decides which end of the bracket it replaces, so the bracket always
+// holds the edge; the guide only proposes the next sample. Where the guide is C/N0 (both ends
+// unblocked, so the link crosses the threshold there), the proposal is the Anderson-Bjorck
+// regula falsi (Anderson & Bjorck 1973, BIT 13: the retained end's value is scaled by
+// 1 - f_new / f_replaced, or 1/2, when one end is kept twice, so both ends converge), kept
+// tol/2 inside the bracket so that a root near an end closes it, and replaced by a midpoint
+// when the bracket did not halve in two samples. Occultation and GPS-bus edges (a mesh gives
+// no signed distance) and any sample whose predicate disagrees with its guide are bisected.
+std::size_t rootFindEdges(const LineModel& model, shapes::Occluder& occ, std::vector<EdgeBracket>& edges) {
+  const double tol = model.refineTolerance_s();
+  const std::size_t n = edges.size();
+  struct Work {
+    double a, b, fa = 0.0, fb = 0.0;  // a: the `before` end, b: the other
+    double width_before = 0.0;        // b - a two samples ago
+    double width_last = 0.0;
+    int kept = 0;                     // +1: a kept last time, -1: b kept
+    bool guided = false;
+  };
+  std::vector<Work> w(n);
+  std::vector<double> t;
+  std::vector<std::size_t> sat, active;
+  EdgeSamples ends;
+  std::size_t lines = 0;
+  // The guide at both ends of every bracket.
+  for (const EdgeBracket& e : edges) {
+    t.push_back(e.lo_s);
+    sat.push_back(e.sat);
+  }
+  for (const EdgeBracket& e : edges) {
+    t.push_back(e.hi_s);
+    sat.push_back(e.sat);
+  }
+  ends.evaluate(model, occ, t, sat);
+  lines += 2 * n;
+  for (std::size_t e = 0; e < n; ++e) {
+    const LosSample& lo = ends.line[e];
+    const LosSample& hi = ends.line[n + e];
+    const double thr = model.cn0ThresholdDbhz(edges[e].sat);
+    w[e].a = edges[e].lo_s;
+    w[e].b = edges[e].hi_s;
+    w[e].width_before = w[e].width_last = 2.0 * (w[e].b - w[e].a);
+    const bool consistent = model.trackable(lo, edges[e].sat) == edges[e].before && model.trackable(hi, edges[e].sat) != edges[e].before;
+    w[e].guided = consistent && lo.block == Block::None && hi.block == Block::None;
+    w[e].fa = lo.link.cn0_dbhz - thr;
+    w[e].fb = hi.link.cn0_dbhz - thr;
+    if (w[e].b - w[e].a > tol) active.push_back(e);
+  }
+  EdgeSamples at;
+  while (!active.empty()) {
+    t.resize(active.size());
+    sat.resize(active.size());
+    for (std::size_t q = 0; q < active.size(); ++q) {
+      Work& x = w[active[q]];
+      const double width = x.b - x.a;
+      double c = 0.5 * (x.a + x.b);
+      if (x.guided && width <= 0.5 * x.width_before && x.fa != x.fb) {
+        c = x.b - x.fb * (x.b - x.a) / (x.fb - x.fa);
+        c = std::clamp(c, x.a + 0.5 * tol, x.b - 0.5 * tol);
+      }
+      t[q] = c;
+      sat[q] = edges[active[q]].sat;
+    }
+    at.evaluate(model, occ, t, sat);
+    lines += active.size();
+    std::size_t still = 0;
+    for (std::size_t q = 0; q < active.size(); ++q) {
+      const std::size_t e = active[q];
+      Work& x = w[e];
+      const LosSample& s = at.line[q];
+      const bool same_as_before = model.trackable(s, edges[e].sat) == edges[e].before;
+      const double f = s.link.cn0_dbhz - model.cn0ThresholdDbhz(edges[e].sat);
+      // The guide must agree with the predicate: an unblocked line, C/N0 on the side it says.
+      if (x.guided && (s.block != Block::None || (f > 0.0) != model.trackable(s, edges[e].sat))) x.guided = false;
+      x.width_before = x.width_last;
+      x.width_last = x.b - x.a;
+      if (same_as_before) {  // c replaces a; b is kept
+        if (x.kept == -1) x.fb *= (1.0 - f / x.fa) > 0.0 ? 1.0 - f / x.fa : 0.5;
+        x.a = t[q];
+        x.fa = f;
+        x.kept = -1;
+      } else {  // c replaces b; a is kept
+        if (x.kept == +1) x.fa *= (1.0 - f / x.fb) > 0.0 ? 1.0 - f / x.fb : 0.5;
+        x.b = t[q];
+        x.fb = f;
+        x.kept = +1;
+      }
+      if (x.b - x.a > tol) active[still++] = e;
+    }
+    active.resize(still);
+  }
+  for (std::size_t e = 0; e < n; ++e) {
+    edges[e].lo_s = w[e].a;
+    edges[e].hi_s = w[e].b;
+  }
+  return lines;
+}
+
+}  // namespace
+
+std::size_t refineEdges(const LineModel& model, shapes::Occluder& occ, std::vector<EdgeBracket>& edges,
+                        EdgeRefinement method) {
+  if (edges.empty()) return 0;
+  return method == EdgeRefinement::Bisection ? bisectEdges(model, occ, edges) : rootFindEdges(model, occ, edges);
 }
 
 void accessIntervals(const GridScan& g, const std::vector<EdgeBracket>& edges, double min_track_s,

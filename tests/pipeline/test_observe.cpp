@@ -360,3 +360,21 @@ TEST(Visibility, ShellPretestInTheScanChangesNothing) {
     EXPECT_EQ(a.metrics.visible_ge4_percent_exact, b.metrics.visible_ge4_percent_exact) << name;
   }
 }
+
+// Oracle: the bisection of every edge (the refinement before root finding). On the real scene
+// the root finding's brackets hold the same edges (overlapping brackets, midpoints within the
+// 1 ms tolerance) in fewer samples.
+TEST(Visibility, RootFoundEdgesAreTheBisectedOnes) {
+  VisRun& r = llo();
+  const GridScan scan = scanGrid(*r.model, *r.occ, 60.0, static_cast<std::size_t>(r.tl.epochs), TimelineRows::Trackable);
+  std::vector<EdgeBracket> root = findEdges(scan), bisect = root;
+  ASSERT_GT(root.size(), 50u);
+  const std::size_t n_root = refineEdges(*r.model, *r.occ, root, EdgeRefinement::RootFinding);
+  const std::size_t n_bisect = refineEdges(*r.model, *r.occ, bisect, EdgeRefinement::Bisection);
+  EXPECT_LT(n_root, n_bisect);
+  for (std::size_t e = 0; e < root.size(); ++e) {
+    EXPECT_LE(root[e].hi_s - root[e].lo_s, r.model->refineTolerance_s());
+    EXPECT_NEAR(root[e].edge_s(), bisect[e].edge_s(), r.model->refineTolerance_s()) << "edge " << e;
+    EXPECT_TRUE(root[e].lo_s < bisect[e].hi_s && bisect[e].lo_s < root[e].hi_s) << "edge " << e;
+  }
+}

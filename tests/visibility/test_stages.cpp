@@ -102,6 +102,30 @@ TEST(TimelineStages, RefinedEdgesAreTheAnalyticCrossings) {
   }
 }
 
+// Oracle: the closed-form crossings again, for both refinements. The Moon window's two edges
+// (an occultation) are bisected by both; the ten threshold crossings are found by root finding
+// on C/N0 - threshold, in fewer samples than the bisection's 16 per edge (60 s / 2^16 < 1 ms).
+TEST(TimelineStages, RootFindingAndBisectionFindTheSameEdgesRootFindingInFewerSamples) {
+  const SineModel model;
+  shapes::AnalyticOccluder occ(shapes::AnalyticOccluderSettings{});
+  const double T = 3 * 3600.0;
+  const GridScan scan = scanGrid(model, occ, 60.0, static_cast<std::size_t>(T / 60.0) + 1, TimelineRows::Unblocked);
+  std::vector<EdgeBracket> root = findEdges(scan), bisect = root;
+  const std::size_t n_root = refineEdges(model, occ, root, EdgeRefinement::RootFinding);
+  const std::size_t n_bisect = refineEdges(model, occ, bisect, EdgeRefinement::Bisection);
+  ASSERT_EQ(root.size(), bisect.size());
+  EXPECT_EQ(n_bisect, 16 * bisect.size());
+  EXPECT_LT(n_root, n_bisect / 2) << "root finding: " << n_root << " samples for " << root.size() << " edges";
+  for (std::size_t e = 0; e < root.size(); ++e) {
+    ASSERT_EQ(root[e].sat, bisect[e].sat);
+    EXPECT_LE(root[e].hi_s - root[e].lo_s, 1e-3);
+    EXPECT_LE(bisect[e].hi_s - bisect[e].lo_s, 1e-3);
+    // Both brackets hold the same crossing: their midpoints are within one tolerance.
+    EXPECT_NEAR(root[e].edge_s(), bisect[e].edge_s(), 1e-3) << "edge " << e;
+    EXPECT_TRUE(root[e].lo_s < bisect[e].hi_s && bisect[e].lo_s < root[e].hi_s) << "the brackets overlap";
+  }
+}
+
 // Oracle: the analytic predicate on the grid with the minimum-duration rule applied to the
 // analytic spans (each span is minutes long, so every span is an access), and the exact
 // coverage as the measure of the union of the analytic spans.

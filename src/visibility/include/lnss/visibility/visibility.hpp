@@ -323,8 +323,9 @@ enum class TimelineRows { Unblocked, Trackable };
 // 1. scanGrid: every grid epoch, all satellites: lines and link budgets in parallel, one
 //    occlusion batch per chunk of epochs; what is trackable and above the threshold per epoch.
 // 2. findEdges + refineEdges: every change of the trackable state between two grid epochs,
-//    narrowed by bisection to the model's tolerance (all edges halve together, one occlusion
-//    batch per halving).
+//    narrowed to the model's tolerance by root finding on C/N0 - threshold where the link
+//    decides the edge, by bisection elsewhere (all edges step together, one occlusion batch
+//    per step).
 // 3. accessIntervals: the trackable spans per satellite from the edges, and the access intervals
 //    (those lasting the minimum tracking duration).
 // 4. computeMetrics: the visible flag of each row, counts per epoch, the causes of empty
@@ -353,8 +354,14 @@ struct EdgeBracket {
 };
 //! Every change between consecutive grid epochs, by satellite, then time.
 std::vector<EdgeBracket> findEdges(const GridScan& scan);
-//! Bisects every bracket to the model's refine tolerance; returns the lines of sight evaluated.
-std::size_t refineEdges(const LineModel& model, shapes::Occluder& occ, std::vector<EdgeBracket>& edges);
+//! How refineEdges narrows a bracket: root finding on C/N0 - threshold where the link decides
+//! the edge (bisection elsewhere), or bisection throughout (the rule before issue 20).
+enum class EdgeRefinement { RootFinding, Bisection };
+/*! Narrows every bracket to at most the model's refine tolerance, always keeping the edge inside
+ *  (each sample's trackable state decides which end it replaces; edge_s() is then within half
+ *  the tolerance of it); returns the lines of sight evaluated. */
+std::size_t refineEdges(const LineModel& model, shapes::Occluder& occ, std::vector<EdgeBracket>& edges,
+                        EdgeRefinement method = EdgeRefinement::RootFinding);
 
 //! Per satellite: the trackable spans on [0, (epochs - 1) step] from the refined edges, and the
 //! access intervals among them (at least `min_track_s` long).
