@@ -35,6 +35,9 @@ class VisibilityCommand final : public Subcommand {
                   "for numpy, pandas, MATLAB), hdf5-deflate (the same, shuffled and deflated: half the size, slower) or both "
                   "(csv and hdf5)")
         ->check(CLI::IsMember({"csv", "hdf5", "hdf5-deflate", "both"}));
+    c->add_flag("--no-schedule", no_schedule_,
+                "leave out schedule.csv (and the HDF5 /schedule): the lines are not kept, only the metrics, "
+                "intervals and per-epoch counts (a 1 s grid of 61 days has ~80 M schedule rows)");
     c->add_option("--data-dir", data_dirs_, "extra folders to resolve the scene's relative paths");
     return c;
   }
@@ -54,11 +57,13 @@ class VisibilityCommand final : public Subcommand {
     const pipeline::BodyShapes bodies = pipeline::buildBodyShapes(s);
     const pipeline::SharedGeometry geo =
         pipeline::prepareGeometry(env, bodies, pipeline::occlusionEngineFromString(engine_), span);
-    const pipeline::Observation obs = pipeline::observe(env, geo, name, traj, span, {power_offset_db_});
+    const visibility::TimelineRows rows = no_schedule_ ? visibility::TimelineRows::None : visibility::TimelineRows::Unblocked;
+    const pipeline::Observation obs = pipeline::observe(env, geo, name, traj, span, {power_offset_db_, rows});
     nlohmann::json extra = {{"provenance", env.provenance()}, {"stage_times_s", {{"propagation", propagation_s}}}};
     extra["provenance"]["shapes"] = bodies.provenance();
     for (double d : sensitivity_db_) {
-      nlohmann::json j = pipeline::observe(env, geo, name, traj, span, {power_offset_db_ + d}).toJson();
+      // Only the summary of a sensitivity run is kept: no rows.
+      nlohmann::json j = pipeline::observe(env, geo, name, traj, span, {power_offset_db_ + d, visibility::TimelineRows::None}).toJson();
       j.erase("stage_times_s");
       extra["sensitivity_by_power_offset_db"][std::to_string(d)] = j;
     }
@@ -68,7 +73,7 @@ class VisibilityCommand final : public Subcommand {
                                              : format_ == "hdf5-deflate" ? pipeline::ObservationFiles::Hdf5Compressed
                                              : format_ == "both"         ? pipeline::ObservationFiles::CsvAndHdf5
                                                                          : pipeline::ObservationFiles::Csv;
-    const nlohmann::json summary = pipeline::writeObservation(obs, out_, /*with_schedule=*/true, extra, files);
+    const nlohmann::json summary = pipeline::writeObservation(obs, out_, /*with_schedule=*/!no_schedule_, extra, files);
     std::cout << nlohmann::json{{"satellite", name},
                                 {"visible_ge1_percent", summary["visible_ge1_percent"]},
                                 {"visible_ge4_percent", summary["visible_ge4_percent"]},
@@ -84,6 +89,7 @@ class VisibilityCommand final : public Subcommand {
   double power_offset_db_ = 0.0, duration_days_ = 0.0, step_s_ = 0.0;
   std::vector<double> sensitivity_db_;
   std::vector<std::string> data_dirs_;
+  bool no_schedule_ = false;
 };
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/core/units.hpp"
+#include "lnss/time/utc_labels.hpp"
 #include "lnss/visibility/visibility.hpp"
 
 namespace lnss::visibility {
@@ -71,11 +72,7 @@ void put(std::string& o, int v) {
   o.append(buf, r.ptr);
 }
 
-std::vector<std::string> utcStrings(const Timeline& tl) {
-  std::vector<std::string> u(tl.epochs);
-  tbb::parallel_for(0, tl.epochs, [&](int i) { u[i] = (tl.start + Duration::seconds(i * tl.step_s)).toIso8601(TimeScale::UTC, 3) + "Z"; });
-  return u;
-}
+UtcGridLabels utcStrings(const Timeline& tl) { return UtcGridLabels(tl.start, tl.step_s, static_cast<std::size_t>(tl.epochs)); }
 
 std::string utcAt(const Timeline& tl, double t_s) {
   return (tl.start + Duration::seconds(t_s)).toIso8601(TimeScale::UTC, 3) + "Z";
@@ -137,7 +134,7 @@ constexpr std::size_t kScheduleBlock = 16384;  // rows per formatted block (~2 M
 std::size_t scheduleBlocks(const Timeline& tl) { return (tl.rows.size() + kScheduleBlock - 1) / kScheduleBlock; }
 
 // Schedule rows of blocks [b0, b1), formatted in parallel, one string per block.
-std::vector<std::string> formatBlocks(const Timeline& tl, const std::vector<std::string>& utc, std::size_t b0, std::size_t b1) {
+std::vector<std::string> formatBlocks(const Timeline& tl, const UtcGridLabels& utc, std::size_t b0, std::size_t b1) {
   constexpr std::size_t kBlock = kScheduleBlock;
   std::vector<std::string> parts(b1 - b0);
   tbb::parallel_for(b0, b1, [&](std::size_t b) {
@@ -147,7 +144,7 @@ std::vector<std::string> formatBlocks(const Timeline& tl, const std::vector<std:
     char line[4096];  // a row is < 200 chars; each number is bounded by writeFixed's 400
     for (std::size_t i = b * kBlock; i < end; ++i) {
       const timing::ScheduleRow r = rawScheduleRow(tl, tl.rows[i]);  // writeFixed rounds as quantize()
-      const std::string& u = utc[tl.rows[i].epoch];
+      const std::string_view u = utc[static_cast<std::size_t>(tl.rows[i].epoch)];
       char* w = std::copy(u.begin(), u.end(), line);
       *w++ = ',';
       w = std::to_chars(w, line + sizeof line, r.t_s, std::chars_format::fixed).ptr;  // no exponent (/2)
@@ -208,7 +205,7 @@ std::string intervalsCsv(const Timeline& tl) {
 }
 
 namespace {
-std::string timelineCsv(const Timeline& tl, const std::vector<std::string>& utc) {
+std::string timelineCsv(const Timeline& tl, const UtcGridLabels& utc) {
   std::string o = "utc,t_s,visible_count,unblocked_count,empty_cause\n";
   for (int i = 0; i < tl.epochs; ++i) {
     o += utc[i];
@@ -287,7 +284,7 @@ nlohmann::json summaryJson(const Timeline& tl) {
 }
 
 void writeTimelineFiles(const Timeline& tl, const std::filesystem::path& dir, bool with_schedule) {
-  const std::vector<std::string> utc = utcStrings(tl);  // once for both per-epoch files
+  const UtcGridLabels utc = utcStrings(tl);  // once for both per-epoch files
   if (with_schedule) {
     // Streamed: a writer thread writes one batch of blocks while the next is formatted.
     constexpr std::size_t kBatch = 8;

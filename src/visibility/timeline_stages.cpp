@@ -41,6 +41,9 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
   // The occluder's bounding shells, tested per line in the batch: most lines are decided there
   // by distance alone, and only those in a shell's band reach the occluder.
   const std::optional<shapes::BoundingShells> shells = occ.shells();
+  const auto keep = [which_rows](bool trackable) {
+    return which_rows == TimelineRows::Unblocked || (which_rows == TimelineRows::Trackable && trackable);
+  };
   // In chunks of epochs: lines and link budgets in parallel (TBB), then one occlusion batch per
   // chunk (the engines thread it themselves).
   constexpr std::size_t kChunk = 2048;
@@ -99,7 +102,7 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
         g.trackable[i * S + k] = s.link.cn0_dbhz > thr[k];
         any_trackable |= g.trackable[i * S + k] != 0;
         ++g.unblocked_count[i];
-        nrow[j + 1] += which_rows == TimelineRows::Unblocked || g.trackable[i * S + k];
+        nrow[j + 1] += keep(g.trackable[i * S + k] != 0);
       }
       // Where nothing is trackable, whether a blocked line was above the threshold names the
       // epoch's cause if it turns out empty (computeMetrics): the link budgets the shells skipped.
@@ -118,7 +121,7 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
       std::size_t q = base + nrow[j];
       for (std::size_t k = 0; k < S; ++k) {
         const LosSample& s = buf[j * S + k];
-        if (s.block != Block::None || !(which_rows == TimelineRows::Unblocked || g.trackable[i * S + k])) continue;
+        if (s.block != Block::None || !keep(g.trackable[i * S + k] != 0)) continue;
         const Eigen::Vector3f u = (s.gps_m - s.lnss_m).normalized().cast<float>();
         g.rows[q++] = {static_cast<int>(i), static_cast<int>(k), false,
                        {s.link.cn0_dbhz, s.range_m, s.range_rate_mps, s.tx_off_boresight_rad, s.tx_azimuth_rad,
@@ -322,15 +325,24 @@ void accessIntervals(const GridScan& g, const std::vector<EdgeBracket>& edges, d
 
 namespace {
 
-// The grid and exact metrics of the satellites k with in[k] != 0, from the rows' visible flags
-// and the access intervals; `count` receives the visible satellites per epoch. The causes of
+// The grid and exact metrics of the satellites k with in[k] != 0, from the access intervals;
+// `count` receives the visible satellites per epoch. A satellite is visible at a grid epoch
+// exactly when an access interval contains it (accesses are trackable spans, whose edges lie
+// strictly between grid epochs: the rows' visible flag), so no rows are needed. The causes of
 // empty epochs are the caller's (they need the scan).
 Metrics metricsOver(const Timeline& tl, std::size_t N, double step_s, const std::vector<std::uint8_t>& in,
                     std::vector<std::uint8_t>& count) {
   Metrics m;
   count.assign(N, 0);
-  for (const Timeline::Row& r : tl.rows)
-    if (r.visible && in[static_cast<std::size_t>(r.sat)]) ++count[static_cast<std::size_t>(r.epoch)];
+  for (std::size_t k = 0; k < tl.access.size(); ++k) {
+    if (!in[k]) continue;
+    for (const Interval& iv : tl.access[k].intervals()) {
+      // The grid epochs t = i step with start <= t <= stop (IntervalSet::contains).
+      std::size_t i = static_cast<std::size_t>(std::max(0.0, std::floor(iv.start_s / step_s) - 1.0));
+      while (i < N && static_cast<double>(i) * step_s < iv.start_s) ++i;
+      for (; i < N && static_cast<double>(i) * step_s <= iv.stop_s; ++i) ++count[i];
+    }
+  }
   int ge1 = 0, ge4 = 0, run = 0, max_run = 0;
   double sum_visible = 0.0;
   for (std::size_t i = 0; i < N; ++i) {

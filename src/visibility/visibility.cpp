@@ -258,8 +258,9 @@ void VisibilityModel::batch(double t_s, std::span<LosSample> out, shapes::EpochP
                             const shapes::BoundingShells* shells) const {
   // One epoch, every satellite: the LNSS state, poses, Sun and the GPS tables' node interval
   // and Hermite weights are computed once (every GPS table shares one grid), then each line
-  // as line() computes it. A GPS-bus line skips its transmit angle (only line() reports it);
-  // with shells, a line they block skips its link budget and one they clear skips the occluder.
+  // as line() computes it. A GPS-bus line keeps only its block and C/N0 (line() reports its
+  // range and transmit angle too); with shells, a line they block skips its link budget and
+  // one they clear skips the occluder.
   const PosVel L = lnssGcrf(t_s);
   p = poses(t_s, L);
   const Eigen::Vector3d sun = sunAt(t_s);
@@ -272,10 +273,19 @@ void VisibilityModel::batch(double t_s, std::span<LosSample> out, shapes::EpochP
   const Eigen::Vector3d& moon_c = p.moon.translation_m;
   for (std::size_t k = 0; k < out.size(); ++k) {
     LosSample& s = out[k];
-    s = LosSample{};
     const PosVel G1 = gps[k].at(g, w);
     const PosVel G = settings_.light_time ? transmitter(G1, L, dt1_s) : G1;
-    if (!lineGeometry(s, G, L)) continue;
+    // The GPS-bus test first (lineGeometry's): such a line (about half) needs nothing else.
+    if (G.position_m.dot(L.position_m - G.position_m) > 0.0) {
+      s.block = Block::GpsBody;
+      s.link = link::LinkTerms{};
+      s.link.cn0_dbhz = -std::numeric_limits<double>::infinity();
+      s.link_known = true;
+      s.needs_occluder = false;
+      continue;
+    }
+    s = LosSample{};
+    lineGeometry(s, G, L);
     if (shells) {
       const Eigen::Vector3d d = L.position_m - G.position_m;
       const shapes::InnerSpan span = shapes::innerSpan(s.range_m, shells->endpoint_margin_m);

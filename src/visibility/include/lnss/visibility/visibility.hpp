@@ -167,7 +167,8 @@ class VisibilityModel final : public LineModel {
   const link::LinkBudget& link() const { return link_; }
   const VisibilitySettings& settings() const { return settings_; }
   //! All satellites at reception time origin + t_s, without the Earth/Moon test; `poses`
-  //! receives the body poses for it and `out[k].block` is None or GpsBody. Thread-safe.
+  //! receives the body poses for it and `out[k].block` is None or GpsBody (a GPS-bus line
+  //! carries only its block and C/N0 -inf: evaluateLine gives the rest). Thread-safe.
   void evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses) const override;
   void evaluateLinesShelled(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses,
                             const shapes::BoundingShells& shells) const override;
@@ -315,9 +316,10 @@ nlohmann::json summaryJson(const Timeline& tl);
 //! (timing::parseSchedule).
 inline constexpr const char* kScheduleFormat = "lnss-schedule/3";
 
-//! Which lines of sight a Timeline keeps as rows: every unblocked one (schedule.csv), or only
-//! those trackable on the grid, the superset of the visible ones (a study's filter input).
-enum class TimelineRows { Unblocked, Trackable };
+//! Which lines of sight a Timeline keeps as rows: every unblocked one (schedule.csv), only
+//! those trackable on the grid, the superset of the visible ones (a study's filter input), or
+//! none (metrics, intervals and counts only: what a 1 s grid of 61 days can hold).
+enum class TimelineRows { Unblocked, Trackable, None };
 
 // ---- the timeline in stages ------------------------------------------------------------------
 // 1. scanGrid: every grid epoch, all satellites: lines and link budgets in parallel, one
