@@ -6,34 +6,15 @@
 #include <string>
 
 #include "lnss/core/error.hpp"
+#include "civil_days.hpp"
 
 namespace lnss {
 namespace {
 
+using time_detail::civilFromDays;
+using time_detail::daysFromCivil;
+
 constexpr std::int64_t kDay_ms = 86'400'000;
-
-// Days since 1970-01-01 of a proleptic Gregorian date, and back (H. Hinnant, "chrono-compatible
-// low-level date algorithms", days_from_civil / civil_from_days).
-std::int64_t daysFromCivil(std::int64_t y, unsigned m, unsigned d) {
-  y -= m <= 2;
-  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
-  const unsigned yoe = static_cast<unsigned>(y - era * 400);
-  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
-}
-
-void civilFromDays(std::int64_t z, int& y, int& m, int& d) {
-  z += 719468;
-  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
-  const unsigned doe = static_cast<unsigned>(z - era * 146097);
-  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const unsigned mp = (5 * doy + 2) / 153;
-  d = static_cast<int>(doy - (153 * mp + 2) / 5 + 1);
-  m = static_cast<int>(mp < 10 ? mp + 3 : mp - 9);
-  y = static_cast<int>(static_cast<std::int64_t>(yoe) + era * 400 + (m <= 2));
-}
 
 void digits(char* p, int v, int n) {
   for (int k = n - 1; k >= 0; --k, v /= 10) p[k] = static_cast<char>('0' + v % 10);
@@ -74,7 +55,7 @@ UtcGridLabels::UtcGridLabels(const Epoch& start, double step_s, std::size_t n) :
                 std::abs(sec_ms - std::round(sec_ms)) < 1e-6 && start.taiMinusUtc_s() == last.taiMinusUtc_s() &&
                 last.toCalendar(TimeScale::UTC).year <= 9999;
   if (arithmetic_) {
-    const std::int64_t day0 = daysFromCivil(c.year, static_cast<unsigned>(c.month), static_cast<unsigned>(c.day));
+    const std::int64_t day0 = daysFromCivil(c.year, c.month, c.day);
     const std::int64_t ms0 = (static_cast<std::int64_t>(c.hour) * 60 + c.minute) * 60'000 + std::llround(sec_ms);
     const std::int64_t step = std::llround(step_ms);
     for (std::size_t i = 0; i < n; ++i) {
