@@ -41,7 +41,8 @@ double since(std::chrono::steady_clock::time_point t) {
 void BM_Timeline61d(benchmark::State& st) {
   OrbitSetup& s = setup(static_cast<int>(st.range(0)));
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lnss_bench_visibility";
-  double tables = 0, timeline = 0, geometry = 0, events = 0, outputs = 0, los = 0;
+  double tables = 0, timeline = 0, geometry = 0, events = 0, outputs = 0, study_outputs = 0, los = 0;
+  std::filesystem::create_directories(dir / "study");
   for (auto _ : st) {
     auto t0 = std::chrono::steady_clock::now();
     const pipeline::SharedGeometry geo = pipeline::prepareGeometry(*s.env, *s.bodies, pipeline::OcclusionEngine::Embree, s.span);
@@ -55,6 +56,11 @@ void BM_Timeline61d(benchmark::State& st) {
     t0 = std::chrono::steady_clock::now();
     pipeline::writeObservation(obs, dir, /*with_schedule=*/true);
     outputs += since(t0);
+    // The files a study writes per orbit (no schedule.csv): issue 20's "timeline with events
+    // and outputs" target is timeline_s + study_outputs_s.
+    t0 = std::chrono::steady_clock::now();
+    pipeline::writeObservation(obs, dir / "study", /*with_schedule=*/false);
+    study_outputs += since(t0);
     los += static_cast<double>(tl.lines_of_sight);
   }
   const double n = static_cast<double>(st.iterations()), total = tables + timeline + outputs;
@@ -62,6 +68,8 @@ void BM_Timeline61d(benchmark::State& st) {
   st.counters["tables_s"] = tables / n;
   st.counters["timeline_s"] = timeline / n;
   st.counters["outputs_s"] = outputs / n;
+  st.counters["study_outputs_s"] = study_outputs / n;
+  st.counters["timeline_with_study_outputs_s"] = (timeline + study_outputs) / n;
   st.counters["total_s"] = total / n;
   st.counters["geometry_link_share"] = geometry / total;
   st.counters["events_share"] = events / total;
@@ -165,6 +173,48 @@ void BM_Roofline61d(benchmark::State& st) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_Roofline61d)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+
+// Issue 20's 1 s grid: the four paper orbits over 61 days every second (5.27 M epochs x 31
+// satellites each, ~650 M lines of sight in all) as `lnss visibility --step-s 1 --no-schedule`
+// computes them (no rows; events, intervals, metrics), each orbit's tables built once outside
+// the timing, with timeline.csv, intervals.csv and summary.json written. Counters: the whole
+// four-orbit time, its lines of sight per second, and each orbit's visibility and output time.
+void BM_Grid1s61dFourOrbits(benchmark::State& st) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lnss_bench_grid1s";
+  std::vector<pipeline::SharedGeometry> geo;
+  for (int i = 0; i < 4; ++i) {
+    OrbitSetup& s = setup(i);
+    geo.push_back(pipeline::prepareGeometry(*s.env, *s.bodies, pipeline::OcclusionEngine::Embree, s.span));
+  }
+  double total = 0, los = 0;
+  std::vector<double> vis(4, 0.0), out(4, 0.0);
+  for (auto _ : st) {
+    for (int i = 0; i < 4; ++i) {
+      OrbitSetup& s = setup(i);
+      pipeline::RunSpan span = s.span;
+      span.step = Duration::seconds(1);
+      auto t0 = std::chrono::steady_clock::now();
+      const pipeline::Observation obs =
+          pipeline::observe(*s.env, geo[static_cast<std::size_t>(i)], s.name, *s.traj, span, {0.0, TimelineRows::None});
+      vis[static_cast<std::size_t>(i)] += since(t0);
+      const auto t1 = std::chrono::steady_clock::now();
+      pipeline::writeObservation(obs, dir, /*with_schedule=*/false);
+      out[static_cast<std::size_t>(i)] += since(t1);
+      total += since(t0);
+      los += static_cast<double>(obs.timeline.lines_of_sight);
+    }
+  }
+  const double n = static_cast<double>(st.iterations());
+  st.counters["total_s"] = total / n;
+  st.counters["los"] = los / n;
+  st.counters["los_per_s"] = los / total;
+  for (int i = 0; i < 4; ++i) {
+    st.counters[std::string(kPaperOrbits[i]) + "_visibility_s"] = vis[static_cast<std::size_t>(i)] / n;
+    st.counters[std::string(kPaperOrbits[i]) + "_outputs_s"] = out[static_cast<std::size_t>(i)] / n;
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_Grid1s61dFourOrbits)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 

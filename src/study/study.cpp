@@ -13,6 +13,7 @@
 #include <sstream>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/core/error.hpp"
@@ -287,6 +288,7 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
   // visibility tables): 1 h nodes over the 61 days, ~10^4 libswe calls per orbit (estimate
   // from the node counts), against minutes of propagation and filtering.
   tbb::task_arena arena(I.st.jobs > 0 ? I.st.jobs : tbb::task_arena::automatic);
+  tbb::task_group writes;  // the orbits' visibility files, written beside the filter runs
   // Resume: the cases of these orbits already on disk (read once), the rest pending by orbit.
   std::map<std::string, std::vector<CaseKey>> pending_of;
   for (const CaseKey& k : cases_) {
@@ -316,14 +318,22 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
       // Rows of untrackable lines only matter to schedule.csv.
       pipeline::ObserveSettings os;
       os.rows = I.st.write_schedules ? visibility::TimelineRows::Unblocked : visibility::TimelineRows::Trackable;
-      const pipeline::Observation obs = pipeline::observe(*I.env, *I.geometry, name, traj, span, os);
+      const auto observation = std::make_shared<const pipeline::Observation>(pipeline::observe(*I.env, *I.geometry, name, traj, span, os));
+      const pipeline::Observation& obs = *observation;
       const double visd = obs.visibility_s;
-      t0 = std::chrono::steady_clock::now();
-      vis = pipeline::writeObservation(obs, I.st.out / "visibility" / name, I.st.write_schedules);
-      if (I.st.plots) writeVisibilityPlotData(plot_dir, name, obs.timeline);
+      vis = obs.toJson();
+      // The orbit's files are written beside its filter runs, not before them (issue 20): the
+      // cases need only the summary's numbers, and the writer holds the observation.
+      writes.run([&I, observation, name, plot_dir] {
+        const auto w0 = std::chrono::steady_clock::now();
+        pipeline::writeObservation(*observation, I.st.out / "visibility" / name, I.st.write_schedules);
+        if (I.st.plots) writeVisibilityPlotData(plot_dir, name, observation->timeline);
+        const double outd = since(w0);
+        std::lock_guard<std::mutex> g(I.mutex);
+        I.output_s += outd;
+      });
       plan = pipeline::trackingPlanOf(obs.timeline);
       if (I.scene.constellation.galileo) plan_gps = pipeline::trackingPlanOf(obs.timeline, gnss::GnssSystem::Gps);
-      const double outd = since(t0);
       // The clock's proper time along this orbit, for the error models that simulate relativity.
       t0 = std::chrono::steady_clock::now();
       relativity::ProperTimeSettings pts;
@@ -358,7 +368,6 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
       if (I.st.plots || I.hasUsers()) I.tracks.insert_or_assign(name, traj);
       I.propagation_s += prop;
       I.visibility_s += visd;
-      I.output_s += outd;
       I.proper_time_s += ptd;
     } catch (const std::exception& e) {
       // The orbit failed: every pending case of it is reported, the other orbits go on.
@@ -391,7 +400,13 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
       I.geometry = pipeline::prepareGeometry(*I.env, *I.bodies, pipeline::OcclusionEngine::Embree, pipeline::RunSpan::of(I.scene));
       I.tables_s += I.geometry->tables_s;
     }
-    tbb::parallel_for(std::size_t{0}, orbits.size(), one);
+    try {
+      tbb::parallel_for(std::size_t{0}, orbits.size(), one);
+    } catch (...) {
+      writes.wait();  // no write outlives its study
+      throw;
+    }
+    writes.wait();  // rethrows a failed write: the study stops with its message
   });
   return records;
 }
