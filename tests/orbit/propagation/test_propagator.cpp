@@ -1,4 +1,4 @@
-// The RKF7(8) propagator. Oracle: the closed-form two-body motion (kepler.hpp,
+// The RKF7(8) propagator (Integrator::Rkf78 forced; the ABM is tested in test_multistep.cpp). Oracle: the closed-form two-body motion (kepler.hpp,
 // propagateTwoBody, Kepler's equation to 1e-15 rad) and the two-body energy integral.
 #include <gtest/gtest.h>
 
@@ -19,6 +19,12 @@ namespace {
 const Epoch kT0 = Epoch::parse("2025-11-09T00:00:00", TimeScale::UTC);
 constexpr double kDeg = units::kDegree;
 
+PropagatorSettings rkf78() {
+  PropagatorSettings s;
+  s.integrator = Integrator::Rkf78;
+  return s;
+}
+
 double energy(const PosVel& x) {
   return x.velocity_mps.squaredNorm() / 2 - constants::kMoonGm_m3ps2 / x.position_m.norm();
 }
@@ -30,7 +36,7 @@ struct TwoBodyRun {
 
 TwoBodyRun runTwoBody(const KeplerElements& k, double days, double out_step_s) {
   const TwoBodyForceModel f(constants::kMoonGm_m3ps2, kT0);
-  const NumericalPropagator prop(f, PropagatorSettings{});
+  const NumericalPropagator prop(f, rkf78());
   const PosVel x0 = keplerToCartesian(k, constants::kMoonGm_m3ps2);
   const PropagationResult res = prop.propagate(x0, Duration::days(days), Duration::seconds(out_step_s));
   TwoBodyRun out;
@@ -47,7 +53,7 @@ TwoBodyRun runTwoBody(const KeplerElements& k, double days, double out_step_s) {
 }  // namespace
 
 TEST(NumericalPropagator, TwoBodyElfo61DaysAgainstClosedForm) {
-  // Default settings (abs 1e-5 m on [r, T v], rel 1e-12, RKF7(8)). ELFO: 61 revolutions of
+  // Default RKF7(8) settings (abs 1e-5 m on [r, T v], rel 1e-12). ELFO: 61 revolutions of
   // 24 h, perilune 2925 km. The global error is mostly along track: each step's energy error
   // shifts the period, so the drift grows ~linearly to quadratically in time. Measured
   // (GCC 12, -O2): 5.1 m and |dE/E| 7.8e-10 after 61 days with ~1e4 steps. Bounds 20 m and
@@ -76,7 +82,7 @@ TEST(NumericalPropagator, TwoBodyLlo61DaysAgainstClosedForm) {
 
 TEST(NumericalPropagator, OutputsLandExactlyOnTheGrid) {
   const TwoBodyForceModel f(constants::kMoonGm_m3ps2, kT0);
-  const NumericalPropagator prop(f, PropagatorSettings{});
+  const NumericalPropagator prop(f, rkf78());
   const PosVel x0 = keplerToCartesian({4737.4e3, 0.0, 75 * kDeg, 90 * kDeg, 0.0, 0.0}, constants::kMoonGm_m3ps2);
   const PropagationResult res = prop.propagate(x0, Duration::seconds(3630), Duration::seconds(60));
   ASSERT_EQ(res.samples.size(), 62u);  // 0, 60, ..., 3600 and the end at 3630
@@ -91,7 +97,7 @@ TEST(NumericalPropagator, BackwardsMatchesClosedFormAndRoundTrips) {
   // One day backwards against the closed form (the forward runs scaled to one revolution:
   // ~0.1 m; bound 0.5 m), and forward-then-back to the start (twice that).
   const TwoBodyForceModel f(constants::kMoonGm_m3ps2, kT0);
-  const NumericalPropagator prop(f, PropagatorSettings{});
+  const NumericalPropagator prop(f, rkf78());
   const PosVel x0 = keplerToCartesian({9750.5e3, 0.7, 63.5 * kDeg, 0.0, 90 * kDeg, 1.0}, constants::kMoonGm_m3ps2);
   const PropagationResult back = prop.propagate(x0, Duration::days(-1), Duration::seconds(3600));
   ASSERT_EQ(back.samples.size(), 25u);
@@ -109,7 +115,7 @@ TEST(NumericalPropagator, BackwardsMatchesClosedFormAndRoundTrips) {
 TEST(NumericalPropagator, ImpactThrowsNumericalErrorNamingTheEpoch) {
   // Perilune 1692 km < 1728 km: starting at apolune (M = 180 deg), impact within half an orbit.
   const TwoBodyForceModel f(constants::kMoonGm_m3ps2, kT0);
-  const NumericalPropagator prop(f, PropagatorSettings{});
+  const NumericalPropagator prop(f, rkf78());
   const PosVel x0 = keplerToCartesian({1800e3, 0.06, 28.5 * kDeg, 0.0, 0.0, 180 * kDeg}, constants::kMoonGm_m3ps2);
   try {
     prop.propagate(x0, Duration::days(1), Duration::seconds(60));
