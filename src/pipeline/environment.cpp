@@ -337,9 +337,7 @@ Environment::Environment(const scene::SceneSettings& scene) : scene_(scene) {
   gravity_ = makeGravity(fs, scene_.file.string(), files_);
   link_ = makeLinkBudget(scene_, files_);
   // The LNSS orbits (an OEM file is read here).
-  orbit::PropagatorSettings ps;
-  ps.abs_tol_m = scene_.propagation.abs_tol_m;
-  ps.rel_tol = scene_.propagation.rel_tol;
+  const orbit::PropagatorSettings ps = propagatorSettings(scene_.propagation);
   dynamics_ = std::make_unique<const OrbitDynamics>(OrbitDynamics{
       *ephemeris_, *frames_, gravity_, fs, ps, scene_.propagation.model == scene::PropagationChoice::Model::TwoBody,
       scene_.file.string()});

@@ -35,6 +35,22 @@ Duration twoBodyPeriod(const PosVel& x) {
   return Duration::seconds(2.0 * std::numbers::pi * std::sqrt(a * a * a / constants::kMoonGm_m3ps2));
 }
 
+}  // namespace
+
+orbit::PropagatorSettings propagatorSettings(const scene::PropagationChoice& p) {
+  orbit::PropagatorSettings ps;
+  using I = scene::PropagationChoice::Integrator;
+  ps.integrator = p.integrator == I::Rkf78 ? orbit::Integrator::Rkf78
+                  : p.integrator == I::Abm ? orbit::Integrator::Abm
+                                           : orbit::Integrator::Auto;
+  ps.abs_tol_m = p.abs_tol_m;
+  ps.rel_tol = p.rel_tol;
+  ps.abm_step_s = p.abm_step_s;
+  return ps;
+}
+
+namespace {
+
 // Keplerian and Cartesian orbits: an initial MoonInertial state, flown by the scene's
 // [propagation] (numerical: lunar field + Earth/Sun third bodies; or two-body).
 class PropagatedOrbit final : public LnssOrbit {
@@ -45,7 +61,7 @@ class PropagatedOrbit final : public LnssOrbit {
   std::string model() const override {
     if (dyn_.two_body) return "two-body (Moon point mass, GM 4902.800066 km^3/s^2)";
     const orbit::ForceModelSettings& f = dyn_.force;
-    std::string m = "RKF7(8) (Boost.Odeint) with lunar gravity " +
+    std::string m = orbit::integratorDescription(dyn_.propagator, x0_) + " with lunar gravity " +
                     (f.gravity_file.empty() ? std::string("GL0660B (built-in)") : dyn_.gravity.name) + " " +
                     std::to_string(f.degree) + "x" + std::to_string(f.order);
     if (f.earth) m += " + Earth";

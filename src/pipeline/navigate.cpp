@@ -10,6 +10,7 @@
 #include "lnss/core/units.hpp"
 #include "lnss/orbit/lunar_force_model.hpp"
 #include "lnss/pipeline/estimate.hpp"
+#include "lnss/pipeline/lnss_orbit.hpp"
 #include "lnss/timing/metrics.hpp"
 #include "wall_time.hpp"
 
@@ -99,9 +100,7 @@ Navigation navigate(const Environment& env, const SharedGeometry& g, const Obser
   nav.steps = plan.n_steps;
   nav.mismatch = navigation::modelMismatch(plan, model);
   nav.q_accel_m2ps3 = s.q_accel_m2ps3.value_or(nav.mismatch.q_m2ps3);
-  orbit::PropagatorSettings ps;
-  ps.abs_tol_m = pc.abs_tol_m;
-  ps.rel_tol = pc.rel_tol;
+  const orbit::PropagatorSettings ps = propagatorSettings(pc);  // the filter's steps: propagateTo, RKF7(8)
   const navigation::NavDynamics dyn(model, s.nav.clock, nav.q_accel_m2ps3, ps);
   const auto t0 = std::chrono::steady_clock::now();
   nav.result = navigation::navigationMonteCarlo(plan, dyn, s.nav, s.seed, s.runs);

@@ -535,6 +535,13 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
     p.abs_tol_m = r.optNumber("abs_tol_m", 1e-9, 1e3, "an absolute tolerance 1e-9..1e3 m").value_or(p.abs_tol_m);
     p.rel_tol = r.optNumber("rel_tol", 1e-15, 1e-3, "a relative tolerance 1e-15..1e-3").value_or(p.rel_tol);
     p.output_step = Duration::seconds(r.optNumber("output_step_s", 1.0, 86400.0, "a step 1..86400 s").value_or(60.0));
+    const std::string integrator = r.optString("integrator").value_or("auto");
+    if (integrator == "auto") p.integrator = PropagationChoice::Integrator::Auto;
+    else if (integrator == "rkf78") p.integrator = PropagationChoice::Integrator::Rkf78;
+    else if (integrator == "abm") p.integrator = PropagationChoice::Integrator::Abm;
+    else r.problem("integrator", r.get("integrator"), "\"auto\", \"rkf78\" or \"abm\"", "got \"" + integrator + "\"");
+    if (r.has("abm_step_s"))
+      p.abm_step_s = r.optNumber("abm_step_s", 1e-3, 86400.0, "a step 1e-3..86400 s").value_or(p.abm_step_s);
     r.finish();
   }
 

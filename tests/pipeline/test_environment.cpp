@@ -56,7 +56,9 @@ TEST(Environment, OrbitsAreBuiltPerKindWithTheirModelAndPeriod) {
   const double a_m = 9750.5e3;
   const double want_s = 2.0 * std::numbers::pi * std::sqrt(a_m * a_m * a_m / constants::kMoonGm_m3ps2);
   EXPECT_NEAR(env.lnss("ELFO").nominalPeriod().toSeconds(), want_s, 1e-9 * want_s);
-  EXPECT_NE(env.lnss("ELFO").model().find("RKF7(8)"), std::string::npos) << env.lnss("ELFO").model();
+  // [propagation] integrator = "auto": the ABM for e <= 0.75 (the ELFO's 0.7 included).
+  EXPECT_NE(env.lnss("ELFO").model().find("Adams-Bashforth-Moulton 10 PEC"), std::string::npos) << env.lnss("ELFO").model();
+  EXPECT_NE(env.lnss("LLO").model().find("h <= 20.1 s"), std::string::npos) << env.lnss("LLO").model();
   // The NRHO's period is the CR3BP halo's with the scene's 4500 km perilune: 6.99 d (the L2
   // southern family near the 9:2 synodic resonance of the paper, which quotes ~7 d).
   EXPECT_NEAR(env.lnss("NRHO").nominalPeriod().toSeconds() / 86400.0, 6.993, 0.005);
@@ -64,6 +66,27 @@ TEST(Environment, OrbitsAreBuiltPerKindWithTheirModelAndPeriod) {
   EXPECT_THROW((void)env.lnss("elfo"), InputError) << "Environment::lnss takes exact names; resolveLnss maps user input";
   // Provenance names every orbit's model.
   EXPECT_EQ(env.provenance()["lnss_orbit_models"].size(), 4u);
+}
+
+// The scene's [propagation] integrator and tolerances reach the propagator settings.
+TEST(Environment, PropagationChoiceMapsOntoThePropagatorSettings) {
+  scene::PropagationChoice c;
+  c.integrator = scene::PropagationChoice::Integrator::Rkf78;
+  c.abs_tol_m = 1e-7;
+  c.rel_tol = 1e-13;
+  c.abm_step_s = 12.5;
+  const orbit::PropagatorSettings ps = pipeline::propagatorSettings(c);
+  EXPECT_EQ(ps.integrator, orbit::Integrator::Rkf78);
+  EXPECT_EQ(ps.abs_tol_m, 1e-7);
+  EXPECT_EQ(ps.rel_tol, 1e-13);
+  EXPECT_EQ(ps.abm_step_s, 12.5);
+  c.integrator = scene::PropagationChoice::Integrator::Abm;
+  EXPECT_EQ(pipeline::propagatorSettings(c).integrator, orbit::Integrator::Abm);
+  EXPECT_EQ(pipeline::propagatorSettings(scene::PropagationChoice{}).integrator, orbit::Integrator::Auto);
+  scene::SceneSettings s = scene::loadScene(kScenes / "paper.toml");
+  s.propagation.integrator = scene::PropagationChoice::Integrator::Rkf78;
+  const pipeline::Environment env(std::move(s));
+  EXPECT_EQ(env.lnss("LLO").model().rfind("RKF7(8) (Boost.Odeint) with lunar gravity", 0), 0u) << env.lnss("LLO").model();
 }
 
 // Oracle: the closed-form two-body propagation (orbit::propagateTwoBody, checked against

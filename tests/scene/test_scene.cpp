@@ -194,6 +194,16 @@ TEST(SceneSchema, PropagationSectionAndNrhoOrbit) {
   EXPECT_EQ(parseError(minimal("[propagation]\ngravity_degree = 8\ngravity_order = 9\n")).field(),
             "propagation.gravity_order");
   EXPECT_EQ(parseError(minimal("[propagation]\nmodel = \"magic\"\n")).field(), "propagation.model");
+  EXPECT_EQ(s.propagation.integrator, PropagationChoice::Integrator::Auto);  // the default
+  EXPECT_EQ(s.propagation.abm_step_s, 0.0);
+  const SceneSettings rkf = parseScene(minimal("[propagation]\nintegrator = \"rkf78\"\n"), "rkf.toml", ".");
+  EXPECT_EQ(rkf.propagation.integrator, PropagationChoice::Integrator::Rkf78);
+  const SceneSettings abm = parseScene(minimal("[propagation]\nintegrator = \"abm\"\nabm_step_s = 15\n"), "abm.toml", ".");
+  EXPECT_EQ(abm.propagation.integrator, PropagationChoice::Integrator::Abm);
+  EXPECT_EQ(abm.propagation.abm_step_s, 15.0);
+  EXPECT_EQ(parseError(minimal("[propagation]\nintegrator = \"euler\"\n")).field(), "propagation.integrator");
+  EXPECT_EQ(parseError(minimal("[propagation]\nintegrator = 78\n")).field(), "propagation.integrator");
+  EXPECT_EQ(parseError(minimal("[propagation]\nabm_step_s = 0\n")).field(), "propagation.abm_step_s");
   EXPECT_EQ(parseError(minimal("[[lnss]]\nname = \"N\"\norbit = \"nrho\"\nepoch = \"2025-11-09T00:00:00\"\n"
                                "frame = \"EarthMoonRotating\"\nposition_km = [0, 0, 4500]\n"
                                "velocity_kmps = [0, 1.4, 0]\nperilune_radius_km = 1000\n"))

@@ -35,6 +35,10 @@ struct OrbitDynamics {
   std::string scene_file;              //!< for messages
 };
 
+//! [propagation] -> the propagator settings (integrator, RKF7(8) tolerances, ABM step bound);
+//! the rest keeps PropagatorSettings' defaults.
+orbit::PropagatorSettings propagatorSettings(const scene::PropagationChoice& p);
+
 //! One LNSS satellite's orbit. Immutable; every method is const and thread-safe.
 class LnssOrbit {
  public:

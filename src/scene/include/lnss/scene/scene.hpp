@@ -23,7 +23,8 @@
 //   [propagation]    model = "numerical" | "two-body", gravity_file, gravity_degree,
 //                    gravity_order, earth_third_body, sun_third_body,
 //                    solar_radiation_pressure, srp_area_m2, mass_kg, reflectivity_cr,
-//                    abs_tol_m, rel_tol, output_step_s                   (all optional)
+//                    abs_tol_m, rel_tol, output_step_s, integrator = "auto" | "rkf78" |
+//                    "abm", abm_step_s                                    (all optional)
 //   [shapes]         earth_grazing_altitude_km, earth_mesh_level, moon = "sphere" | "dem" |
 //                    "mesh", moon_mesh_level, moon_dem (PDS3 .LBL, or an array: a global
 //                    grid and polar stereographic caps), moon_dem_decimation,
@@ -100,8 +101,11 @@ struct PropagationChoice {
   double srp_area_m2 = 1.0;            //!< [m^2]
   double mass_kg = 100.0;              //!< [kg]
   double reflectivity_cr = 1.3;        //!< [-]
-  double abs_tol_m = 1e-5;             //!< [m] integrator tolerance (1e-5: LLO extremes within 1 m of 1e-7)
-  double rel_tol = 1e-12;              //!< [-]
+  //! lnss::orbit::Integrator: auto = ABM for near-circular orbits, else RKF7(8) (propagator.hpp).
+  enum class Integrator { Auto, Rkf78, Abm } integrator = Integrator::Auto;
+  double abs_tol_m = 1e-5;             //!< [m] RKF7(8) tolerance (1e-5: LLO extremes within 1 m of 1e-7)
+  double rel_tol = 1e-12;              //!< [-] RKF7(8) relative tolerance
+  double abm_step_s = 0.0;             //!< [s] ABM step bound; 0: from the orbit (propagator.hpp)
   Duration output_step = Duration::seconds(60.0);  //!< trajectory sampling
 };
 
