@@ -56,8 +56,8 @@ TEST(Environment, OrbitsAreBuiltPerKindWithTheirModelAndPeriod) {
   const double a_m = 9750.5e3;
   const double want_s = 2.0 * std::numbers::pi * std::sqrt(a_m * a_m * a_m / constants::kMoonGm_m3ps2);
   EXPECT_NEAR(env.lnss("ELFO").nominalPeriod().toSeconds(), want_s, 1e-9 * want_s);
-  // [propagation] integrator = "auto": the ABM for e <= 0.75 (the ELFO's 0.7 included).
-  EXPECT_NE(env.lnss("ELFO").model().find("Adams-Bashforth-Moulton 10 PEC"), std::string::npos) << env.lnss("ELFO").model();
+  // [propagation] integrator = "auto": RKF7(8) for the ELFO (e = 0.7 > 0.5), the ABM for the LLO.
+  EXPECT_EQ(env.lnss("ELFO").model().rfind("RKF7(8) (Boost.Odeint)", 0), 0u) << env.lnss("ELFO").model();
   EXPECT_NE(env.lnss("LLO").model().find("h <= 20.1 s"), std::string::npos) << env.lnss("LLO").model();
   // The NRHO's period is the CR3BP halo's with the scene's 4500 km perilune: 6.99 d (the L2
   // southern family near the 9:2 synodic resonance of the paper, which quotes ~7 d).

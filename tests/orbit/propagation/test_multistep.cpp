@@ -195,12 +195,12 @@ TEST(AbmPropagator, ImpactThrowsNumericalErrorNamingTheEpoch) {
   }
 }
 
-TEST(AbmPropagator, AutoPicksAbmUpToTheBreakEvenEccentricity) {
+TEST(AbmPropagator, AutoPicksAbmUpToEccentricityOneHalf) {
   PropagatorSettings s;  // Auto
   EXPECT_EQ(integratorFor(s, keplerToCartesian(kLlo, kGm)), Integrator::Abm);
   EXPECT_EQ(integratorFor(s, keplerToCartesian({4737.4e3, 0.0, 75 * kDeg, 90 * kDeg, 0.0, 0.0}, kGm)), Integrator::Abm);
-  EXPECT_EQ(integratorFor(s, keplerToCartesian({9750.5e3, 0.7, 63.5 * kDeg, 0.0, 90 * kDeg, 0.0}, kGm)), Integrator::Abm);
-  EXPECT_EQ(integratorFor(s, keplerToCartesian({9750.5e3, 0.76, 63.5 * kDeg, 0.0, 90 * kDeg, 0.0}, kGm)), Integrator::Rkf78);
+  EXPECT_EQ(integratorFor(s, keplerToCartesian({3000e3, 0.49, 63.5 * kDeg, 0.0, 90 * kDeg, 0.0}, kGm)), Integrator::Abm);
+  EXPECT_EQ(integratorFor(s, keplerToCartesian({9750.5e3, 0.7, 63.5 * kDeg, 0.0, 90 * kDeg, 0.0}, kGm)), Integrator::Rkf78);
   EXPECT_EQ(integratorFor(s, PosVel{{2000e3, 0.0, 0.0}, {0.0, 3000.0, 0.0}}), Integrator::Rkf78);  // unbound
   // tau_p / 56: the LLO 1124.8 s / 56, the PCO (4737.4 km) 4656.9 s / 56.
   EXPECT_NEAR(abmStepFor(s, keplerToCartesian(kLlo, kGm)), 1837.4e3 / std::sqrt(kGm / 1837.4e3) / 56, 1e-9);

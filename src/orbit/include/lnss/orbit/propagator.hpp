@@ -30,7 +30,7 @@
 // Impact: a step ending below kImpactRadius_m (1728 km, the lowest lunar terrain, ~1729 km
 // at Antoniadi crater, minus margin) throws NumericalError naming the UTC epoch.
 //
-//   PropagatorSettings ps;                 // auto: ABM 10 PEC (LLO: 20 s) if e <= 0.75, else RKF7(8)
+//   PropagatorSettings ps;                 // auto: ABM 10 PEC (LLO: 20 s) if e <= 0.5, else RKF7(8)
 //   NumericalPropagator prop(force_model, ps);
 //   PropagationResult res = prop.propagate(x0, Duration::days(61), Duration::seconds(60));
 //   res.samples.back().pv;  res.stats.accepted_steps;  res.stats.integrator;
@@ -76,10 +76,11 @@ struct PropagatorSettings {
   //! half the cost on the LLO, so false.
   bool abm_pece = false;
   //! [-] Auto: ABM up to this initial eccentricity. The ABM's steps per revolution are
-  //! 2 pi 56 sqrt(1 + e) / (1 - e)^1.5 (352 at e = 0, 2790 at 0.7, 3730 at 0.75); RKF7(8) takes
-  //! 3830 evaluations per ELFO revolution (e = 0.7, measured), so 0.75 is the break-even of
-  //! evaluations. Measured wins at e = 0 (LLO, PCO) and e = 0.7 (ELFO: 25% faster, 1e4x closer).
-  double auto_max_eccentricity = 0.75;
+  //! 2 pi 56 sqrt(1 + e) / (1 - e)^1.5: 352 at e = 0, 1220 at 0.5, 2790 at 0.7. RKF7(8) takes
+  //! 2210 (600 s grid) to 3830 (300 s nodes) evaluations per ELFO revolution (e = 0.7,
+  //! measured), so the ELFO is at break-even (ABM 19% faster on 300 s nodes, 5% slower on a
+  //! 600 s grid) and stays RKF7(8); at 0.5 the ABM needs about half. Measured wins: e = 0.
+  double auto_max_eccentricity = 0.5;
 
   void validate() const;
 };
