@@ -127,8 +127,8 @@ double osculatingEccentricity(const PosVel& x, double gm_m3ps2) {
   return e.norm();
 }
 
-// The starting values and the partial last step of the ABM: RKF7(8) at the tolerances of the
-// accuracy reference (tests/orbit/propagation/README.md), abs 1e-8 m on [r, T v], rel 1e-14.
+// The starting values and the partial last step of the ABM: RKF7(8) at abs 1e-8 m on [r, T v],
+// rel 1e-14 (propagator.hpp; over the few steps it flies, far below the ABM's own error).
 PropagatorSettings tightRkf78(const PropagatorSettings& s) {
   PropagatorSettings t = s;
   t.abs_tol_m = 1e-8;

@@ -21,8 +21,9 @@
 // r(t+h) = r + h v + h² ∫₀¹ (1-s) a(t+sh) ds, with ordinate weights computed once from the
 // Lagrange basis. The step is the largest h <= abmStepFor(x0) that divides the output step, so the
 // outputs are nodes; an end that is not on the grid is reached from the last node with RKF7(8).
-// The first q - 1 nodes come from RKF7(8) at abs 1e-8 m, rel 1e-14 (the accuracy reference of
-// tests/orbit/propagation/README.md). A span shorter than 2 q steps is flown with RKF7(8).
+// The first q - 1 nodes come from RKF7(8) at abs 1e-8 m, rel 1e-14 (0.19 m from the converged
+// reference after 61 LLO days, tests/orbit/propagation/README.md; negligible over q steps).
+// A span shorter than 2 q steps is flown with RKF7(8).
 // Integrator::Auto picks ABM when the initial osculating eccentricity about the Moon is at most
 // auto_max_eccentricity, else RKF7(8) (measurements in tests/orbit/propagation/README.md).
 // propagateTo (single end state, for correctors and the filter's short steps) always uses
@@ -66,7 +67,7 @@ struct PropagatorSettings {
   //! with tau_p = r_p / v_p, the time per radian at the initial osculating perilune.
   double abm_step_s = 0.0;
   //! [-] steps per radian of perilune motion when abm_step_s = 0: 56 gives the LLO 20 s, whose
-  //! 61-day error vs the reference is 0.6 m (the old RKF7(8) default: 2.5 km).
+  //! 61-day error vs the converged reference is 0.7 m (the old RKF7(8) default: 2.5 km).
   double abm_steps_per_radian = 56.0;
   //! [-] predictor order q (corrector q + 1), 4..16. 10: as accurate as 12 on the LLO at 20 s,
   //! and stable in PEC mode on the PCO at 300 s where 12 is not.
