@@ -1,6 +1,6 @@
 // lnss/orbit/propagator.hpp — numerical orbit propagation: Boost.Odeint's adaptive
-// Runge-Kutta-Fehlberg 7(8), or a fixed-step Adams-Bashforth-Moulton PECE multistep method on
-// the second-order system for near-circular orbits.
+// Runge-Kutta-Fehlberg 7(8), or a fixed-step Adams-Bashforth-Moulton multistep method on the
+// second-order system for near-circular orbits.
 //
 // Concept: a NumericalPropagator integrates ẍ = a(t, r, v) of a ForceModel from a state at
 // one epoch and returns the samples on a regular output grid (no interpolation of outputs) and
@@ -17,10 +17,11 @@
 //
 // ABM (Integrator::Abm): Adams-Bashforth predictor of order q = abm_order on the q latest
 // accelerations, Adams-Moulton corrector of order q + 1 (the new one added), PEC (one force
-// evaluation per step, at the predicted state) or PECE (two), for the velocity v' = a and, in Nyström form, for the position
-// r(t+h) = r + h v + h² ∫₀¹ (1-s) a(t+sh) ds, with ordinate weights computed once from the
-// Lagrange basis. The step is the largest h <= abmStepFor(x0) that divides the output step, so the
-// outputs are nodes; an end that is not on the grid is reached from the last node with RKF7(8).
+// evaluation per step, at the predicted state) or PECE (two), for the velocity v' = a and, in
+// Nyström form, for the position r(t+h) = r + h v + h² ∫₀¹ (1-s) a(t+sh) ds, with ordinate
+// weights computed once from the Lagrange basis. The step is the largest h <= abmStepFor(x0)
+// that divides the output step, so the outputs are nodes; an end that is not on the grid is
+// reached from the last node with RKF7(8).
 // The first q - 1 nodes come from RKF7(8) at abs 1e-8 m, rel 1e-14 (0.19 m from the converged
 // reference after 61 LLO days, tests/orbit/propagation/README.md; negligible over q steps).
 // A span shorter than 2 q steps is flown with RKF7(8).
@@ -124,7 +125,7 @@ class NumericalPropagator {
    *  Returned: the samples t0, t0 ± step, ..., t0 + span and the statistics.
    *  Notes:    throws NumericalError on impact (r < kImpactRadius_m), a non-finite state,
    *            or when odeint's step-size control fails (500 rejections in a row).
-   *            The method is methodFor(x0) (ABM or RKF7(8), see the file comment). */
+   *            The method is integratorFor(settings(), x0) (see the file comment). */
   PropagationResult propagate(const PosVel& x0, const Duration& span, const Duration& step) const;
   /*! The same between two offsets from the reference epoch, final state only (no grid):
    *  x(t_end_s) from x(t_start_s). For correctors; stats filled if non-null. */
