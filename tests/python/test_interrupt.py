@@ -1,6 +1,7 @@
 """Long calls release the GIL and stop at Ctrl-C (docs/python.md, "Interrupts"): SIGINT sent
-to this process during a 61-day LLO propagation (~3 s of work) raises KeyboardInterrupt within
-the 50 ms polling slice (asserted with a 0.5 s margin for a loaded machine)."""
+to this process during a 61-day LLO propagation with RKF7(8) (~2.5 s of work; the scene's
+default ABM takes ~0.9 s, too close to the 0.5 s signal) raises KeyboardInterrupt within the
+50 ms polling slice (asserted with a 0.5 s margin for a loaded machine)."""
 import os
 import signal
 import threading
@@ -14,8 +15,13 @@ from conftest import SCENES
 
 
 @pytest.fixture(scope="module")
-def llo_scene():
-    return lnss.load_scene(SCENES / "llo.toml")  # 61 days: the slowest orbit to propagate
+def llo_scene(tmp_path_factory):
+    # 61 days of the LLO with RKF7(8): the slowest propagation a shipped scene can ask for.
+    text = (SCENES / "llo.toml").read_text().replace('model = "numerical"', 'model = "numerical"\nintegrator = "rkf78"', 1)
+    assert 'integrator = "rkf78"' in text
+    path = tmp_path_factory.mktemp("interrupt") / "llo_rkf78.toml"
+    path.write_text(text)
+    return lnss.load_scene(path, data_dirs=[SCENES])
 
 
 def test_sigint_interrupts_a_long_call_promptly(llo_scene):
