@@ -205,10 +205,14 @@ std::string intervalsCsv(const Timeline& tl) {
 }
 
 namespace {
-std::string timelineCsv(const Timeline& tl, const UtcGridLabels& utc) {
-  std::string o = "utc,t_s,visible_count,unblocked_count,empty_cause\n";
-  for (int i = 0; i < tl.epochs; ++i) {
-    o += utc[i];
+constexpr const char* kTimelineHeader = "utc,t_s,visible_count,unblocked_count,empty_cause\n";
+
+// timeline.csv's rows of epochs [i0, i1).
+std::string timelineRows(const Timeline& tl, const UtcGridLabels& utc, int i0, int i1) {
+  std::string o;
+  o.reserve(static_cast<std::size_t>(i1 - i0) * 48);
+  for (int i = i0; i < i1; ++i) {
+    o += utc[static_cast<std::size_t>(i)];
     o += ',';
     put(o, i * tl.step_s);
     o += ',';
@@ -219,6 +223,23 @@ std::string timelineCsv(const Timeline& tl, const UtcGridLabels& utc) {
     o += toString(tl.cause[i]);
     o += '\n';
   }
+  return o;
+}
+
+// The rows in blocks of 65 536 epochs, formatted in parallel (a 1 s grid of 61 days has 5.3 M).
+std::vector<std::string> timelineBlocks(const Timeline& tl, const UtcGridLabels& utc) {
+  constexpr int kBlock = 65536;
+  std::vector<std::string> parts(static_cast<std::size_t>((tl.epochs + kBlock - 1) / kBlock));
+  tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t b) {
+    const int i0 = static_cast<int>(b) * kBlock;
+    parts[b] = timelineRows(tl, utc, i0, std::min(tl.epochs, i0 + kBlock));
+  });
+  return parts;
+}
+
+std::string timelineCsv(const Timeline& tl, const UtcGridLabels& utc) {
+  std::string o = kTimelineHeader;
+  for (const std::string& p : timelineBlocks(tl, utc)) o += p;
   return o;
 }
 }  // namespace
@@ -316,7 +337,10 @@ void writeTimelineFiles(const Timeline& tl, const std::filesystem::path& dir, bo
     out.commit();
   }
   writeFileAtomically(dir / "intervals.csv", intervalsCsv(tl));
-  writeFileAtomically(dir / "timeline.csv", timelineCsv(tl, utc));
+  AtomicFileWriter timeline(dir / "timeline.csv");
+  timeline.write(kTimelineHeader);
+  for (const std::string& p : timelineBlocks(tl, utc)) timeline.write(p);
+  timeline.commit();
 }
 
 }  // namespace lnss::visibility
