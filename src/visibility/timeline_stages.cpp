@@ -164,11 +164,15 @@ struct EdgeSamples {
     const std::size_t n = t_s.size();
     line.resize(n);
     poses.resize(n);
-    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t e) { line[e] = model.evaluateLine(t_s[e], sat[e], poses[e]); });
+    // With the engine's shells, the lines they decide need neither poses nor the engine.
+    const std::optional<shapes::BoundingShells> shells = occ.shells();
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t e) {
+      line[e] = shells ? model.evaluateLineShelled(t_s[e], sat[e], poses[e], *shells) : model.evaluateLine(t_s[e], sat[e], poses[e]);
+    });
     segs.clear();
     idx.clear();
     for (std::size_t e = 0; e < n; ++e)
-      if (line[e].block == Block::None) {
+      if (line[e].block == Block::None && line[e].needs_occluder) {
         segs.push_back({line[e].gps_m, line[e].lnss_m});
         idx.push_back(static_cast<std::uint32_t>(e));
       }

@@ -229,15 +229,15 @@ void VisibilityModel::lineLink(LosSample& s, std::size_t k, const Eigen::Vector3
                           settings_.power_offset_db);
 }
 
+PosVel VisibilityModel::transmitterAt(double t_s, std::size_t k, const PosVel& L) const {
+  if (!settings_.light_time) return gpsGcrf(k, t_s);
+  const double dt1_s = L.position_m.norm() / kC;
+  return transmitter(gpsGcrf(k, t_s - dt1_s), L, dt1_s);
+}
+
 LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,
                                 shapes::Occluder* single) const {
-  PosVel G;
-  if (settings_.light_time) {
-    const double dt1_s = L.position_m.norm() / kC;
-    G = transmitter(gpsGcrf(k, t_s - dt1_s), L, dt1_s);
-  } else {
-    G = gpsGcrf(k, t_s);
-  }
+  const PosVel G = transmitterAt(t_s, k, L);
   LosSample s;
   if (!lineGeometry(s, G, L)) {
     s.tx_off_boresight_rad = link::offBoresight(-G.position_m, L.position_m - G.position_m);
@@ -286,25 +286,46 @@ void VisibilityModel::batch(double t_s, std::span<LosSample> out, shapes::EpochP
     }
     s = LosSample{};
     lineGeometry(s, G, L);
-    if (shells) {
-      const Eigen::Vector3d d = L.position_m - G.position_m;
-      const shapes::InnerSpan span = shapes::innerSpan(s.range_m, shells->endpoint_margin_m);
-      const shapes::ShellVerdict e = shapes::shellVerdict(G.position_m - earth_c, d, span, shells->earth_in_m, shells->earth_out_m);
-      const shapes::ShellVerdict m = e == shapes::ShellVerdict::Blocked
-                                         ? shapes::ShellVerdict::Clear
-                                         : shapes::shellVerdict(G.position_m - moon_c, d, span, shells->moon_in_m, shells->moon_out_m);
-      // The Earth is tested before the Moon (occluder.hpp): a Moon verdict counts only when the
-      // Earth's is Clear; anything undecided goes to the occluder whole.
-      if (e == shapes::ShellVerdict::Blocked || (e == shapes::ShellVerdict::Clear && m == shapes::ShellVerdict::Blocked)) {
-        s.block = e == shapes::ShellVerdict::Blocked ? Block::Earth : Block::Moon;
-        s.link_known = false;
-        s.needs_occluder = false;
-        continue;
-      }
-      s.needs_occluder = e == shapes::ShellVerdict::Straddles || m == shapes::ShellVerdict::Straddles;
-    }
+    if (shells && !shellStep(s, earth_c, moon_c, *shells)) continue;
     lineLink(s, k, sun);
   }
+}
+
+bool VisibilityModel::shellStep(LosSample& s, const Eigen::Vector3d& earth_c, const Eigen::Vector3d& moon_c,
+                                const shapes::BoundingShells& shells) const {
+  const Eigen::Vector3d d = s.lnss_m - s.gps_m;
+  const shapes::InnerSpan span = shapes::innerSpan(s.range_m, shells.endpoint_margin_m);
+  const shapes::ShellVerdict e = shapes::shellVerdict(s.gps_m - earth_c, d, span, shells.earth_in_m, shells.earth_out_m);
+  const shapes::ShellVerdict m = e == shapes::ShellVerdict::Blocked
+                                     ? shapes::ShellVerdict::Clear
+                                     : shapes::shellVerdict(s.gps_m - moon_c, d, span, shells.moon_in_m, shells.moon_out_m);
+  // The Earth is tested before the Moon (occluder.hpp): a Moon verdict counts only when the
+  // Earth's is Clear; anything undecided goes to the occluder whole.
+  if (e == shapes::ShellVerdict::Blocked || (e == shapes::ShellVerdict::Clear && m == shapes::ShellVerdict::Blocked)) {
+    s.block = e == shapes::ShellVerdict::Blocked ? Block::Earth : Block::Moon;
+    s.link_known = false;
+    s.needs_occluder = false;
+    return false;
+  }
+  s.needs_occluder = e == shapes::ShellVerdict::Straddles || m == shapes::ShellVerdict::Straddles;
+  return true;
+}
+
+LosSample VisibilityModel::evaluateLineShelled(double t_s, std::size_t k, shapes::EpochPoses& p,
+                                               const shapes::BoundingShells& shells) const {
+  // As evaluateLine, with the shells first: the poses (two attitude interpolations) only for a
+  // line the occluder must see.
+  const PosVel L = lnssGcrf(t_s);
+  const PosVel G = transmitterAt(t_s, k, L);
+  LosSample s;
+  if (!lineGeometry(s, G, L)) {
+    s.needs_occluder = false;
+    return s;
+  }
+  if (!shellStep(s, Eigen::Vector3d::Zero(), env_->moon.position_m(t_s), shells)) return s;
+  lineLink(s, k, sunAt(t_s));
+  if (s.needs_occluder) p = poses(t_s, L);
+  return s;
 }
 
 void VisibilityModel::evaluateLines(double t_s, std::span<LosSample> out, shapes::EpochPoses& p) const {

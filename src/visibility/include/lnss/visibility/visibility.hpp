@@ -145,6 +145,12 @@ class LineModel {
   }
   //! One satellite, likewise.
   virtual LosSample evaluateLine(double t_s, std::size_t sat, shapes::EpochPoses& poses) const = 0;
+  //! One satellite with the shells first, as evaluateLinesShelled; `poses` is filled when
+  //! needs_occluder is true. The default ignores the shells.
+  virtual LosSample evaluateLineShelled(double t_s, std::size_t sat, shapes::EpochPoses& poses,
+                                        const shapes::BoundingShells& /*shells*/) const {
+    return evaluateLine(t_s, sat, poses);
+  }
   virtual double cn0ThresholdDbhz(std::size_t sat) const = 0;  //!< [dB-Hz] satellite `sat` trackable above it
   virtual double minTrackDuration_s() const = 0;   //!< [s] an access lasts at least this long
   virtual double refineTolerance_s() const = 0;    //!< [s] event edges to this width
@@ -178,6 +184,8 @@ class VisibilityModel final : public LineModel {
   LosSample evaluateOne(double t_s, std::size_t sat, shapes::Occluder& occ) const;
   //! One satellite without the Earth/Moon test (block None or GpsBody) and its poses; thread-safe.
   LosSample evaluateLine(double t_s, std::size_t sat, shapes::EpochPoses& poses) const override;
+  LosSample evaluateLineShelled(double t_s, std::size_t sat, shapes::EpochPoses& poses,
+                                const shapes::BoundingShells& shells) const override;
   //! The receiver's threshold for the satellite's system (ReceiverSettings::thresholdFor).
   double cn0ThresholdDbhz(std::size_t sat) const override { return link_.receiver().thresholdFor(env_->sats[sat].system); }
   double minTrackDuration_s() const override { return link_.receiver().min_track_duration_s; }
@@ -191,9 +199,14 @@ class VisibilityModel final : public LineModel {
                  shapes::Occluder* occ_single) const;
   // The steps of a line, shared by line() and the per-epoch batch (the same arithmetic).
   PosVel transmitter(const PosVel& gps_at_centre_light_time, const PosVel& lnss, double dt1_s) const;
+  //! Satellite `sat`'s antenna at transmission for reception at t_s (one table lookup + transmitter).
+  PosVel transmitterAt(double t_s, std::size_t sat, const PosVel& lnss) const;
   //! Range, range rate and the GPS-bus test; false if the line ends in the bus.
   bool lineGeometry(LosSample& s, const PosVel& gps, const PosVel& lnss) const;
   void lineLink(LosSample& s, std::size_t sat, const Eigen::Vector3d& sun_m) const;
+  //! The shells' verdict on a line (centres in GCRF); false when they block it (block set).
+  bool shellStep(LosSample& s, const Eigen::Vector3d& earth_c, const Eigen::Vector3d& moon_c,
+                 const shapes::BoundingShells& shells) const;
   void batch(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses, const shapes::BoundingShells* shells) const;
   Eigen::Vector3d sunAt(double t_s) const;
   std::shared_ptr<const SharedTables> env_;
