@@ -104,3 +104,45 @@ TEST(VisibilityCli, BadInputIsRefusedWithExitCode2) {
     EXPECT_FALSE(fs::exists(out / "summary.json")) << c.tag;
   }
 }
+
+// Oracle: the same run with the schedule. --no-schedule writes no schedule.csv and the same
+// summary metrics, intervals.csv and timeline.csv byte for byte (the counts come from the
+// access intervals either way); and a 1 s grid refines its edges to the same 1 ms.
+TEST(VisibilityCli, NoScheduleWritesTheSameMetricsWithoutTheSchedule) {
+  const fs::path with = fs::temp_directory_path() / "lnss_vis_cli_with_schedule";
+  const fs::path without = fs::temp_directory_path() / "lnss_vis_cli_no_schedule";
+  fs::remove_all(with);
+  fs::remove_all(without);
+  const std::string args = "visibility --scene " + (kScenes / "elfo.toml").string() + " --duration-days 0.25 --out ";
+  ASSERT_EQ(run(args + with.string()).code, 0);
+  const Result r = run(args + without.string() + " --no-schedule");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(with / "schedule.csv"));
+  EXPECT_FALSE(fs::exists(without / "schedule.csv"));
+  EXPECT_EQ(slurp(with / "intervals.csv"), slurp(without / "intervals.csv"));
+  EXPECT_EQ(slurp(with / "timeline.csv"), slurp(without / "timeline.csv"));
+  auto a = nlohmann::json::parse(slurp(with / "summary.json"));
+  auto b = nlohmann::json::parse(slurp(without / "summary.json"));
+  for (auto* j : {&a, &b}) {
+    j->erase("stage_times_s");
+    j->erase("provenance");
+  }
+  EXPECT_EQ(a, b);
+  const fs::path fine = fs::temp_directory_path() / "lnss_vis_cli_1s";
+  fs::remove_all(fine);
+  ASSERT_EQ(run(args + fine.string() + " --no-schedule --step-s 1").code, 0);
+  const auto f = nlohmann::json::parse(slurp(fine / "summary.json"));
+  EXPECT_EQ(f["step_s"], 1.0);
+  EXPECT_EQ(f["epochs"], 21601);
+  // The exact (event) metrics depend on the grid only through the windows it misses (none in
+  // these 6 h: the same access intervals), so the 1 s and 60 s runs agree to the edges' 1 ms:
+  // an ECOP by <= 2 ms, the coverage by <= 2 edges x 1 ms per interval over the 21 600 s.
+  ASSERT_EQ(f["exact"]["access_intervals"], a["exact"]["access_intervals"]);
+  const double span_ms = 21600e3, n_iv = a["exact"]["access_intervals"].get<double>();
+  EXPECT_NEAR(f["exact"]["max_ecop_s"].get<double>(), a["exact"]["max_ecop_s"].get<double>(), 2e-3);
+  EXPECT_NEAR(f["exact"]["visible_ge1_percent"].get<double>(), a["exact"]["visible_ge1_percent"].get<double>(),
+              100.0 * 2.0 * n_iv / span_ms);
+  fs::remove_all(with);
+  fs::remove_all(without);
+  fs::remove_all(fine);
+}
