@@ -289,6 +289,17 @@ void VisibilityModel::batch(double t_s, std::span<LosSample> out, shapes::EpochP
     if (shells && !shellStep(s, earth_c, moon_c, *shells)) continue;
     lineLink(s, k, sun);
   }
+  // An epoch where no line can be trackable (the occluder only removes lines) may be empty, and
+  // its cause needs the link budgets the shells skipped (GridScan::above): they are computed
+  // here, where the epoch's quantities are at hand.
+  if (!shells) return;
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (out[k].block == Block::None && out[k].link.cn0_dbhz > cn0ThresholdDbhz(k)) return;
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (!out[k].link_known) {
+      lineLink(out[k], k, sun);
+      out[k].link_known = true;
+    }
 }
 
 bool VisibilityModel::shellStep(LosSample& s, const Eigen::Vector3d& earth_c, const Eigen::Vector3d& moon_c,
