@@ -159,15 +159,22 @@ class StudyCommand final : public Subcommand {
         } catch (const std::exception& e) {
           std::cerr << "lnss study: renders not drawn: " << e.what() << "\n";
         }
-        try {  // the 3D viewer over the first day (lnss export --viewer's files, in DIR/viewer)
+        renders_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
+      });
+    // The 3D viewer over the first day (lnss export --viewer's files, in DIR/viewer), beside the
+    // renders and the figures.
+    std::thread viewer;
+    if (!no_plots_)
+      viewer = std::thread([&] {
+        try {
           writeStudyViewer(s, runner, fs::path(out_) / "viewer");
         } catch (const std::exception& e) {
           std::cerr << "lnss study: 3D viewer not written: " << e.what() << "\n";
         }
-        renders_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
       });
     const auto join = [&] {
       if (renders.joinable()) renders.join();
+      if (viewer.joinable()) viewer.join();
     };
     json results;
     try {
