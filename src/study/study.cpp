@@ -318,20 +318,10 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
       // Rows of untrackable lines only matter to schedule.csv.
       pipeline::ObserveSettings os;
       os.rows = I.st.write_schedules ? visibility::TimelineRows::Unblocked : visibility::TimelineRows::Trackable;
-      const auto observation = std::make_shared<const pipeline::Observation>(pipeline::observe(*I.env, *I.geometry, name, traj, span, os));
+      const auto observation = std::make_shared<pipeline::Observation>(pipeline::observe(*I.env, *I.geometry, name, traj, span, os));
       const pipeline::Observation& obs = *observation;
       const double visd = obs.visibility_s;
       vis = obs.toJson();
-      // The orbit's files are written beside its filter runs, not before them (issue 20): the
-      // cases need only the summary's numbers, and the writer holds the observation.
-      writes.run([&I, observation, name, plot_dir] {
-        const auto w0 = std::chrono::steady_clock::now();
-        pipeline::writeObservation(*observation, I.st.out / "visibility" / name, I.st.write_schedules);
-        if (I.st.plots) writeVisibilityPlotData(plot_dir, name, observation->timeline);
-        const double outd = since(w0);
-        std::lock_guard<std::mutex> g(I.mutex);
-        I.output_s += outd;
-      });
       plan = pipeline::trackingPlanOf(obs.timeline);
       if (I.scene.constellation.galileo) plan_gps = pipeline::trackingPlanOf(obs.timeline, gnss::GnssSystem::Gps);
       // The clock's proper time along this orbit, for the error models that simulate relativity.
@@ -363,6 +353,18 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
         if (figure) writeNavigationPlotData(plot_dir, name, k.clock, nav.result.runs.front().series);
       }
       const double navd = since(t0);
+      // The orbit's files are written beside its filter runs, not before them (issue 20): the
+      // cases need only the summary's numbers. The writer holds the observation; its rows go
+      // first unless schedule.csv wants them (~1.3 GB for 610 days).
+      if (!I.st.write_schedules) visibility::Timeline::Rows().swap(observation->timeline.rows);
+      writes.run([&I, observation, name, plot_dir] {
+        const auto w0 = std::chrono::steady_clock::now();
+        pipeline::writeObservation(*observation, I.st.out / "visibility" / name, I.st.write_schedules);
+        if (I.st.plots) writeVisibilityPlotData(plot_dir, name, observation->timeline);
+        const double outd = since(w0);
+        std::lock_guard<std::mutex> g(I.mutex);
+        I.output_s += outd;
+      });
       std::lock_guard<std::mutex> g(I.mutex);
       I.navigation_s += navd;
       if (I.st.plots || I.hasUsers()) I.tracks.insert_or_assign(name, traj);
