@@ -177,8 +177,10 @@ def visibility(scene: Scene, satellite: str = "LNSS", *, engine: str = "embree",
         satellite: the LNSS satellite (any case; "LNSS" for the only one).
         engine: line-of-sight engine: "embree" (default), "analytic" or "cgal".
         power_offset_db: added to every GPS transmit power [dB].
-        rows: "unblocked" (every unblocked line, as schedule.csv) or "trackable" (only those
-            the filter can use; smaller).
+        rows: "unblocked" (every unblocked line, as schedule.csv), "trackable" (only those
+            the filter can use; smaller) or "none" (no schedule: the metrics, intervals and
+            timeline only, as ``lnss visibility --no-schedule``; for fine grids, e.g. a scene
+            loaded with ``step_s=1``).
 
     Returns:
         An Observation: ``summary`` (dict, the JSON of summary.json), ``schedule`` (numpy

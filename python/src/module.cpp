@@ -279,13 +279,15 @@ struct ObservationHandle {
   std::shared_ptr<const pipeline::Observation> obs;
   json extra;    //!< what `lnss visibility` adds to obs->toJson(): provenance, propagation time
   json summary;  //!< as `lnss visibility` writes it, without the output stage's times
+  bool rows_kept = true;  //!< false for rows="none": there is no schedule to write
   const visibility::Timeline& tl() const { return obs->timeline; }
 };
 
 ObservationHandle observe(const ScenePtr& scene, const std::string& satellite, const std::string& engine,
                           double power_offset_db, const std::string& rows) {
   const pipeline::OcclusionEngine e = pipeline::occlusionEngineFromString(engine);
-  if (rows != "unblocked" && rows != "trackable") throw UsageError("rows: expected unblocked or trackable, got '" + rows + "'");
+  if (rows != "unblocked" && rows != "trackable" && rows != "none")
+    throw UsageError("rows: expected unblocked, trackable or none, got '" + rows + "'");
   return runInterruptible([=] {
     // The steps of `lnss visibility` (cli/visibility_command.cpp), on the scene's environment.
     const pipeline::Environment& env = *scene->env;
@@ -298,13 +300,15 @@ ObservationHandle observe(const ScenePtr& scene, const std::string& satellite, c
     const pipeline::SharedGeometry geo = pipeline::prepareGeometry(env, bodies, e, span);
     pipeline::ObserveSettings os;
     os.power_offset_db = power_offset_db;
-    os.rows = rows == "trackable" ? visibility::TimelineRows::Trackable : visibility::TimelineRows::Unblocked;
+    os.rows = rows == "trackable" ? visibility::TimelineRows::Trackable
+              : rows == "none"    ? visibility::TimelineRows::None
+                                  : visibility::TimelineRows::Unblocked;
     auto obs = std::make_shared<const pipeline::Observation>(pipeline::observe(env, geo, name, *traj, span, os));
     json extra = {{"provenance", env.provenance()}, {"stage_times_s", {{"propagation", propagation_s}}}};
     extra["provenance"]["shapes"] = bodies.provenance();
     json summary = obs->toJson();
     summary.update(extra, /*merge_objects=*/true);
-    return ObservationHandle{scene, std::move(traj), std::move(obs), std::move(extra), std::move(summary)};
+    return ObservationHandle{scene, std::move(traj), std::move(obs), std::move(extra), std::move(summary), rows != "none"};
   });
 }
 
@@ -699,6 +703,8 @@ PYBIND11_MODULE(_lnss, m) {
       .def("epoch_utc", &epochUtc, "UTC text of every grid epoch, as schedule.csv writes it ('...T00:00:00.000Z').")
       .def("write",
            [](const ObservationHandle& o, const fs::path& dir, bool schedule) {
+             if (schedule && !o.rows_kept)
+               throw UsageError("write: this observation keeps no lines (rows='none'); write(dir, schedule=False)");
              const auto obs = o.obs;
              const json extra = o.extra;
              return toPython(runInterruptible([=] { return pipeline::writeObservation(*obs, dir, schedule, extra); }));

@@ -241,3 +241,18 @@ def test_render_equals_cli_png(tmp_path):
     np.testing.assert_array_equal(cli, img)
     with pytest.raises(lnss.UsageError):
         lnss.render(scene, "2025-11-09T06:00:00", view="sideways")
+
+
+def test_visibility_without_rows_equals_cli_no_schedule(elfo_scene, tmp_path):
+    # Oracle: `lnss visibility --no-schedule` on the same scene and span.
+    out = tmp_path / "cli"
+    run_cli("visibility", "--scene", SCENES / "elfo.toml", "--out", out, "--duration-days", DURATION_DAYS, "--no-schedule")
+    obs = lnss.visibility(elfo_scene, "ELFO", rows="none")
+    assert without_times(obs.summary) == without_times(read_json(out / "summary.json"))
+    assert len(obs.schedule) == 0
+    with pytest.raises(lnss.UsageError):
+        obs.write(tmp_path / "py")
+    obs.write(tmp_path / "py", schedule=False)
+    assert not (tmp_path / "py" / "schedule.csv").exists()
+    for name in ("intervals.csv", "timeline.csv"):
+        assert (tmp_path / "py" / name).read_bytes() == (out / name).read_bytes(), name
