@@ -25,6 +25,7 @@
 
 #include "convert.hpp"
 #include "interruptible.hpp"
+#include "lnss/time/utc_labels.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/orbit/oem.hpp"
 #include "lnss/core/units.hpp"
@@ -336,9 +337,10 @@ py::array timelineArray(const ObservationHandle& o) {
 
 std::vector<std::string> epochUtc(const ObservationHandle& o) {
   const visibility::Timeline& tl = o.tl();
-  std::vector<std::string> u(static_cast<std::size_t>(tl.epochs));
-  for (std::size_t i = 0; i < u.size(); ++i)
-    u[i] = (tl.start + Duration::seconds(static_cast<double>(i) * tl.step_s)).toIso8601(TimeScale::UTC, 3) + "Z";
+  // The labels schedule.csv and timeline.csv carry (one implementation: time/utc_labels.hpp).
+  const UtcGridLabels labels(tl.start, tl.step_s, static_cast<std::size_t>(tl.epochs));
+  std::vector<std::string> u(labels.size());
+  for (std::size_t i = 0; i < u.size(); ++i) u[i] = std::string(labels[i]);
   return u;
 }
 
