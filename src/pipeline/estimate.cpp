@@ -179,8 +179,16 @@ timing::TrackingPlan trackingPlanOf(const visibility::Timeline& tl, std::optiona
   s.start = tl.start;
   std::vector<std::array<float, 3>> los;
   std::vector<float> shapiro;
+  const auto kept = [&](const visibility::Timeline::Row& r) {
+    return r.visible && (!only || tl.sats[static_cast<std::size_t>(r.sat)].system == *only);
+  };
+  // Sized first: ~0.6 M rows for 61 days, which push_back would copy through ~20 doublings.
+  const auto n = static_cast<std::size_t>(std::count_if(tl.rows.begin(), tl.rows.end(), kept));
+  s.rows.reserve(n);
+  los.reserve(n);
+  shapiro.reserve(n);
   for (const visibility::Timeline::Row& r : tl.rows)
-    if (r.visible && (!only || tl.sats[static_cast<std::size_t>(r.sat)].system == *only)) {
+    if (kept(r)) {
       s.rows.push_back(visibility::scheduleRow(tl, r));
       los.push_back(r.los.los_unit);
       shapiro.push_back(r.los.shapiro_m);
