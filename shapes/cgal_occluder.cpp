@@ -50,6 +50,9 @@ CgalSegmentTester::CgalSegmentTester(const TriangleMesh& m, bool check) : impl_(
     }
   }
   impl_->tree.emplace(faces(impl_->mesh).first, faces(impl_->mesh).second, impl_->mesh);
+  // Built here, not by the first query (CGAL builds lazily, under a lock): a tester is set up
+  // with its occluder, and the first timeline should not pay for it.
+  impl_->tree->build();
   impl_->inside.emplace(*impl_->tree);
 }
 CgalSegmentTester::~CgalSegmentTester() = default;
