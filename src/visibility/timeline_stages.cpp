@@ -52,6 +52,7 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
   std::vector<shapes::Segment> segs;
   std::vector<std::uint32_t> pose_index, line_index;
   std::vector<shapes::Blocker> blockers;
+  std::vector<LosSample> last(S);  // the previous chunk's last epoch
   for (std::size_t c0 = 0; c0 < N; c0 += kChunk) {
     const std::size_t n = std::min(kChunk, N - c0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -113,6 +114,20 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
             g.above[i * S + k] = model.evaluateLine(static_cast<double>(i) * step_s, k, p).link.cn0_dbhz > thr[k];
       }
     });
+    // The lines on either side of each change of trackable state (the first epoch of a chunk
+    // compares with the last of the previous one, whose lines `last` keeps).
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t i = c0 + j;
+      if (i == 0) continue;
+      for (std::size_t k = 0; k < S; ++k) {
+        if (g.trackable[i * S + k] == g.trackable[(i - 1) * S + k]) continue;
+        const LosSample& before = j > 0 ? buf[(j - 1) * S + k] : last[k];
+        const LosSample& after = buf[j * S + k];
+        g.edge_ends.push_back({(i - 1) * S + k, before.link.cn0_dbhz, before.block == Block::None});
+        g.edge_ends.push_back({i * S + k, after.link.cn0_dbhz, after.block == Block::None});
+      }
+    }
+    std::copy(buf.begin() + static_cast<std::ptrdiff_t>((n - 1) * S), buf.begin() + static_cast<std::ptrdiff_t>(n * S), last.begin());
     for (std::size_t j = 0; j < n; ++j) nrow[j + 1] += nrow[j];
     const std::size_t base = g.rows.size();
     g.rows.resize(base + nrow[n]);
@@ -134,6 +149,11 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
     // doubling of a ~200 MB vector near the end).
     if (c0 == 0 && n < N) g.rows.reserve(g.rows.size() * (N + n - 1) / n * 21 / 20 + S);
   }
+  // By index, each line once (a line between two changes is the end of both).
+  std::sort(g.edge_ends.begin(), g.edge_ends.end(), [](const GridScan::EdgeEnd& a, const GridScan::EdgeEnd& b) { return a.index < b.index; });
+  g.edge_ends.erase(std::unique(g.edge_ends.begin(), g.edge_ends.end(),
+                                [](const GridScan::EdgeEnd& a, const GridScan::EdgeEnd& b) { return a.index == b.index; }),
+                    g.edge_ends.end());
   g.lines_of_sight = N * S;
   return g;
 }
@@ -141,11 +161,27 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
 std::vector<EdgeBracket> findEdges(const GridScan& g) {
   const std::size_t S = g.sats, N = g.epochs;
   std::vector<EdgeBracket> edges;
+  const auto end = [&g](std::size_t index) -> const GridScan::EdgeEnd* {
+    const auto it = std::lower_bound(g.edge_ends.begin(), g.edge_ends.end(), index,
+                                     [](const GridScan::EdgeEnd& e, std::size_t x) { return e.index < x; });
+    return it != g.edge_ends.end() && it->index == index ? &*it : nullptr;
+  };
   for (std::size_t k = 0; k < S; ++k)
     for (std::size_t i = 1; i < N; ++i)
-      if (g.trackable[i * S + k] != g.trackable[(i - 1) * S + k])
-        edges.push_back({k, static_cast<double>(i - 1) * g.step_s, static_cast<double>(i) * g.step_s,
-                         g.trackable[(i - 1) * S + k] != 0});
+      if (g.trackable[i * S + k] != g.trackable[(i - 1) * S + k]) {
+        EdgeBracket e{k, static_cast<double>(i - 1) * g.step_s, static_cast<double>(i) * g.step_s,
+                      g.trackable[(i - 1) * S + k] != 0};
+        const GridScan::EdgeEnd* a = end((i - 1) * S + k);
+        const GridScan::EdgeEnd* b = end(i * S + k);
+        if (a && b) {
+          e.ends_known = true;
+          e.lo_cn0_dbhz = a->cn0_dbhz;
+          e.hi_cn0_dbhz = b->cn0_dbhz;
+          e.lo_unblocked = a->unblocked;
+          e.hi_unblocked = b->unblocked;
+        }
+        edges.push_back(e);
+      }
   return edges;
 }
 
@@ -225,28 +261,40 @@ std::size_t rootFindEdges(const LineModel& model, shapes::Occluder& occ, std::ve
   std::vector<std::size_t> sat, active;
   EdgeSamples ends;
   std::size_t lines = 0;
-  // The guide at both ends of every bracket.
-  for (const EdgeBracket& e : edges) {
-    t.push_back(e.lo_s);
-    sat.push_back(e.sat);
+  // The guide at both ends of every bracket: from the scan where it kept them, else evaluated.
+  std::vector<std::size_t> unknown;
+  for (std::size_t e = 0; e < n; ++e)
+    if (!edges[e].ends_known) unknown.push_back(e);
+  for (const std::size_t e : unknown) {
+    t.push_back(edges[e].lo_s);
+    sat.push_back(edges[e].sat);
   }
-  for (const EdgeBracket& e : edges) {
-    t.push_back(e.hi_s);
-    sat.push_back(e.sat);
+  for (const std::size_t e : unknown) {
+    t.push_back(edges[e].hi_s);
+    sat.push_back(edges[e].sat);
   }
-  ends.evaluate(model, occ, t, sat);
-  lines += 2 * n;
+  if (!unknown.empty()) ends.evaluate(model, occ, t, sat);
+  lines += 2 * unknown.size();
+  for (std::size_t q = 0; q < unknown.size(); ++q) {
+    EdgeBracket& b = edges[unknown[q]];
+    const LosSample& lo = ends.line[q];
+    const LosSample& hi = ends.line[unknown.size() + q];
+    // A sample whose predicate disagrees with the scan's (it cannot, the arithmetic is the
+    // same; kept as a guard) leaves the edge to bisection.
+    const bool consistent = model.trackable(lo, b.sat) == b.before && model.trackable(hi, b.sat) != b.before;
+    b.lo_cn0_dbhz = lo.link.cn0_dbhz;
+    b.hi_cn0_dbhz = hi.link.cn0_dbhz;
+    b.lo_unblocked = consistent && lo.block == Block::None;
+    b.hi_unblocked = consistent && hi.block == Block::None;
+  }
   for (std::size_t e = 0; e < n; ++e) {
-    const LosSample& lo = ends.line[e];
-    const LosSample& hi = ends.line[n + e];
     const double thr = model.cn0ThresholdDbhz(edges[e].sat);
     w[e].a = edges[e].lo_s;
     w[e].b = edges[e].hi_s;
     w[e].width_before = w[e].width_last = 2.0 * (w[e].b - w[e].a);
-    const bool consistent = model.trackable(lo, edges[e].sat) == edges[e].before && model.trackable(hi, edges[e].sat) != edges[e].before;
-    w[e].guided = consistent && lo.block == Block::None && hi.block == Block::None;
-    w[e].fa = lo.link.cn0_dbhz - thr;
-    w[e].fb = hi.link.cn0_dbhz - thr;
+    w[e].guided = edges[e].lo_unblocked && edges[e].hi_unblocked;
+    w[e].fa = edges[e].lo_cn0_dbhz - thr;
+    w[e].fb = edges[e].hi_cn0_dbhz - thr;
     if (w[e].b - w[e].a > tol) active.push_back(e);
   }
   EdgeSamples at;

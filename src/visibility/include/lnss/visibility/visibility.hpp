@@ -356,6 +356,15 @@ struct GridScan {
   std::vector<std::uint8_t> above;
   std::vector<std::uint8_t> unblocked_count;  //!< per epoch
   Timeline::Rows rows;                        //!< as Timeline::rows (visible not yet set)
+  //! The lines on either side of every change of a satellite's trackable state between grid
+  //! epochs, by index i * sats + k: whether the engine found them unblocked, and their C/N0
+  //! (the root finder's guide at the bracket ends, so that refinement need not recompute them).
+  struct EdgeEnd {
+    std::size_t index = 0;
+    double cn0_dbhz = 0.0;
+    bool unblocked = false;
+  };
+  std::vector<EdgeEnd> edge_ends;  //!< sorted by index
   std::size_t lines_of_sight = 0;
 };
 GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, std::size_t epochs, TimelineRows rows);
@@ -365,6 +374,10 @@ struct EdgeBracket {
   std::size_t sat = 0;
   double lo_s = 0.0, hi_s = 0.0;
   bool before = false;  //!< the state at lo_s (the state at hi_s is !before)
+  //! The lines at lo_s and hi_s from the scan (GridScan::edge_ends), when it kept them.
+  bool ends_known = false;
+  double lo_cn0_dbhz = 0.0, hi_cn0_dbhz = 0.0;
+  bool lo_unblocked = false, hi_unblocked = false;
   double edge_s() const { return 0.5 * (lo_s + hi_s); }
 };
 //! Every change between consecutive grid epochs, by satellite, then time.
