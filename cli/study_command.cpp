@@ -155,7 +155,7 @@ class StudyCommand final : public Subcommand {
         const auto tr = std::chrono::steady_clock::now();
         try {  // pictures never cost the study its results (each failing one is already reported)
           render::writeStudyRenders(s, orbits_, fs::path(out_) / "renders", 1280, 720, &runner.environment(), &runner.bodies(),
-                            &runner.trajectories());
+                                    &runner.trajectories(), runner.occluder());
         } catch (const std::exception& e) {
           std::cerr << "lnss study: renders not drawn: " << e.what() << "\n";
         }

@@ -62,9 +62,10 @@ const scene::LnssSatellite& viewSatellite(const scene::SceneSettings& s, View vi
 }
 
 SceneViews::SceneViews(const pipeline::Environment& env, const pipeline::BodyShapes& bodies, ViewSettings settings,
-                       const std::map<std::string, orbit::Trajectory>* shared_tracks)
+                       const std::map<std::string, orbit::Trajectory>* shared_tracks, const shapes::Occluder* shared_occluder)
     : env_(env), bodies_(bodies), settings_(std::move(settings)), shared_tracks_(shared_tracks),
-      occluder_(pipeline::makeOccluder(pipeline::OcclusionEngine::Embree, bodies)) {}
+      own_occluder_(shared_occluder ? nullptr : pipeline::makeOccluder(pipeline::OcclusionEngine::Embree, bodies)),
+      occluder_(shared_occluder ? shared_occluder : own_occluder_.get()) {}
 
 SceneViews::~SceneViews() = default;
 
@@ -340,7 +341,8 @@ Figure SceneViews::gpsShell(const Epoch& t) {
 std::vector<std::filesystem::path> writeStudyRenders(const scene::SceneSettings& s, const std::vector<std::string>& orbits,
                                                      const std::filesystem::path& dir, int width, int height,
                                                      const pipeline::Environment* env, const pipeline::BodyShapes* bodies,
-                                                     const std::map<std::string, orbit::Trajectory>* tracks) {
+                                                     const std::map<std::string, orbit::Trajectory>* tracks,
+                                                     const shapes::Occluder* occluder) {
   std::filesystem::create_directories(dir);
   std::vector<std::filesystem::path> written;
   // Whole orbits even for a short study: the pictures propagate past its end (NRHO: ~7 days),
@@ -353,6 +355,7 @@ std::vector<std::filesystem::path> writeStudyRenders(const scene::SceneSettings&
     env = nullptr;
     tracks = nullptr;
   }
+  if (!bodies) occluder = nullptr;  // an occluder belongs to its meshes
   if (!env) env = &own_env.emplace(sc);
   if (!bodies) bodies = &own_bodies.emplace(pipeline::buildBodyShapes(sc));
   // One GL context, font, set of tracks and texture decode for all the pictures.
@@ -361,7 +364,7 @@ std::vector<std::filesystem::path> writeStudyRenders(const scene::SceneSettings&
   ViewSettings vs;
   vs.width_px = width;
   vs.height_px = height;
-  SceneViews views(*env, *bodies, vs, tracks);
+  SceneViews views(*env, *bodies, vs, tracks, occluder);
   const Epoch t0 = env->scene().scenario.start;
   const auto one = [&](View view, const std::string& sat, const std::string& name) {
     // A picture that cannot be drawn (say, a texture package missing) must not cost the study

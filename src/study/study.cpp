@@ -414,6 +414,9 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
 }
 
 const pipeline::Environment& StudyRunner::environment() const { return *impl_->env; }
+const shapes::Occluder* StudyRunner::occluder() const {
+  return impl_->geometry ? impl_->geometry->occluder.get() : nullptr;
+}
 const pipeline::BodyShapes& StudyRunner::bodies() {
   if (!impl_->bodies) impl_->bodies = pipeline::buildBodyShapes(impl_->scene);
   return *impl_->bodies;

@@ -348,7 +348,7 @@ void VisibilityModel::evaluateLinesShelled(double t_s, std::span<LosSample> out,
   batch(t_s, out, p, &shells);
 }
 
-void VisibilityModel::evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const {
+void VisibilityModel::evaluate(double t_s, const shapes::Occluder& occ, std::span<LosSample> out) const {
   shapes::EpochPoses p;
   evaluateLines(t_s, out, p);
   std::vector<shapes::Segment> segs;

@@ -57,9 +57,12 @@ const scene::LnssSatellite& viewSatellite(const scene::SceneSettings& scene, Vie
  *  are built once per prepare() and reused by every figure. */
 class SceneViews {
  public:
-  //! `shared_tracks` (optional): trajectories to take where they cover what a picture needs.
+  //! `shared_tracks` (optional): trajectories to take where they cover what a picture needs;
+  //! `shared_occluder` (optional): an occluder on the same `bodies` (the study's), used instead
+  //! of building one (its Embree scenes and CGAL trees took 0.8 s of the study's renders).
   SceneViews(const pipeline::Environment& env, const pipeline::BodyShapes& bodies, ViewSettings settings,
-             const std::map<std::string, orbit::Trajectory>* shared_tracks = nullptr);
+             const std::map<std::string, orbit::Trajectory>* shared_tracks = nullptr,
+             const shapes::Occluder* shared_occluder = nullptr);
   ~SceneViews();
   /*! Pictures of `view` of `satellite` at epochs in [first, last] follow. Loads the textures the
    *  view needs (InputError naming the option for a missing map). InputError (field "--utc")
@@ -93,7 +96,8 @@ class SceneViews {
   Epoch first_, last_;
   std::optional<Texture> earth_texture_, moon_texture_;
   bool earth_loaded_ = false, moon_loaded_ = false;
-  std::unique_ptr<shapes::Occluder> occluder_;
+  std::unique_ptr<shapes::Occluder> own_occluder_;
+  const shapes::Occluder* occluder_ = nullptr;  //!< own_occluder_ or the shared one
   std::map<std::string, orbit::Trajectory> tracks_;
   std::shared_ptr<const visibility::SharedTables> vis_tables_;
   std::optional<visibility::VisibilityModel> vis_;  //!< lines of sight + C/N0 of the chosen LNSS
@@ -103,13 +107,14 @@ class SceneViews {
 /*! The study's pictures at the scene's start into `dir`: orbits.png, nrho_rotating.png (if the
  *  scene has an NRHO), gps_shell.png and snapshot_<ORBIT>.png for each of `orbits` (empty: every
  *  LNSS of the scene). Returns the files written; a picture that fails is reported on stderr and
- *  left out. `env` / `bodies` / `tracks` (optional): the study's own, used instead of building
+ *  left out. `env` / `bodies` / `tracks` / `occluder` (optional): the study's own, used instead of building
  *  and propagating again when they cover what a picture needs (a study shorter than 8 days
  *  draws in an 8-day environment of its own, so that whole orbits fit). */
 std::vector<std::filesystem::path> writeStudyRenders(const scene::SceneSettings& scene, const std::vector<std::string>& orbits,
                                                      const std::filesystem::path& dir, int width_px, int height_px,
                                                      const pipeline::Environment* env = nullptr,
                                                      const pipeline::BodyShapes* bodies = nullptr,
-                                                     const std::map<std::string, orbit::Trajectory>* tracks = nullptr);
+                                                     const std::map<std::string, orbit::Trajectory>* tracks = nullptr,
+                                                     const shapes::Occluder* occluder = nullptr);
 
 }  // namespace lnss::render

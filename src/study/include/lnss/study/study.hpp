@@ -26,6 +26,7 @@
 
 #include "lnss/orbit/trajectory.hpp"
 #include "lnss/scene/scene.hpp"
+#include "lnss/shapes/occluder.hpp"
 #include "lnss/timing/clock.hpp"
 #include "lnss/timing/run.hpp"
 
@@ -108,6 +109,9 @@ class StudyRunner {
   //! The LNSS trajectories (MoonInertial) this process propagated in runOrbits, by name,
   //! kept when the study draws its figures (the renders reuse them); else empty.
   const std::map<std::string, orbit::Trajectory>& trajectories() const;
+  //! The occluder runOrbits built on bodies() (its batched queries are thread-safe), or null
+  //! before runOrbits has built one (all cases resumed).
+  const shapes::Occluder* occluder() const;
 
  private:
   struct Impl;

@@ -179,7 +179,7 @@ class VisibilityModel final : public LineModel {
   void evaluateLinesShelled(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses,
                             const shapes::BoundingShells& shells) const override;
   //! All satellites at reception time origin + t_s (poses the occluder once).
-  void evaluate(double t_s, shapes::Occluder& occ, std::span<LosSample> out) const;
+  void evaluate(double t_s, const shapes::Occluder& occ, std::span<LosSample> out) const;
   //! One satellite (poses the occluder).
   LosSample evaluateOne(double t_s, std::size_t sat, shapes::Occluder& occ) const;
   //! One satellite without the Earth/Moon test (block None or GpsBody) and its poses; thread-safe.
