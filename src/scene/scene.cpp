@@ -264,6 +264,21 @@ class TableReader {
   std::set<std::string> used_;
 };
 
+// Each table of the array of tables `key` in `top`, with its label "key[i]"; anything else under
+// `key` is a problem naming it (`expected`). Nothing when the key is absent.
+template <class F>
+void forEachTable(TableReader& top, const char* key, const std::string& expected, F&& f) {
+  const toml::node* n = top.get(key);
+  if (!n) return;
+  const toml::array* arr = n->as_array();
+  if (!arr || !arr->is_array_of_tables()) {
+    top.problem(key, n, expected);
+    return;
+  }
+  std::size_t i = 0;
+  for (const toml::node& e : *arr) f(*e.as_table(), std::string(key) + "[" + std::to_string(i++) + "]");
+}
+
 FrameId parseFrame(TableReader& r, std::string_view key, FrameId fallback,
                    std::initializer_list<FrameId> allowed) {
   const auto s = r.optString(key);
@@ -669,166 +684,131 @@ SceneSettings parseScene(std::string_view toml_text, const std::string& name,
     r.finish();
   }
 
-  if (const toml::node* n = top.get("lnss")) {
-    const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables()) {
-      top.problem("lnss", n, "an array of tables [[lnss]]");
-    } else {
-      std::size_t i = 0;
-      for (const toml::node& e : *arr) {
-        TableReader r(*e.as_table(), "lnss[" + std::to_string(i++) + "]", name, problems);
-        readLnss(r, s.scenario, s.lnss.emplace_back(), base_dir, data_dirs);
-      }
-    }
-  }
+  forEachTable(top, "lnss", "an array of tables [[lnss]]", [&](const toml::table& t, const std::string& where) {
+    TableReader r(t, where, name, problems);
+    readLnss(r, s.scenario, s.lnss.emplace_back(), base_dir, data_dirs);
+  });
   // [[lnss_walker]]: a Walker T/P/F constellation of one Keplerian orbit type (Walker 1984,
   // "Satellite constellations", J. Br. Interplanet. Soc. 37): P planes RAAN_p = raan_deg +
   // 360 p / P, T / P satellites per plane at M = mean_anomaly_deg + 360 s / (T / P) + 360 F p / T,
   // named NAME-p-s (1-based). Each becomes an [[lnss]] keplerian satellite.
-  if (const toml::node* n = top.get("lnss_walker")) {
-    const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables()) {
-      top.problem("lnss_walker", n, "an array of tables [[lnss_walker]]");
-    } else {
-      std::size_t i = 0;
-      for (const toml::node& e : *arr) {
-        const toml::table& wt = *e.as_table();
-        const std::string where = "lnss_walker[" + std::to_string(i++) + "]";
-        TableReader w(wt, where, name, problems);
-        const int total = static_cast<int>(w.requireNumber("satellites", 1, 1000, "a satellite count T in [1, 1000]"));
-        const int planes = static_cast<int>(w.requireNumber("planes", 1, 1000, "a plane count P in [1, T] dividing T"));
-        const int phasing = static_cast<int>(w.optNumber("phasing", 0, 999, "a phasing F in [0, P - 1]").value_or(0));
-        const std::string prefix = w.requireString("name", "a name prefix such as \"ELFO\"");
-        const double raan0 = w.optNumber("raan_deg", -360.0, 360.0, "a RAAN in [-360, 360] deg").value_or(0.0);
-        const double ma0 = w.optNumber("mean_anomaly_deg", -360.0, 360.0, "a mean anomaly in [-360, 360] deg").value_or(0.0);
-        bool ok = true;
-        if (planes < 1 || total < planes || total % planes != 0) {
-          w.problem("planes", w.get("planes"), "a plane count P in [1, T] that divides T = " + std::to_string(total));
-          ok = false;
-        }
-        if (phasing < 0 || phasing >= std::max(planes, 1)) {
-          w.problem("phasing", w.get("phasing"), "a phasing F in [0, P - 1]");
-          ok = false;
-        }
-        for (const char* k : {"semi_major_axis_km", "altitude_km", "eccentricity", "inclination_deg", "arg_periapsis_deg",
-                              "frame", "epoch", "orbit"})
-          w.get(k);  // read below, per satellite
-        w.finish();
-        if (!ok) continue;
-        const int per_plane = total / planes;
-        for (int p = 0; p < planes; ++p)
-          for (int q = 0; q < per_plane; ++q) {
-            toml::table t = wt;
-            for (const char* k : {"satellites", "planes", "phasing"}) t.erase(k);
-            t.insert_or_assign("orbit", "keplerian");
-            t.insert_or_assign("name", prefix + "-" + std::to_string(p + 1) + "-" + std::to_string(q + 1));
-            t.insert_or_assign("raan_deg", std::fmod(raan0 + 360.0 * p / planes, 360.0));
-            t.insert_or_assign("mean_anomaly_deg",
-                               std::fmod(ma0 + 360.0 * q / per_plane + 360.0 * phasing * p / total, 360.0));
-            TableReader r(t, where, name, problems);
-            readLnss(r, s.scenario, s.lnss.emplace_back(), base_dir, data_dirs);
-          }
-      }
+  forEachTable(top, "lnss_walker", "an array of tables [[lnss_walker]]", [&](const toml::table& wt, const std::string& where) {
+    TableReader w(wt, where, name, problems);
+    const int total = static_cast<int>(w.requireNumber("satellites", 1, 1000, "a satellite count T in [1, 1000]"));
+    const int planes = static_cast<int>(w.requireNumber("planes", 1, 1000, "a plane count P in [1, T] dividing T"));
+    const int phasing = static_cast<int>(w.optNumber("phasing", 0, 999, "a phasing F in [0, P - 1]").value_or(0));
+    const std::string prefix = w.requireString("name", "a name prefix such as \"ELFO\"");
+    const double raan0 = w.optNumber("raan_deg", -360.0, 360.0, "a RAAN in [-360, 360] deg").value_or(0.0);
+    const double ma0 = w.optNumber("mean_anomaly_deg", -360.0, 360.0, "a mean anomaly in [-360, 360] deg").value_or(0.0);
+    bool ok = true;
+    if (planes < 1 || total < planes || total % planes != 0) {
+      w.problem("planes", w.get("planes"), "a plane count P in [1, T] that divides T = " + std::to_string(total));
+      ok = false;
     }
-  }
+    if (phasing < 0 || phasing >= std::max(planes, 1)) {
+      w.problem("phasing", w.get("phasing"), "a phasing F in [0, P - 1]");
+      ok = false;
+    }
+    for (const char* k : {"semi_major_axis_km", "altitude_km", "eccentricity", "inclination_deg", "arg_periapsis_deg",
+                          "frame", "epoch", "orbit"})
+      w.get(k);  // read below, per satellite
+    w.finish();
+    if (!ok) return;
+    const int per_plane = total / planes;
+    for (int p = 0; p < planes; ++p)
+      for (int q = 0; q < per_plane; ++q) {
+        toml::table t = wt;
+        for (const char* k : {"satellites", "planes", "phasing"}) t.erase(k);
+        t.insert_or_assign("orbit", "keplerian");
+        t.insert_or_assign("name", prefix + "-" + std::to_string(p + 1) + "-" + std::to_string(q + 1));
+        t.insert_or_assign("raan_deg", std::fmod(raan0 + 360.0 * p / planes, 360.0));
+        t.insert_or_assign("mean_anomaly_deg",
+                           std::fmod(ma0 + 360.0 * q / per_plane + 360.0 * phasing * p / total, 360.0));
+        TableReader r(t, where, name, problems);
+        readLnss(r, s.scenario, s.lnss.emplace_back(), base_dir, data_dirs);
+      }
+  });
   // [[lnss_family]]: a sweep of Keplerian orbits (issue 20): every element given as a number or
   // an array of numbers; the family is their Cartesian product (the last key varying fastest),
   // each a keplerian [[lnss]] named NAME, then "_<key><value>" for every swept key (e.g.
   // ELFO_e0.6_i57), at most 1000 orbits.
-  if (const toml::node* n = top.get("lnss_family")) {
-    const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables()) {
-      top.problem("lnss_family", n, "an array of tables [[lnss_family]]");
-    } else {
-      std::size_t i = 0;
-      for (const toml::node& e : *arr) {
-        const toml::table& ft = *e.as_table();
-        const std::string where = "lnss_family[" + std::to_string(i++) + "]";
-        TableReader f(ft, where, name, problems);
-        const std::string prefix = f.requireString("name", "a name prefix such as \"ELFO\"");
-        struct Axis {
-          const char* key;
-          const char* tag;
-          std::vector<double> values;
-        };
-        std::vector<Axis> axes;
-        bool ok = true;
-        for (const auto& [key, tag] : {std::pair{"semi_major_axis_km", "a"}, std::pair{"altitude_km", "alt"},
-                                       std::pair{"eccentricity", "e"}, std::pair{"inclination_deg", "i"},
-                                       std::pair{"arg_periapsis_deg", "w"}, std::pair{"raan_deg", "raan"},
-                                       std::pair{"mean_anomaly_deg", "M"}}) {
-          const toml::node* v = f.get(key);
-          const toml::array* va = v ? v->as_array() : nullptr;
-          if (!va) continue;
-          Axis ax{key, tag, {}};
-          for (const toml::node& x : *va) {
-            const auto d = x.value<double>();
-            if (!d) {
-              f.problem(key, &x, "numbers (one value, or an array of values to sweep)", "an entry is not a number");
-              ok = false;
-              break;
-            }
-            ax.values.push_back(*d);
-          }
-          if (ax.values.empty()) {
-            f.problem(key, v, "a non-empty array of values to sweep");
-            ok = false;
-          }
-          axes.push_back(std::move(ax));
-        }
-        for (const char* k : {"frame", "epoch", "orbit"}) f.get(k);  // read below, per orbit
-        f.finish();
-        std::size_t count = 1;
-        for (const Axis& ax : axes) count *= std::max<std::size_t>(ax.values.size(), 1);
-        if (count > 1000) {
-          f.problem("name", ft.get("name"), "a family of at most 1000 orbits (the product of the swept arrays)", "got " + std::to_string(count));
+  forEachTable(top, "lnss_family", "an array of tables [[lnss_family]]", [&](const toml::table& ft, const std::string& where) {
+    TableReader f(ft, where, name, problems);
+    const std::string prefix = f.requireString("name", "a name prefix such as \"ELFO\"");
+    struct Axis {
+      const char* key;
+      const char* tag;
+      std::vector<double> values;
+    };
+    std::vector<Axis> axes;
+    bool ok = true;
+    for (const auto& [key, tag] : {std::pair{"semi_major_axis_km", "a"}, std::pair{"altitude_km", "alt"},
+                                   std::pair{"eccentricity", "e"}, std::pair{"inclination_deg", "i"},
+                                   std::pair{"arg_periapsis_deg", "w"}, std::pair{"raan_deg", "raan"},
+                                   std::pair{"mean_anomaly_deg", "M"}}) {
+      const toml::node* v = f.get(key);
+      const toml::array* va = v ? v->as_array() : nullptr;
+      if (!va) continue;
+      Axis ax{key, tag, {}};
+      for (const toml::node& x : *va) {
+        const auto d = x.value<double>();
+        if (!d) {
+          f.problem(key, &x, "numbers (one value, or an array of values to sweep)", "an entry is not a number");
           ok = false;
+          break;
         }
-        if (!ok) continue;
-        for (std::size_t k = 0; k < count; ++k) {
-          toml::table t = ft;
-          std::string orbit_name = prefix;
-          std::size_t rest = k;
-          for (std::size_t a = axes.size(); a-- > 0;) {  // the last key fastest
-            const Axis& ax = axes[a];
-            const double v = ax.values[rest % ax.values.size()];
-            rest /= ax.values.size();
-            t.insert_or_assign(ax.key, v);
-          }
-          for (const Axis& ax : axes) {
-            char buf[48];
-            std::snprintf(buf, sizeof buf, "_%s%g", ax.tag, t[ax.key].value<double>().value_or(0.0));
-            orbit_name += buf;
-          }
-          t.insert_or_assign("orbit", "keplerian");
-          t.insert_or_assign("name", orbit_name);
-          TableReader r(t, where, name, problems);
-          readLnss(r, s.scenario, s.lnss.emplace_back(), base_dir, data_dirs);
-        }
+        ax.values.push_back(*d);
       }
-    }
-  }
-  if (const toml::node* n = top.get("users")) {
-    const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables()) {
-      top.problem("users", n, "an array of tables [[users]] (name, lat_deg, lon_deg, height_m, elevation_mask_deg)");
-    } else {
-      std::size_t i = 0;
-      for (const toml::node& e : *arr) {
-        TableReader r(*e.as_table(), "users[" + std::to_string(i++) + "]", name, problems);
-        UserSite& u = s.users.emplace_back();
-        u.name = r.optString("name").value_or("");
-        if (u.name.empty() || u.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
-          r.problem("name", r.get("name"), "a site name of letters, digits, '_' and '-' (it names the site's series file)",
-                    u.name.empty() ? "the key is missing or empty" : "got \"" + u.name + "\"");
-        u.lat_deg = r.requireNumber("lat_deg", -90.0, 90.0, "a latitude in [-90, 90] deg");
-        u.lon_deg = r.requireNumber("lon_deg", -360.0, 360.0, "a longitude in [-360, 360] deg");
-        u.height_m = r.optNumber("height_m", -10e3, 1e6, "a height in [-10 km, 1000 km]").value_or(u.height_m);
-        u.elevation_mask_deg = r.optNumber("elevation_mask_deg", 0.0, 89.999, "a mask in [0, 90) deg").value_or(u.elevation_mask_deg);
-        r.finish();
+      if (ax.values.empty()) {
+        f.problem(key, v, "a non-empty array of values to sweep");
+        ok = false;
       }
+      axes.push_back(std::move(ax));
     }
-  }
+    for (const char* k : {"frame", "epoch", "orbit"}) f.get(k);  // read below, per orbit
+    f.finish();
+    std::size_t count = 1;
+    for (const Axis& ax : axes) count *= std::max<std::size_t>(ax.values.size(), 1);
+    if (count > 1000) {
+      f.problem("name", ft.get("name"), "a family of at most 1000 orbits (the product of the swept arrays)", "got " + std::to_string(count));
+      ok = false;
+    }
+    if (!ok) return;
+    for (std::size_t k = 0; k < count; ++k) {
+      toml::table t = ft;
+      std::string orbit_name = prefix;
+      std::size_t rest = k;
+      for (std::size_t a = axes.size(); a-- > 0;) {  // the last key fastest
+        const Axis& ax = axes[a];
+        const double v = ax.values[rest % ax.values.size()];
+        rest /= ax.values.size();
+        t.insert_or_assign(ax.key, v);
+      }
+      for (const Axis& ax : axes) {
+        char buf[48];
+        std::snprintf(buf, sizeof buf, "_%s%g", ax.tag, t[ax.key].value<double>().value_or(0.0));
+        orbit_name += buf;
+      }
+      t.insert_or_assign("orbit", "keplerian");
+      t.insert_or_assign("name", orbit_name);
+      TableReader r(t, where, name, problems);
+      readLnss(r, s.scenario, s.lnss.emplace_back(), base_dir, data_dirs);
+    }
+  });
+  forEachTable(top, "users", "an array of tables [[users]] (name, lat_deg, lon_deg, height_m, elevation_mask_deg)",
+               [&](const toml::table& ut, const std::string& where) {
+    TableReader r(ut, where, name, problems);
+    UserSite& u = s.users.emplace_back();
+    u.name = r.optString("name").value_or("");
+    if (u.name.empty() || u.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
+      r.problem("name", r.get("name"), "a site name of letters, digits, '_' and '-' (it names the site's series file)",
+                u.name.empty() ? "the key is missing or empty" : "got \"" + u.name + "\"");
+    u.lat_deg = r.requireNumber("lat_deg", -90.0, 90.0, "a latitude in [-90, 90] deg");
+    u.lon_deg = r.requireNumber("lon_deg", -360.0, 360.0, "a longitude in [-360, 360] deg");
+    u.height_m = r.optNumber("height_m", -10e3, 1e6, "a height in [-10 km, 1000 km]").value_or(u.height_m);
+    u.elevation_mask_deg = r.optNumber("elevation_mask_deg", 0.0, 89.999, "a mask in [0, 90) deg").value_or(u.elevation_mask_deg);
+    r.finish();
+  });
   if (const toml::table* t = top.optTable("user_grid")) {
     TableReader r(*t, "user_grid", name, problems);
     UserGrid& g = s.user_grid;
