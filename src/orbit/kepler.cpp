@@ -49,12 +49,18 @@ PosVel keplerToCartesian(const KeplerElements& k, double gm) {
   return {R * r_pqw, R * v_pqw};
 }
 
+Vector3d eccentricityVector(const PosVel& pv, double gm) {
+  const Vector3d& r = pv.position_m;
+  const Vector3d& v = pv.velocity_mps;
+  return v.cross(r.cross(v)) / gm - r / r.norm();
+}
+
 KeplerElements cartesianToKepler(const PosVel& pv, double gm) {
   const Vector3d& r = pv.position_m;
   const Vector3d& v = pv.velocity_mps;
   const double rn = r.norm();
   const Vector3d h = r.cross(v);
-  const Vector3d evec = v.cross(h) / gm - r / rn;
+  const Vector3d evec = eccentricityVector(pv, gm);
   const double energy = v.squaredNorm() / 2.0 - gm / rn;
   if (!(energy < 0.0)) {
     throw InputError("", 0, "state", "a bound (elliptic) orbit", "the specific energy is >= 0");

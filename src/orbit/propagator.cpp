@@ -12,6 +12,7 @@
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
 
 #include "lnss/core/constants.hpp"
+#include "lnss/orbit/kepler.hpp"
 #include "lnss/core/error.hpp"
 
 namespace lnss::orbit {
@@ -120,13 +121,6 @@ AdamsWeights adamsWeights(const std::vector<long double>& nodes) {
   return w;
 }
 
-double osculatingEccentricity(const PosVel& x, double gm_m3ps2) {
-  const Eigen::Vector3d& r = x.position_m;
-  const Eigen::Vector3d& v = x.velocity_mps;
-  const Eigen::Vector3d e = ((v.squaredNorm() - gm_m3ps2 / r.norm()) * r - r.dot(v) * v) / gm_m3ps2;
-  return e.norm();
-}
-
 // The starting values and the partial last step of the ABM: RKF7(8) at abs 1e-8 m on [r, T v],
 // rel 1e-14 (propagator.hpp; over the few steps it flies, far below the ABM's own error).
 PropagatorSettings tightRkf78(const PropagatorSettings& s) {
@@ -191,7 +185,7 @@ NumericalPropagator::NumericalPropagator(const ForceModel& force_model, Propagat
 
 Integrator integratorFor(const PropagatorSettings& s, const PosVel& x0) {
   if (s.integrator != Integrator::Auto) return s.integrator;
-  return osculatingEccentricity(x0, constants::kMoonGm_m3ps2) <= s.auto_max_eccentricity ? Integrator::Abm
+  return eccentricityVector(x0, constants::kMoonGm_m3ps2).norm() <= s.auto_max_eccentricity ? Integrator::Abm
                                                                                           : Integrator::Rkf78;
 }
 
@@ -206,7 +200,7 @@ std::string integratorDescription(const PropagatorSettings& s, const PosVel& x0)
 double abmStepFor(const PropagatorSettings& s, const PosVel& x0) {
   if (s.abm_step_s > 0) return s.abm_step_s;
   const double gm = constants::kMoonGm_m3ps2;
-  const double e = osculatingEccentricity(x0, gm);
+  const double e = eccentricityVector(x0, gm).norm();
   const double r = x0.position_m.norm(), v2 = x0.velocity_mps.squaredNorm();
   const double a = 1.0 / (2.0 / r - v2 / gm);  // vis-viva; a <= 0 for an unbound state
   // Perilune radius and speed: r_p = a (1 - e), v_p = sqrt(gm (1 + e) / r_p) (bound), else the

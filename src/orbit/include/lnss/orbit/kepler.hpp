@@ -31,6 +31,8 @@ struct KeplerElements {
 double eccentricAnomaly(double mean_anomaly_rad, double eccentricity);
 //! Elements -> state in the elements' frame. Throws InputError for e outside [0, 1) or a <= 0.
 PosVel keplerToCartesian(const KeplerElements& k, double gm_m3ps2);
+//! The eccentricity vector v x h / gm - r / |r| of a state (any conic: |e| >= 1 when unbound).
+Eigen::Vector3d eccentricityVector(const PosVel& pv, double gm_m3ps2);
 //! State -> elements (elliptic only; throws InputError if the state is not bound).
 KeplerElements cartesianToKepler(const PosVel& pv, double gm_m3ps2);
 //! Two-body motion of `pv` over `dt_s` seconds (any sign), through the elements.
