@@ -1,7 +1,12 @@
 // Speed of the foundation's hot paths: time-scale conversion, frame transforms, ephemerides,
-// SGP4 and a GPS satellite's state through the pipeline. Figures are quoted in docs/performance.md.
+// SGP4, a GPS satellite's state through the pipeline, and the visibility kernel's atan2. Figures are quoted in docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "lnss/core/fast_atan2.hpp"
 #include "lnss/pipeline/environment.hpp"
 #include "lnss/ephem/ephemeris.hpp"
 #include "lnss/frames/frames.hpp"
@@ -91,5 +96,25 @@ static void BM_ContextGpsStateGcrf(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(ctx.gps().size()));
 }
 BENCHMARK(BM_ContextGpsStateGcrf);
+
+// atan2 per call over 4096 arguments: random octants (an azimuth) or angles in [0, 0.4] rad
+// (an off-boresight angle from the Moon: predictable octant), glibc's and lnss::fastAtan2.
+static void BM_Atan2(benchmark::State& st) {
+  const bool fast = st.range(0) != 0, random_octant = st.range(1) != 0;
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), small(0.0, 0.4);
+  std::vector<double> y(4096), x(4096), out(4096);
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const double t = small(rng);
+    y[i] = random_octant ? u(rng) : 3e7 * std::sin(t);
+    x[i] = random_octant ? u(rng) : 3e7 * std::cos(t);
+  }
+  for (auto _ : st) {
+    for (std::size_t i = 0; i < y.size(); ++i) out[i] = fast ? fastAtan2(y[i], x[i]) : std::atan2(y[i], x[i]);
+    benchmark::DoNotOptimize(out.data());
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(y.size()));
+}
+BENCHMARK(BM_Atan2)->ArgNames({"fast", "random_octant"})->Args({0, 1})->Args({1, 1})->Args({0, 0})->Args({1, 0});
 
 BENCHMARK_MAIN();

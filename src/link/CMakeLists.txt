@@ -11,6 +11,6 @@ foreach(_pair "gps_l1_blocks;kGpsL1BlocksToml" "galileo_e1_blocks;kGalileoE1Bloc
     DEPENDS ${_in} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake)
   list(APPEND _incs ${_inc})
 endforeach()
-lnss_add_module(link SOURCES antenna.cpp attitude.cpp link_budget.cpp ${_incs}
+lnss_add_module(link SOURCES antenna.cpp link_budget.cpp ${_incs}
                 LINKS lnss::core lnss::gnss Eigen3::Eigen PRIVATE_LINKS tomlplusplus::tomlplusplus)
 target_include_directories(lnss_link PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

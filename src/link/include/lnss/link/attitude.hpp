@@ -8,6 +8,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "lnss/core/fast_atan2.hpp"
+#include "lnss/core/units.hpp"
 
 namespace lnss::link {
 
@@ -16,12 +20,31 @@ struct BodyAngles {
   double azimuth_rad = 0.0;  //!< in [0, 2 pi)
 };
 
+//! Angle between the boresight direction and the direction to a target [rad].
+inline double offBoresight(const Eigen::Vector3d& boresight, const Eigen::Vector3d& direction) {
+  // atan2 of cross and dot: accurate near 0 and pi, unlike acos of the dot product. Inline,
+  // with fastAtan2: the visibility kernel takes two per line of sight.
+  return fastAtan2(boresight.cross(direction).norm(), boresight.dot(direction));
+}
+
 //! Angles of the direction sat -> target in the yaw-steered frame of a satellite at `sat_m`
 //! (Earth-centred), with the Sun at `sun_m` (Earth-centred, same axes).
-BodyAngles gpsBodyAngles(const Eigen::Vector3d& sat_m, const Eigen::Vector3d& sun_m,
-                         const Eigen::Vector3d& target_m);
-
-//! Angle between the boresight direction and the direction to a target [rad].
-double offBoresight(const Eigen::Vector3d& boresight, const Eigen::Vector3d& direction);
+inline BodyAngles gpsBodyAngles(const Eigen::Vector3d& sat_m, const Eigen::Vector3d& sun_m,
+                                const Eigen::Vector3d& target_m) {
+  const Eigen::Vector3d z = -sat_m.normalized();
+  const Eigen::Vector3d s = (sun_m - sat_m).normalized();
+  Eigen::Vector3d y = z.cross(s);
+  // Sun on the boresight line (noon/midnight turn): any y normal to z will do.
+  if (y.squaredNorm() < 1e-20) y = z.unitOrthogonal();
+  y.normalize();
+  const Eigen::Vector3d x = y.cross(z);
+  const Eigen::Vector3d d = (target_m - sat_m).normalized();
+  BodyAngles a;
+  a.off_boresight_rad = offBoresight(z, d);
+  double az = fastAtan2(d.dot(y), d.dot(x));
+  if (az < 0) az += units::kTwoPi;
+  a.azimuth_rad = az;
+  return a;
+}
 
 }  // namespace lnss::link
