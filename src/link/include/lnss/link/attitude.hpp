@@ -31,17 +31,21 @@ inline double offBoresight(const Eigen::Vector3d& boresight, const Eigen::Vector
 //! (Earth-centred), with the Sun at `sun_m` (Earth-centred, same axes).
 inline BodyAngles gpsBodyAngles(const Eigen::Vector3d& sat_m, const Eigen::Vector3d& sun_m,
                                 const Eigen::Vector3d& target_m) {
-  const Eigen::Vector3d z = -sat_m.normalized();
-  const Eigen::Vector3d s = (sun_m - sat_m).normalized();
-  Eigen::Vector3d y = z.cross(s);
+  // The axes unnormalised: Z = -r, Y = Z x (sun - r), X = Y x Z, so |X| = |Y| |Z| (Y is normal
+  // to Z). The angles are ratios of the direction's components D.x, D.y, D.z (D = target - r,
+  // any length), here all scaled by |Y|: D.X / |Z|, D.Y, |Y| D.Z / |Z|; the off-boresight
+  // angle's sine part is the in-plane component sqrt((D.x)^2 + (D.y)^2) = |z x D|. Three square
+  // roots and one division instead of six and twelve (issue 20).
+  const Eigen::Vector3d Z = -sat_m, S = sun_m - sat_m, D = target_m - sat_m;
+  Eigen::Vector3d Y = Z.cross(S);
   // Sun on the boresight line (noon/midnight turn): any y normal to z will do.
-  if (y.squaredNorm() < 1e-20) y = z.unitOrthogonal();
-  y.normalize();
-  const Eigen::Vector3d x = y.cross(z);
-  const Eigen::Vector3d d = (target_m - sat_m).normalized();
+  if (Y.squaredNorm() < 1e-20 * Z.squaredNorm() * S.squaredNorm()) Y = Z.unitOrthogonal();
+  const Eigen::Vector3d X = Y.cross(Z);
+  const double inv_z = 1.0 / Z.norm();
+  const double dx = D.dot(X) * inv_z, dy = D.dot(Y), dz = D.dot(Z) * inv_z * Y.norm();
   BodyAngles a;
-  a.off_boresight_rad = offBoresight(z, d);
-  double az = fastAtan2(d.dot(y), d.dot(x));
+  a.off_boresight_rad = fastAtan2(std::sqrt(dx * dx + dy * dy), dz);
+  double az = fastAtan2(dy, dx);
   if (az < 0) az += units::kTwoPi;
   a.azimuth_rad = az;
   return a;
