@@ -61,7 +61,7 @@ navigation::NavPlan navigationPlanOf(const SharedGeometry& g, const Observation&
     if (!r.visible) continue;
     const auto k = static_cast<std::size_t>(r.epoch);
     const double t = tl.step_s * static_cast<double>(k);
-    const PosVel gps = tab.gps[static_cast<std::size_t>(r.sat)].at(t - r.los.range_m / kC);
+    const PosVel gps = tab.gps.at(static_cast<std::size_t>(r.sat), t - r.los.range_m / kC);
     const PosVel moon = tab.moon.state(t);
     navigation::NavLine l;
     l.transmitter_m = gps.position_m - moon.position_m;

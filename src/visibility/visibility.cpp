@@ -14,6 +14,7 @@
 #include "lnss/link/attitude.hpp"
 #include "lnss/orbit/kepler.hpp"
 #include "lnss/shapes/segment_clip.hpp"
+#include "line_lanes.hpp"
 
 namespace lnss::visibility {
 namespace {
@@ -130,8 +131,7 @@ SharedTables::SharedTables(const TableSources& src, const Epoch& start_in, const
       nodes[k][i] = {R * e.position_m, R * (e.velocity_mps + w.cross(e.position_m))};
     }
   });
-  gps.reserve(sats.size());
-  for (std::size_t k = 0; k < sats.size(); ++k) gps.emplace_back(t0, h, std::move(nodes[k]));
+  gps = GpsStateTable(t0, h, nodes);
 }
 
 VisibilityModel::VisibilityModel(std::shared_ptr<const SharedTables> env, const orbit::Trajectory& lnss_mci,
@@ -145,28 +145,41 @@ VisibilityModel::VisibilityModel(std::shared_ptr<const SharedTables> env, const 
                         l0.toIso8601(TimeScale::UTC) + " .. " + l1.toIso8601(TimeScale::UTC));
 }
 
-UniformHermiteTable::UniformHermiteTable(double t0_s, double step_s, std::vector<PosVel> nodes)
-    : t0_s_(t0_s), h_s_(step_s), n_(std::move(nodes)) {
-  if (n_.size() < 2 || !(h_s_ > 0)) throw UsageError("UniformHermiteTable: needs >= 2 nodes and a positive step");
+GpsStateTable::GpsStateTable(double t0_s, double step_s, const std::vector<std::vector<PosVel>>& nodes)
+    : t0_s_(t0_s), h_s_(step_s), sats_(nodes.size()), nodes_(nodes.empty() ? 0 : nodes.front().size()) {
+  if (nodes_ < 2 || !(h_s_ > 0)) throw UsageError("GpsStateTable: needs >= 2 nodes and a positive step");
+  for (const auto& n : nodes)
+    if (n.size() != nodes_) throw UsageError("GpsStateTable: every satellite needs the same nodes");
+  data_.resize(nodes_ * 6 * sats_);
+  for (std::size_t i = 0; i < nodes_; ++i)
+    for (std::size_t k = 0; k < sats_; ++k)
+      for (int c = 0; c < 3; ++c) {
+        data_[(i * 6 + static_cast<std::size_t>(c)) * sats_ + k] = nodes[k][i].position_m[c];
+        data_[(i * 6 + 3 + static_cast<std::size_t>(c)) * sats_ + k] = nodes[k][i].velocity_mps[c];
+      }
 }
 
-PosVel UniformHermiteTable::at(double t_s) const {
+PosVel GpsStateTable::at(std::size_t sat, double t_s) const {
+  // The lanes' Hermite step (line_lanes.cpp transmit, without light time): interp::apply per
+  // component.
   const interp::GridPoint g = locate(t_s);  // clamped to the end intervals
-  return at(g, interp::cubicHermite(g.s, h_s_));
-}
-
-PosVel UniformHermiteTable::at(const interp::GridPoint& g, const interp::CubicHermite& w) const {
-  const PosVel& a = n_[g.interval];
-  const PosVel& b = n_[g.interval + 1];
-  return {interp::apply(w.value, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps),
-          interp::apply(w.derivative, a.position_m, a.velocity_mps, b.position_m, b.velocity_mps)};
+  const interp::CubicHermite w = interp::cubicHermite(g.s, h_s_);
+  const double* a = node(g.interval);
+  const double* b = node(g.interval + 1);
+  const std::size_t S = sats_, k = sat;
+  PosVel out;
+  for (std::size_t c = 0; c < 3; ++c) {
+    out.position_m[c] = interp::apply(w.value, a[c * S + k], a[(c + 3) * S + k], b[c * S + k], b[(c + 3) * S + k]);
+    out.velocity_mps[c] = interp::apply(w.derivative, a[c * S + k], a[(c + 3) * S + k], b[c * S + k], b[(c + 3) * S + k]);
+  }
+  return out;
 }
 
 PosVel VisibilityModel::lnssGcrf(double t_s) const {
   return lnss_.state(env_->start + Duration::seconds(t_s)) + env_->moon.state(t_s);
 }
 
-PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const { return env_->gps[sat].at(t_s); }
+PosVel VisibilityModel::gpsGcrf(std::size_t sat, double t_s) const { return env_->gps.at(sat, t_s); }
 
 shapes::EpochPoses VisibilityModel::poses(double t_s, const PosVel& lnss) const {
   // The Earth where the signal passes it (about |r_LNSS|/c before reception); the Moon at
@@ -182,112 +195,118 @@ Eigen::Vector3d VisibilityModel::sunAt(double t_s) const {
   return env_->sun.position_m(t_s - 1.3);
 }
 
-PosVel VisibilityModel::transmitter(const PosVel& G1, const PosVel& L, double dt1_s) const {
-  // Light time: t_tx = t_rx - |r_L(t_rx) - r_G(t_tx)| / c by one fixed-point step from the
-  // Earth-centre light time dt1 = |r_L|/c, which is within 0.09 s (26 560 km / c) of the
-  // solution: the step contracts the error by |v_G| / c = 1.3e-5, to 1.2e-6 s, i.e. < 5 mm of
-  // GPS motion. The state at the stepped time comes from G1 = r_G(t_rx - dt1) by a second-order
-  // Taylor step with the two-body acceleration (|tau| < 0.09 s: the J2 part left out moves the
-  // GPS satellite by < 5 um and its velocity by < 1e-4 m/s), not by a second table lookup.
-  PosVel G = G1;
-  const double tau_s = dt1_s - (L.position_m - G.position_m).norm() / kC;
-  const double r2 = G.position_m.squaredNorm();
-  const Eigen::Vector3d acc = (-constants::kEarthGm_m3ps2 / (r2 * std::sqrt(r2))) * G.position_m;
-  G.position_m += tau_s * G.velocity_mps + (0.5 * tau_s * tau_s) * acc;
-  G.velocity_mps += tau_s * acc;
-  return G;
+namespace {
+
+// What the lines of an epoch share, for the lanes: the GPS table's interval and weights at the
+// Earth-centre light time, the LNSS state, the Sun and the body centres.
+lanes::EpochInputs epochInputs(const SharedTables& env, bool light_time, double t_s, const PosVel& L,
+                               const Eigen::Vector3d& sun, const Eigen::Vector3d& moon_c) {
+  lanes::EpochInputs e;
+  e.light_time = light_time;
+  e.dt1_s = light_time ? L.position_m.norm() / kC : 0.0;
+  const interp::GridPoint g = env.gps.locate(t_s - e.dt1_s);
+  e.w = interp::cubicHermite(g.s, env.gps.step_s());
+  e.node_a = env.gps.node(g.interval);
+  e.node_b = env.gps.node(g.interval + 1);
+  e.stride = env.gps.satellites();
+  for (int c = 0; c < 3; ++c) {
+    e.lnss[c] = L.position_m[c];
+    e.lnss[3 + c] = L.velocity_mps[c];
+    e.sun[c] = sun[c];
+    e.earth_c[c] = 0.0;  // the Earth mesh is centred on the GCRF origin
+    e.moon_c[c] = moon_c[c];
+  }
+  return e;
 }
 
-bool VisibilityModel::lineGeometry(LosSample& s, const PosVel& G, const PosVel& L) const {
-  const Eigen::Vector3d d = L.position_m - G.position_m;
-  s.range_m = d.norm();
-  s.gps_m = G.position_m;
+lanes::Shells laneShells(const shapes::BoundingShells& s) {
+  return {s.endpoint_margin_m, s.earth_in_m, s.earth_out_m, s.moon_in_m, s.moon_out_m};
+}
+
+// A shells verdict pair (lanes::shells' flag): blocked by the Earth or the Moon, or not blocked
+// and whether the occluder must still see it. The Earth is tested before the Moon
+// (occluder.hpp): a Moon verdict counts only when the Earth's is Clear; anything undecided goes
+// to the occluder whole.
+struct ShellOutcome {
+  Block block;
+  bool needs_occluder;
+};
+ShellOutcome shellOutcome(std::uint8_t flag) {
+  const auto e = static_cast<shapes::ShellVerdict>(flag & 3), m = static_cast<shapes::ShellVerdict>(flag >> 2);
+  if (e == shapes::ShellVerdict::Blocked) return {Block::Earth, false};
+  if (e == shapes::ShellVerdict::Clear && m == shapes::ShellVerdict::Blocked) return {Block::Moon, false};
+  return {Block::None, e == shapes::ShellVerdict::Straddles || m == shapes::ShellVerdict::Straddles};
+}
+
+// Lane j's geometry into a sample (range, rate, ends).
+void setGeometry(LosSample& s, const lanes::Lanes& x, std::size_t j, const PosVel& L) {
+  s.range_m = x.range_m[j];
+  s.range_rate_mps = x.rate_mps[j];
+  s.gps_m = Eigen::Vector3d(x.gx[j], x.gy[j], x.gz[j]);
   s.lnss_m = L.position_m;
-  const Eigen::Vector3d u = d / s.range_m;
-  // d(range)/dt_rx with dt_tx/dt_rx = 1 - rangerate/c: rate = u.(v_L - v_G) / (1 - u.v_G/c).
-  s.range_rate_mps = settings_.light_time ? u.dot(L.velocity_mps - G.velocity_mps) / (1.0 - u.dot(G.velocity_mps) / kC)
-                                          : u.dot(L.velocity_mps - G.velocity_mps);
-  // The back hemisphere of the Earth-deck panel looks through the satellite's own bus: no
-  // signal, no link budget (C/N0 -inf; about half of all lines from the Moon end here). The
-  // angle from the nadir boresight -r_G exceeds 90 deg exactly when r_G.(r_L - r_G) > 0, so
-  // these lines skip the yaw-steering frame, the azimuth and the receive angle (left 0).
-  if (G.position_m.dot(d) > 0.0) {
-    s.block = Block::GpsBody;
-    s.link.cn0_dbhz = -std::numeric_limits<double>::infinity();
-    return false;
-  }
-  return true;
 }
 
-void VisibilityModel::lineLink(LosSample& s, std::size_t k, const Eigen::Vector3d& sun) const {
-  const Eigen::Vector3d d = s.lnss_m - s.gps_m;
-  const link::BodyAngles a = link::gpsBodyAngles(s.gps_m, sun, s.lnss_m);
-  s.tx_off_boresight_rad = a.off_boresight_rad;
-  s.tx_azimuth_rad = a.azimuth_rad;
-  s.rx_off_boresight_rad = link::offBoresight(-s.lnss_m, -d);
-  s.link = link_.evaluate(env_->sats[k].block, s.tx_off_boresight_rad, s.tx_azimuth_rad, s.rx_off_boresight_rad, s.range_m,
-                          settings_.power_offset_db);
-}
+}  // namespace
 
-PosVel VisibilityModel::transmitterAt(double t_s, std::size_t k, const PosVel& L) const {
-  if (!settings_.light_time) return gpsGcrf(k, t_s);
-  const double dt1_s = L.position_m.norm() / kC;
-  return transmitter(gpsGcrf(k, t_s - dt1_s), L, dt1_s);
-}
-
-LosSample VisibilityModel::line(double t_s, std::size_t k, const PosVel& L, const Eigen::Vector3d& sun,
-                                shapes::Occluder* single) const {
-  const PosVel G = transmitterAt(t_s, k, L);
-  LosSample s;
-  if (!lineGeometry(s, G, L)) {
-    s.tx_off_boresight_rad = link::offBoresight(-G.position_m, L.position_m - G.position_m);
-    return s;
-  }
-  lineLink(s, k, sun);
-  if (single && s.block == Block::None) {
-    const shapes::Segment seg{G.position_m, L.position_m};
-    shapes::Blocker b = shapes::Blocker::None;
-    single->occluded(std::span<const shapes::Segment>(&seg, 1), std::span<shapes::Blocker>(&b, 1));
-    if (b == shapes::Blocker::Earth) s.block = Block::Earth;
-    if (b == shapes::Blocker::Moon) s.block = Block::Moon;
-  }
-  return s;
+void VisibilityModel::setLink(LosSample& s, std::size_t sat, double tx_off, double tx_az, double rx_off) const {
+  s.tx_off_boresight_rad = tx_off;
+  s.tx_azimuth_rad = tx_az;
+  s.rx_off_boresight_rad = rx_off;
+  s.link = link_.evaluate(env_->sats[sat].block, tx_off, tx_az, rx_off, s.range_m, settings_.power_offset_db);
 }
 
 void VisibilityModel::batch(double t_s, std::span<LosSample> out, shapes::EpochPoses& p,
                             const shapes::BoundingShells* shells) const {
-  // One epoch, every satellite: the LNSS state, poses, Sun and the GPS tables' node interval
-  // and Hermite weights are computed once (every GPS table shares one grid), then each line
-  // as line() computes it. A GPS-bus line keeps only its block and C/N0 (line() reports its
-  // range and transmit angle too); with shells, a line they block skips its link budget and
-  // one they clear skips the occluder.
+  // One epoch, every satellite, in lanes (line_lanes.hpp): the LNSS state, poses, Sun and the
+  // GPS table's interval and Hermite weights once, then the transmitters and the GPS-bus test
+  // of all lines, the geometry of the lines that leave the bus side, the shells' verdicts, and
+  // the angles and link budgets of the lines left. A GPS-bus line keeps only its block and
+  // C/N0 (evaluateLine reports its range and transmit angle too); with shells, a line they
+  // block skips its link budget and one they clear skips the occluder.
   const PosVel L = lnssGcrf(t_s);
   p = poses(t_s, L);
   const Eigen::Vector3d sun = sunAt(t_s);
-  const double dt1_s = settings_.light_time ? L.position_m.norm() / kC : 0.0;
-  const std::vector<UniformHermiteTable>& gps = env_->gps;
   if (out.empty()) return;
-  const interp::GridPoint g = gps.front().locate(t_s - dt1_s);
-  const interp::CubicHermite w = interp::cubicHermite(g.s, gps.front().step_s());
-  const Eigen::Vector3d& earth_c = p.earth.translation_m;
-  const Eigen::Vector3d& moon_c = p.moon.translation_m;
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    LosSample& s = out[k];
-    const PosVel G1 = gps[k].at(g, w);
-    const PosVel G = settings_.light_time ? transmitter(G1, L, dt1_s) : G1;
-    // The GPS-bus test first (lineGeometry's): such a line (about half) needs nothing else.
-    if (G.position_m.dot(L.position_m - G.position_m) > 0.0) {
+  const lanes::EpochInputs e = epochInputs(*env_, settings_.light_time, t_s, L, sun, p.moon.translation_m);
+  const std::optional<lanes::Shells> sh = shells ? std::optional<lanes::Shells>(laneShells(*shells)) : std::nullopt;
+  lanes::Lanes x, y;
+  for (std::size_t k0 = 0; k0 < out.size(); k0 += lanes::kLanes) {
+    x.n = std::min(lanes::kLanes, out.size() - k0);
+    lanes::transmit(e, k0, x);
+    for (std::size_t j = 0; j < x.n; ++j) {
+      if (!x.flag[j]) continue;
+      LosSample& s = out[x.sat[j]];
       s.block = Block::GpsBody;
       s.link = link::LinkTerms{};
       s.link.cn0_dbhz = -std::numeric_limits<double>::infinity();
       s.link_known = true;
       s.needs_occluder = false;
-      continue;
     }
-    s = LosSample{};
-    lineGeometry(s, G, L);
-    if (shells && !shellStep(s, earth_c, moon_c, *shells)) continue;
-    lineLink(s, k, sun);
+    lanes::compact(x, y, [](std::uint8_t bus) { return bus == 0; });
+    lanes::geometry(e, y);
+    lanes::Lanes* go = &y;
+    if (sh) {
+      lanes::shells(e, *sh, y);
+      for (std::size_t j = 0; j < y.n; ++j) {
+        LosSample& s = out[y.sat[j]];
+        s = LosSample{};
+        setGeometry(s, y, j, L);
+        const ShellOutcome o = shellOutcome(y.flag[j]);
+        s.block = o.block;
+        s.needs_occluder = o.needs_occluder;
+        if (o.block != Block::None) s.link_known = false;
+      }
+      lanes::compact(y, x, [](std::uint8_t f) { return shellOutcome(f).block == Block::None; });
+      go = &x;
+    } else {
+      for (std::size_t j = 0; j < y.n; ++j) {
+        LosSample& s = out[y.sat[j]];
+        s = LosSample{};
+        setGeometry(s, y, j, L);
+      }
+    }
+    lanes::angles(e, *go);
+    for (std::size_t j = 0; j < go->n; ++j) setLink(out[go->sat[j]], go->sat[j], go->tx_off_rad[j], go->tx_az_rad[j], go->rx_off_rad[j]);
   }
   // An epoch where no line can be trackable (the occluder only removes lines) may be empty, and
   // its cause needs the link budgets the shells skipped (GridScan::above): they are computed
@@ -295,31 +314,53 @@ void VisibilityModel::batch(double t_s, std::span<LosSample> out, shapes::EpochP
   if (!shells) return;
   for (std::size_t k = 0; k < out.size(); ++k)
     if (out[k].block == Block::None && out[k].link.cn0_dbhz > cn0ThresholdDbhz(k)) return;
-  for (std::size_t k = 0; k < out.size(); ++k)
-    if (!out[k].link_known) {
-      lineLink(out[k], k, sun);
-      out[k].link_known = true;
+  for (std::size_t k0 = 0; k0 < out.size(); k0 += lanes::kLanes) {
+    x.n = 0;
+    for (std::size_t k = k0; k < std::min(out.size(), k0 + lanes::kLanes); ++k) {
+      if (out[k].link_known) continue;
+      x.sat[x.n] = static_cast<std::uint32_t>(k);
+      x.gx[x.n] = out[k].gps_m.x(), x.gy[x.n] = out[k].gps_m.y(), x.gz[x.n] = out[k].gps_m.z();
+      ++x.n;
     }
+    lanes::angles(e, x);
+    for (std::size_t j = 0; j < x.n; ++j) {
+      LosSample& s = out[x.sat[j]];
+      setLink(s, x.sat[j], x.tx_off_rad[j], x.tx_az_rad[j], x.rx_off_rad[j]);
+      s.link_known = true;
+    }
+  }
 }
 
-bool VisibilityModel::shellStep(LosSample& s, const Eigen::Vector3d& earth_c, const Eigen::Vector3d& moon_c,
-                                const shapes::BoundingShells& shells) const {
-  const Eigen::Vector3d d = s.lnss_m - s.gps_m;
-  const shapes::InnerSpan span = shapes::innerSpan(s.range_m, shells.endpoint_margin_m);
-  const shapes::ShellVerdict e = shapes::shellVerdict(s.gps_m - earth_c, d, span, shells.earth_in_m, shells.earth_out_m);
-  const shapes::ShellVerdict m = e == shapes::ShellVerdict::Blocked
-                                     ? shapes::ShellVerdict::Clear
-                                     : shapes::shellVerdict(s.gps_m - moon_c, d, span, shells.moon_in_m, shells.moon_out_m);
-  // The Earth is tested before the Moon (occluder.hpp): a Moon verdict counts only when the
-  // Earth's is Clear; anything undecided goes to the occluder whole.
-  if (e == shapes::ShellVerdict::Blocked || (e == shapes::ShellVerdict::Clear && m == shapes::ShellVerdict::Blocked)) {
-    s.block = e == shapes::ShellVerdict::Blocked ? Block::Earth : Block::Moon;
-    s.link_known = false;
+LosSample VisibilityModel::single(double t_s, std::size_t k, const PosVel& L, const shapes::BoundingShells* shells) const {
+  // One lane through the batch's stages: the same arithmetic as the batch's line.
+  const lanes::EpochInputs e = epochInputs(*env_, settings_.light_time, t_s, L, sunAt(t_s), env_->moon.position_m(t_s));
+  lanes::Lanes x;
+  x.n = 1;
+  lanes::transmit(e, k, x);
+  const bool bus = x.flag[0] != 0;
+  lanes::geometry(e, x);
+  LosSample s;
+  setGeometry(s, x, 0, L);
+  if (bus) {
+    s.block = Block::GpsBody;
+    s.link.cn0_dbhz = -std::numeric_limits<double>::infinity();
+    s.tx_off_boresight_rad = link::offBoresight(-s.gps_m, s.lnss_m - s.gps_m);
     s.needs_occluder = false;
-    return false;
+    return s;
   }
-  s.needs_occluder = e == shapes::ShellVerdict::Straddles || m == shapes::ShellVerdict::Straddles;
-  return true;
+  if (shells) {
+    lanes::shells(e, laneShells(*shells), x);
+    const ShellOutcome o = shellOutcome(x.flag[0]);
+    s.block = o.block;
+    s.needs_occluder = o.needs_occluder;
+    if (o.block != Block::None) {
+      s.link_known = false;
+      return s;
+    }
+  }
+  lanes::angles(e, x);
+  setLink(s, k, x.tx_off_rad[0], x.tx_az_rad[0], x.rx_off_rad[0]);
+  return s;
 }
 
 LosSample VisibilityModel::evaluateLineShelled(double t_s, std::size_t k, shapes::EpochPoses& p,
@@ -327,15 +368,8 @@ LosSample VisibilityModel::evaluateLineShelled(double t_s, std::size_t k, shapes
   // As evaluateLine, with the shells first: the poses (two attitude interpolations) only for a
   // line the occluder must see.
   const PosVel L = lnssGcrf(t_s);
-  const PosVel G = transmitterAt(t_s, k, L);
-  LosSample s;
-  if (!lineGeometry(s, G, L)) {
-    s.needs_occluder = false;
-    return s;
-  }
-  if (!shellStep(s, Eigen::Vector3d::Zero(), env_->moon.position_m(t_s), shells)) return s;
-  lineLink(s, k, sunAt(t_s));
-  if (s.needs_occluder) p = poses(t_s, L);
+  LosSample s = single(t_s, k, L, &shells);
+  if (s.block == Block::None && s.needs_occluder) p = poses(t_s, L);
   return s;
 }
 
@@ -370,14 +404,22 @@ void VisibilityModel::evaluate(double t_s, const shapes::Occluder& occ, std::spa
 LosSample VisibilityModel::evaluateLine(double t_s, std::size_t sat, shapes::EpochPoses& p) const {
   const PosVel L = lnssGcrf(t_s);
   p = poses(t_s, L);
-  return line(t_s, sat, L, sunAt(t_s), nullptr);
+  return single(t_s, sat, L, nullptr);
 }
 
 LosSample VisibilityModel::evaluateOne(double t_s, std::size_t sat, shapes::Occluder& occ) const {
   const PosVel L = lnssGcrf(t_s);
   const shapes::EpochPoses p = poses(t_s, L);
   occ.setPoses(p.earth, p.moon);
-  return line(t_s, sat, L, sunAt(t_s), &occ);
+  LosSample s = single(t_s, sat, L, nullptr);
+  if (s.block == Block::None) {
+    const shapes::Segment seg{s.gps_m, s.lnss_m};
+    shapes::Blocker b = shapes::Blocker::None;
+    occ.occluded(std::span<const shapes::Segment>(&seg, 1), std::span<shapes::Blocker>(&b, 1));
+    if (b == shapes::Blocker::Earth) s.block = Block::Earth;
+    if (b == shapes::Blocker::Moon) s.block = Block::Moon;
+  }
+  return s;
 }
 
 Timeline computeTimeline(const VisibilityModel& model, shapes::Occluder& occ, double step_s, double duration_s,

@@ -246,7 +246,7 @@ TEST(Visibility, GpsTablesReproduceTheProvider) {
     const Eigen::Matrix3d R = r.ctx->frames().rotation(FrameId::ITRF, FrameId::GCRF, e);
     for (std::size_t k = 0; k < env.sats.size(); ++k) {
       const PosVel x = r.ctx->gpsOrbits().stateEcef(env.sats[k].prn, e);
-      const PosVel g = env.gps[k].at(t);
+      const PosVel g = env.gps.at(k, t);
       worst_m = std::max(worst_m, (g.position_m - R * x.position_m).norm());
       worst_mps = std::max(worst_mps, (g.velocity_mps - R * (x.velocity_mps + w.cross(x.position_m))).norm());
     }
@@ -358,6 +358,67 @@ TEST(Visibility, ShellPretestInTheScanChangesNothing) {
     EXPECT_EQ(a.metrics.empty_link_limited, b.metrics.empty_link_limited) << name;
     EXPECT_EQ(a.metrics.max_ecop_exact_s, b.metrics.max_ecop_exact_s) << name;
     EXPECT_EQ(a.metrics.visible_ge4_percent_exact, b.metrics.visible_ge4_percent_exact) << name;
+  }
+}
+
+// Oracle: the single-line path (one lane of the same kernel, line_lanes.hpp). The scan's batch
+// (vectorised lanes, an AVX2 clone where the CPU has it) and the refinement's single lines must
+// give the same line bit for bit, or an edge's bracket could disagree with the scan that found
+// it: every field of every line that is not in the GPS bus, with and without the shells, at
+// 200 epochs of both scenes (Earth, Moon and shell-straddling lines all occur).
+TEST(Visibility, BatchLanesEqualSingleLinesBitForBit) {
+  static VisRun elfo = make("elfo", 24.0);
+  for (const char* name : {"llo", "elfo"}) {
+    VisRun& r = std::string(name) == "llo" ? llo() : elfo;
+    const shapes::BoundingShells shells = *r.occ->shells();
+    const std::size_t S = r.model->satelliteCount();
+    std::vector<LosSample> batch(S), shelled(S);
+    std::size_t compared = 0, shell_blocked = 0;
+    for (int i = 0; i < 200; ++i) {
+      const double t = 3.7 + (r.tl.duration_s - 10.0) * i / 200.0;
+      shapes::EpochPoses p, q;
+      r.model->evaluateLines(t, batch, p);
+      r.model->evaluateLinesShelled(t, shelled, q, shells);
+      for (std::size_t k = 0; k < S; ++k) {
+        shapes::EpochPoses p1;
+        const LosSample one = r.model->evaluateLine(t, k, p1);
+        const LosSample one_shelled = r.model->evaluateLineShelled(t, k, p1, shells);
+        ASSERT_EQ(batch[k].block, one.block) << name << " t " << t << " sat " << k;
+        ASSERT_EQ(shelled[k].block, one_shelled.block) << name << " t " << t << " sat " << k;
+        // The batch also computes the budgets the shells skipped at an epoch where no line can be
+        // trackable (the empty epoch's cause); a single line does not know its epoch.
+        ASSERT_TRUE(shelled[k].link_known == one_shelled.link_known || !one_shelled.link_known);
+        if (batch[k].block == Block::GpsBody) {
+          ASSERT_EQ(batch[k].link.cn0_dbhz, one.link.cn0_dbhz);
+          continue;
+        }
+        LosSample reference = one_shelled;  // with the budget the batch filled in, from the unshelled line
+        if (shelled[k].link_known && !one_shelled.link_known) {
+          reference.link = one.link;
+          reference.tx_off_boresight_rad = one.tx_off_boresight_rad;
+          reference.tx_azimuth_rad = one.tx_azimuth_rad;
+          reference.rx_off_boresight_rad = one.rx_off_boresight_rad;
+          reference.link_known = true;
+        }
+        using Pair = std::pair<const LosSample*, const LosSample*>;
+        for (const auto& [b, o] : {Pair{&batch[k], &one}, Pair{&shelled[k], &reference}}) {
+          ASSERT_EQ(b->range_m, o->range_m) << name << " t " << t << " sat " << k;
+          ASSERT_EQ(b->range_rate_mps, o->range_rate_mps);
+          ASSERT_EQ(b->gps_m, o->gps_m);
+          ASSERT_EQ(b->lnss_m, o->lnss_m);
+          ASSERT_EQ(b->needs_occluder, o->needs_occluder);
+          if (!b->link_known) continue;
+          ASSERT_EQ(b->tx_off_boresight_rad, o->tx_off_boresight_rad);
+          ASSERT_EQ(b->tx_azimuth_rad, o->tx_azimuth_rad);
+          ASSERT_EQ(b->rx_off_boresight_rad, o->rx_off_boresight_rad);
+          ASSERT_EQ(b->link.cn0_dbhz, o->link.cn0_dbhz);
+        }
+        shell_blocked += shelled[k].block != Block::None;
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 1000u) << name;
+    EXPECT_GT(shell_blocked, 0u) << name;
   }
 }
 

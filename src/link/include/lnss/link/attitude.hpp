@@ -20,34 +20,72 @@ struct BodyAngles {
   double azimuth_rad = 0.0;  //!< in [0, 2 pi)
 };
 
+namespace detail {
+
+//! |b x d| and b . d by components (Eigen's cross and left-to-right sums, so that the lanes
+//! of the visibility kernel round exactly as offBoresight does).
+inline void crossNormDot(double bx, double by, double bz, double dx, double dy, double dz, double& cross_norm,
+                         double& dot) {
+  const double cx = by * dz - bz * dy, cy = bz * dx - bx * dz, cz = bx * dy - by * dx;
+  cross_norm = std::sqrt(cx * cx + cy * cy + cz * cz);
+  dot = bx * dx + by * dy + bz * dz;
+}
+
+/*! The yaw-steering angles by components, without a branch: the satellite r, the Sun s and the
+ *  target t (Earth-centred). The axes are unnormalised: Z = -r, Y = Z x (s - r), X = Y x Z, so
+ *  |X| = |Y| |Z| (Y is normal to Z). The angles are ratios of the components of D = t - r
+ *  (any length) on the axes, here all scaled by |Y|: D.X / |Z|, D.Y, |Y| D.Z / |Z|; the
+ *  off-boresight angle's sine part is the in-plane component sqrt((D.x)^2 + (D.y)^2) = |z x D|.
+ *  Three square roots and one division where normalised axes take six and twelve.
+ *  Returns false (off, az unusable) when the Sun lies on the boresight line (Y degenerate) or
+ *  an atan2 argument pair is special: gpsBodyAngles then takes the general path. */
+inline bool gpsBodyAnglesRegular(double rx, double ry, double rz, double sx, double sy, double sz, double tx, double ty,
+                                 double tz, double& off, double& az) {
+  const double Zx = -rx, Zy = -ry, Zz = -rz, Sx = sx - rx, Sy = sy - ry, Sz = sz - rz;
+  const double Dx = tx - rx, Dy = ty - ry, Dz = tz - rz;
+  const double Yx = Zy * Sz - Zz * Sy, Yy = Zz * Sx - Zx * Sz, Yz = Zx * Sy - Zy * Sx;
+  const double yy = Yx * Yx + Yy * Yy + Yz * Yz, zz = Zx * Zx + Zy * Zy + Zz * Zz, ss = Sx * Sx + Sy * Sy + Sz * Sz;
+  const bool degenerate = yy < 1e-20 * zz * ss;
+  const double Xx = Yy * Zz - Yz * Zy, Xy = Yz * Zx - Yx * Zz, Xz = Yx * Zy - Yy * Zx;
+  const double inv_z = 1.0 / std::sqrt(zz);
+  const double dx = (Dx * Xx + Dy * Xy + Dz * Xz) * inv_z, dy = Dx * Yx + Dy * Yy + Dz * Yz;
+  const double dz = (Dx * Zx + Dy * Zy + Dz * Zz) * inv_z * std::sqrt(yy);
+  const double sine = std::sqrt(dx * dx + dy * dy);
+  off = fastAtan2Regular(sine, dz);
+  const double a = fastAtan2Regular(dy, dx);
+  az = a < 0 ? a + units::kTwoPi : a;
+  return !(degenerate | fastAtan2Special(sine, dz) | fastAtan2Special(dy, dx));
+}
+
+}  // namespace detail
+
 //! Angle between the boresight direction and the direction to a target [rad].
 inline double offBoresight(const Eigen::Vector3d& boresight, const Eigen::Vector3d& direction) {
-  // atan2 of cross and dot: accurate near 0 and pi, unlike acos of the dot product. Inline,
-  // with fastAtan2: the visibility kernel takes two per line of sight.
-  return fastAtan2(boresight.cross(direction).norm(), boresight.dot(direction));
+  // atan2 of cross and dot: accurate near 0 and pi, unlike acos of the dot product.
+  double c, d;
+  detail::crossNormDot(boresight.x(), boresight.y(), boresight.z(), direction.x(), direction.y(), direction.z(), c, d);
+  return fastAtan2(c, d);
 }
 
 //! Angles of the direction sat -> target in the yaw-steered frame of a satellite at `sat_m`
 //! (Earth-centred), with the Sun at `sun_m` (Earth-centred, same axes).
 inline BodyAngles gpsBodyAngles(const Eigen::Vector3d& sat_m, const Eigen::Vector3d& sun_m,
                                 const Eigen::Vector3d& target_m) {
-  // The axes unnormalised: Z = -r, Y = Z x (sun - r), X = Y x Z, so |X| = |Y| |Z| (Y is normal
-  // to Z). The angles are ratios of the direction's components D.x, D.y, D.z (D = target - r,
-  // any length), here all scaled by |Y|: D.X / |Z|, D.Y, |Y| D.Z / |Z|; the off-boresight
-  // angle's sine part is the in-plane component sqrt((D.x)^2 + (D.y)^2) = |z x D|. Three square
-  // roots and one division instead of six and twelve (issue 20).
+  BodyAngles a;
+  if (detail::gpsBodyAnglesRegular(sat_m.x(), sat_m.y(), sat_m.z(), sun_m.x(), sun_m.y(), sun_m.z(), target_m.x(),
+                                   target_m.y(), target_m.z(), a.off_boresight_rad, a.azimuth_rad))
+    return a;
+  // Sun on the boresight line (noon/midnight turn): any y normal to z will do; or a zero or
+  // non-finite component pair (std::atan2's conventions).
   const Eigen::Vector3d Z = -sat_m, S = sun_m - sat_m, D = target_m - sat_m;
   Eigen::Vector3d Y = Z.cross(S);
-  // Sun on the boresight line (noon/midnight turn): any y normal to z will do.
   if (Y.squaredNorm() < 1e-20 * Z.squaredNorm() * S.squaredNorm()) Y = Z.unitOrthogonal();
   const Eigen::Vector3d X = Y.cross(Z);
   const double inv_z = 1.0 / Z.norm();
   const double dx = D.dot(X) * inv_z, dy = D.dot(Y), dz = D.dot(Z) * inv_z * Y.norm();
-  BodyAngles a;
   a.off_boresight_rad = fastAtan2(std::sqrt(dx * dx + dy * dy), dz);
-  double az = fastAtan2(dy, dx);
-  if (az < 0) az += units::kTwoPi;
-  a.azimuth_rad = az;
+  const double az = fastAtan2(dy, dx);
+  a.azimuth_rad = az < 0 ? az + units::kTwoPi : az;
   return a;
 }
 

@@ -73,23 +73,28 @@ struct LosSample {
   bool needs_occluder = true;
 };
 
-/*! States on a uniform time grid, cubic Hermite between nodes (positions and velocities):
- *  the hot-loop form of an orbit::Trajectory for tables the run builds itself (direct index,
- *  time as double seconds from the run's origin, no Epoch arithmetic per call). */
-class UniformHermiteTable {
+/*! The GPS (and Galileo) states of every satellite on one uniform time grid, cubic Hermite
+ *  between nodes (positions and velocities): the hot-loop table of the visibility kernel.
+ *  Structure of arrays: node i holds x, y, z, vx, vy, vz, each for all satellites in a row, so
+ *  that an epoch's satellites interpolate in one vectorised pass (time as double seconds from
+ *  the run's origin, no Epoch arithmetic per call). */
+class GpsStateTable {
  public:
-  UniformHermiteTable() = default;
-  UniformHermiteTable(double t0_s, double step_s, std::vector<PosVel> nodes);
-  PosVel at(double t_s) const;  //!< clamped to the first / last interval
-  //! The node interval and Hermite weights of t_s: tables on the same grid share them.
-  interp::GridPoint locate(double t_s) const { return interp::UniformGrid{t0_s_, h_s_, n_.size()}.locate(t_s); }
-  //! at(t_s) from locate(t_s) and cubicHermite(g.s, step_s()) (the same arithmetic).
-  PosVel at(const interp::GridPoint& g, const interp::CubicHermite& w) const;
+  GpsStateTable() = default;
+  //! nodes[k][i]: satellite k at t0_s + i step_s (every satellite the same count, >= 2).
+  GpsStateTable(double t0_s, double step_s, const std::vector<std::vector<PosVel>>& nodes);
+  //! The node interval of t_s (clamped to the first / last interval).
+  interp::GridPoint locate(double t_s) const { return interp::UniformGrid{t0_s_, h_s_, nodes_}.locate(t_s); }
   double step_s() const { return h_s_; }
+  std::size_t satellites() const { return sats_; }
+  //! Node i's 6 rows of satellites() values: x, y, z [m], vx, vy, vz [m/s], GCRF.
+  const double* node(std::size_t i) const { return data_.data() + i * 6 * sats_; }
+  PosVel at(std::size_t sat, double t_s) const;  //!< one satellite (the kernel's arithmetic)
 
  private:
   double t0_s_ = 0.0, h_s_ = 1.0;
-  std::vector<PosVel> n_;
+  std::size_t sats_ = 0, nodes_ = 0;
+  std::vector<double> data_;
 };
 
 //! What the shared tables are sampled from (references: used during construction only).
@@ -112,7 +117,7 @@ struct SharedTables {
   Epoch start, stop;
   double gps_node_step_s;
   std::vector<gnss::GpsSatellite> sats;
-  std::vector<UniformHermiteTable> gps;  //!< GCRF
+  GpsStateTable gps;                     //!< GCRF, every satellite
   BodyStateTable moon, sun;              //!< geocentric, GCRF; CoverageError beyond start - 1 h (Sun 2 h), stop + 1 h (2 h)
   RotationTable earth_rot, moon_rot;     //!< body-fixed -> GCRF, from their own origin (start - 1 h)
   //! Body-fixed -> GCRF at start + t_s (the tables begin an hour before start).
@@ -195,19 +200,11 @@ class VisibilityModel final : public LineModel {
 
  private:
   shapes::EpochPoses poses(double t_s, const PosVel& lnss) const;
-  LosSample line(double t_s, std::size_t sat, const PosVel& lnss, const Eigen::Vector3d& sun_m,
-                 shapes::Occluder* occ_single) const;
-  // The steps of a line, shared by line() and the per-epoch batch (the same arithmetic).
-  PosVel transmitter(const PosVel& gps_at_centre_light_time, const PosVel& lnss, double dt1_s) const;
-  //! Satellite `sat`'s antenna at transmission for reception at t_s (one table lookup + transmitter).
-  PosVel transmitterAt(double t_s, std::size_t sat, const PosVel& lnss) const;
-  //! Range, range rate and the GPS-bus test; false if the line ends in the bus.
-  bool lineGeometry(LosSample& s, const PosVel& gps, const PosVel& lnss) const;
-  void lineLink(LosSample& s, std::size_t sat, const Eigen::Vector3d& sun_m) const;
-  //! The shells' verdict on a line (centres in GCRF); false when they block it (block set).
-  bool shellStep(LosSample& s, const Eigen::Vector3d& earth_c, const Eigen::Vector3d& moon_c,
-                 const shapes::BoundingShells& shells) const;
+  //! One line by the batch's kernel (one lane): GpsBody lines keep range, rate and ends too.
+  LosSample single(double t_s, std::size_t sat, const PosVel& lnss, const shapes::BoundingShells* shells) const;
   void batch(double t_s, std::span<LosSample> out, shapes::EpochPoses& poses, const shapes::BoundingShells* shells) const;
+  //! A line's angles and link budget (range_m set).
+  void setLink(LosSample& s, std::size_t sat, double tx_off_rad, double tx_az_rad, double rx_off_rad) const;
   Eigen::Vector3d sunAt(double t_s) const;
   std::shared_ptr<const SharedTables> env_;
   const orbit::Trajectory& lnss_;  //!< MoonInertial
