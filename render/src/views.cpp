@@ -317,10 +317,23 @@ Figure SceneViews::gpsShell(const Epoch& t) {
   p.body_texture = earthTex();
   p.sun_direction = env.bodyState(Body::Sun, Body::Earth, t).position_m.normalized();
   const Rgba col{0.35f, 0.8f, 1.0f, 0.55f};
-  for (const gnss::GpsSatellite& g : env.gps()) {
-    Polyline l;
-    for (int i = 0; i <= 240; ++i)
-      l.points_m.push_back(pipeline::computeState(env, g.id(), t + Duration::seconds(43082.0 * i / 240), FrameId::GCRF).pv.position_m);
+  // The orbits over 12 h at 241 epochs: every satellite's ECEF state from the provider's batch
+  // and one Earth rotation per epoch (a frame conversion per point took 0.44 s of nutation
+  // series for the 7 471 points).
+  const std::vector<gnss::GpsSatellite>& sats = env.gps();
+  std::vector<int> prns;
+  for (const gnss::GpsSatellite& g : sats) prns.push_back(g.prn);
+  std::vector<Polyline> orbit_lines(sats.size());
+  std::vector<PosVel> ecef(sats.size());
+  for (int i = 0; i <= 240; ++i) {
+    const Epoch ti = t + Duration::seconds(43082.0 * i / 240);
+    env.gpsOrbits().statesEcef(prns, ti, ecef);
+    const Eigen::Matrix3d R = env.frames().rotation(FrameId::ITRF, FrameId::GCRF, ti);
+    for (std::size_t k = 0; k < sats.size(); ++k) orbit_lines[k].points_m.push_back(R * ecef[k].position_m);
+  }
+  for (std::size_t k = 0; k < sats.size(); ++k) {
+    const gnss::GpsSatellite& g = sats[k];
+    Polyline l = std::move(orbit_lines[k]);
     l.colour = col;
     l.width_px = 1.2f;
     p.extra_lines.push_back(l);
