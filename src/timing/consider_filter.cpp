@@ -163,20 +163,23 @@ ConsiderState<N> update(ConsiderState<N> s, const ConsiderLayout& L, std::span<c
         G[i * k + j] = v / g;
       }
     }
-    // K = B S^-1, B = P H_x^T + A: per row of B, G w = b, then G^T K_row = w.
-    double K[N][kMaxRanges];
-    for (int n = 0; n < N; ++n) {
-      double w[kMaxRanges];
-      for (int i = 0; i < k; ++i) {
-        double v = s.P(n, 0) + A[n][i];
-        for (int q = 0; q < i; ++q) v -= G[i * k + q] * w[q];
-        w[i] = v / G[i * k + i];
-      }
-      for (int i = k - 1; i >= 0; --i) {
-        double v = w[i];
-        for (int q = i + 1; q < k; ++q) v -= G[q * k + i] * K[n][q];
-        K[n][i] = v / G[i * k + i];
-      }
+    // K = B S^-1, B = P H_x^T + A: per row of B, G w = b, then G^T K_row = w. The N rows are
+    // solved side by side (each row's operations in the same order as alone): their chains of
+    // divisions overlap instead of following each other, the update's critical path.
+    double K[N][kMaxRanges], w[N][kMaxRanges];
+    for (int i = 0; i < k; ++i) {
+      double v[N];
+      for (int n = 0; n < N; ++n) v[n] = s.P(n, 0) + A[n][i];
+      for (int q = 0; q < i; ++q)
+        for (int n = 0; n < N; ++n) v[n] -= G[i * k + q] * w[n][q];
+      for (int n = 0; n < N; ++n) w[n][i] = v[n] / G[i * k + i];
+    }
+    for (int i = k - 1; i >= 0; --i) {
+      double v[N];
+      for (int n = 0; n < N; ++n) v[n] = w[n][i];
+      for (int q = i + 1; q < k; ++q)
+        for (int n = 0; n < N; ++n) v[n] -= G[q * k + i] * K[n][q];
+      for (int n = 0; n < N; ++n) K[n][i] = v[n] / G[i * k + i];
     }
     Vec Ky = Vec::Zero(), K1 = Vec::Zero();
     Mat AK = Mat::Zero(), KCK = Mat::Zero();
