@@ -226,21 +226,55 @@ std::string timelineRows(const Timeline& tl, const UtcGridLabels& utc, int i0, i
   return o;
 }
 
-// The rows in blocks of 65 536 epochs, formatted in parallel (a 1 s grid of 61 days has 5.3 M).
-std::vector<std::string> timelineBlocks(const Timeline& tl, const UtcGridLabels& utc) {
-  constexpr int kBlock = 65536;
-  std::vector<std::string> parts(static_cast<std::size_t>((tl.epochs + kBlock - 1) / kBlock));
-  tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t b) {
-    const int i0 = static_cast<int>(b) * kBlock;
-    parts[b] = timelineRows(tl, utc, i0, std::min(tl.epochs, i0 + kBlock));
+// The rows in blocks of 65 536 epochs (a 1 s grid of 61 days has 5.3 M), blocks [b0, b1)
+// formatted in parallel.
+constexpr int kTimelineBlock = 65536;
+std::size_t timelineBlockCount(const Timeline& tl) {
+  return static_cast<std::size_t>((tl.epochs + kTimelineBlock - 1) / kTimelineBlock);
+}
+std::vector<std::string> timelineBlocks(const Timeline& tl, const UtcGridLabels& utc, std::size_t b0, std::size_t b1) {
+  std::vector<std::string> parts(b1 - b0);
+  tbb::parallel_for(b0, b1, [&](std::size_t b) {
+    const int i0 = static_cast<int>(b) * kTimelineBlock;
+    parts[b - b0] = timelineRows(tl, utc, i0, std::min(tl.epochs, i0 + kTimelineBlock));
   });
   return parts;
 }
 
 std::string timelineCsv(const Timeline& tl, const UtcGridLabels& utc) {
   std::string o = kTimelineHeader;
-  for (const std::string& p : timelineBlocks(tl, utc)) o += p;
+  for (const std::string& p : timelineBlocks(tl, utc, 0, timelineBlockCount(tl))) o += p;
   return o;
+}
+
+// Blocks [0, n) into `out`, streamed: a writer thread writes one batch of 8 blocks while the
+// next batch is formatted, so that only two batches are held (a 1 s grid's timeline.csv is
+// 242 MB, its schedule GBs: first touching them whole cost more than formatting them).
+template <class Format>
+void streamBlocks(AtomicFileWriter& out, std::size_t n, Format format) {
+  constexpr std::size_t kBatch = 8;
+  std::vector<std::string> cur = format(0, std::min(kBatch, n)), next;
+  for (std::size_t b = kBatch;; b += kBatch) {
+    std::exception_ptr failed;
+    std::thread writer([&] {
+      try {
+        for (const std::string& p : cur) out.write(p);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+    });
+    std::exception_ptr format_failed;  // the writer is joined before anything propagates
+    try {
+      if (b < n) next = format(b, std::min(b + kBatch, n));
+    } catch (...) {
+      format_failed = std::current_exception();
+    }
+    writer.join();
+    if (failed) std::rethrow_exception(failed);
+    if (format_failed) std::rethrow_exception(format_failed);
+    if (b >= n) break;
+    cur.swap(next);
+  }
 }
 }  // namespace
 
@@ -307,39 +341,15 @@ nlohmann::json summaryJson(const Timeline& tl) {
 void writeTimelineFiles(const Timeline& tl, const std::filesystem::path& dir, bool with_schedule) {
   const UtcGridLabels utc = utcStrings(tl);  // once for both per-epoch files
   if (with_schedule) {
-    // Streamed: a writer thread writes one batch of blocks while the next is formatted.
-    constexpr std::size_t kBatch = 8;
-    const std::size_t n = scheduleBlocks(tl);
     AtomicFileWriter out(dir / "schedule.csv");
     out.write(std::string(timing::kScheduleHeader) + "\n");
-    std::vector<std::string> cur = formatBlocks(tl, utc, 0, std::min(kBatch, n)), next;
-    for (std::size_t b = kBatch;; b += kBatch) {
-      std::exception_ptr failed;
-      std::thread writer([&] {
-        try {
-          for (const std::string& p : cur) out.write(p);
-        } catch (...) {
-          failed = std::current_exception();
-        }
-      });
-      std::exception_ptr format_failed;  // the writer is joined before anything propagates
-      try {
-        if (b < n) next = formatBlocks(tl, utc, b, std::min(b + kBatch, n));
-      } catch (...) {
-        format_failed = std::current_exception();
-      }
-      writer.join();
-      if (failed) std::rethrow_exception(failed);
-      if (format_failed) std::rethrow_exception(format_failed);
-      if (b >= n) break;
-      cur.swap(next);
-    }
+    streamBlocks(out, scheduleBlocks(tl), [&](std::size_t b0, std::size_t b1) { return formatBlocks(tl, utc, b0, b1); });
     out.commit();
   }
   writeFileAtomically(dir / "intervals.csv", intervalsCsv(tl));
   AtomicFileWriter timeline(dir / "timeline.csv");
   timeline.write(kTimelineHeader);
-  for (const std::string& p : timelineBlocks(tl, utc)) timeline.write(p);
+  streamBlocks(timeline, timelineBlockCount(tl), [&](std::size_t b0, std::size_t b1) { return timelineBlocks(tl, utc, b0, b1); });
   timeline.commit();
 }
 

@@ -347,10 +347,13 @@ enum class TimelineRows { Unblocked, Trackable, None };
 struct GridScan {
   std::size_t epochs = 0, sats = 0;
   double step_s = 60.0;
-  std::vector<std::uint8_t> trackable;        //!< unblocked and above the threshold
+  //! Epochs x satellites flags: 0.3 GB each for a 1 s grid of 61 days, on huge pages (first
+  //! touching them in 4 KiB pages cost more page faults than the scan's lines).
+  using Flags = std::vector<std::uint8_t, HugePageAllocator<std::uint8_t>>;
+  Flags trackable;  //!< unblocked and above the threshold
   //! Above the threshold and not through the GPS bus, at the epochs where no line is trackable
   //! (the causes of empty epochs need it only there: elsewhere a shell-blocked line reads 0).
-  std::vector<std::uint8_t> above;
+  Flags above;
   std::vector<std::uint8_t> unblocked_count;  //!< per epoch
   Timeline::Rows rows;                        //!< as Timeline::rows (visible not yet set)
   //! The lines on either side of every change of a satellite's trackable state between grid
