@@ -103,35 +103,15 @@ LNSS_LANE_CLONES void geometry(const EpochInputs& e, Lanes& x) {
   }
 }
 
-namespace {
-// shapes::shellVerdict by components (its arithmetic), as a ShellVerdict value.
-inline std::uint8_t verdict(double ox, double oy, double oz, double dx, double dy, double dz, double t_lo, double t_hi,
-                            double r_in, double r_out) {
-  const double dd = dx * dx + dy * dy + dz * dz;
-  // The division by a safe denominator and then the choice: no branch (and no trap) per lane.
-  const double tc = dd > 0.0 ? -(ox * dx + oy * dy + oz * dz) / (dd > 0.0 ? dd : 1.0) : t_lo;
-  const double tm = std::min(std::max(tc, t_lo), t_hi);  // std::clamp's value
-  const double qx = ox + tm * dx, qy = oy + tm * dy, qz = oz + tm * dz;
-  const double rho2 = qx * qx + qy * qy + qz * qz;
-  const auto clear = static_cast<std::uint8_t>(shapes::ShellVerdict::Clear);
-  const auto blocked = static_cast<std::uint8_t>(shapes::ShellVerdict::Blocked);
-  const auto straddles = static_cast<std::uint8_t>(shapes::ShellVerdict::Straddles);
-  return rho2 >= r_out * r_out ? clear : (rho2 < r_in * r_in ? blocked : straddles);
-}
-}  // namespace
-
 LNSS_LANE_CLONES void shells(const EpochInputs& e, const Shells& s, Lanes& x) {
   const double Lx = e.lnss[0], Ly = e.lnss[1], Lz = e.lnss[2];
   for (std::size_t j = 0; j < x.n; ++j) {
     const double dx = Lx - x.gx[j], dy = Ly - x.gy[j], dz = Lz - x.gz[j];
-    // shapes::innerSpan: the segment less its end margins.
-    const double len = x.range_m[j];
-    const bool long_enough = len > 2.0 * s.margin_m;
-    const double t_lo = long_enough ? s.margin_m / len : 0.5, t_hi = long_enough ? 1.0 - s.margin_m / len : 0.5;
-    const std::uint8_t ev = verdict(x.gx[j] - e.earth_c[0], x.gy[j] - e.earth_c[1], x.gz[j] - e.earth_c[2], dx, dy, dz,
-                                    t_lo, t_hi, s.earth_in_m, s.earth_out_m);
-    const std::uint8_t mv = verdict(x.gx[j] - e.moon_c[0], x.gy[j] - e.moon_c[1], x.gz[j] - e.moon_c[2], dx, dy, dz,
-                                    t_lo, t_hi, s.moon_in_m, s.moon_out_m);
+    const shapes::InnerSpan span = shapes::innerSpan(x.range_m[j], s.margin_m);  // less the end margins
+    const std::uint8_t ev = shapes::shellVerdictComponents(x.gx[j] - e.earth_c[0], x.gy[j] - e.earth_c[1], x.gz[j] - e.earth_c[2],
+                                                           dx, dy, dz, span.t_lo, span.t_hi, s.earth_in_m, s.earth_out_m);
+    const std::uint8_t mv = shapes::shellVerdictComponents(x.gx[j] - e.moon_c[0], x.gy[j] - e.moon_c[1], x.gz[j] - e.moon_c[2],
+                                                           dx, dy, dz, span.t_lo, span.t_hi, s.moon_in_m, s.moon_out_m);
     const auto blocked = static_cast<std::uint8_t>(shapes::ShellVerdict::Blocked);
     const auto clear = static_cast<std::uint8_t>(shapes::ShellVerdict::Clear);
     x.flag[j] = static_cast<std::uint8_t>(ev | ((ev == blocked ? clear : mv) << 2));

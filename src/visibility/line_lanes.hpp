@@ -6,12 +6,13 @@
 // Stages, each a loop over lanes without branches on the data (compilers vectorise them; on
 // x86-64 with GCC an AVX2 clone is chosen at run time, without FMA so that every clone rounds
 // as the scalar code does):
-//   transmit   the GPS table's Hermite interpolation at t_rx - |r_L|/c, the light-time step
-//              (VisibilityModel::transmitterAt's arithmetic) and the GPS-bus test;
+//   transmit   the GPS table's Hermite interpolation at t_rx - |r_L|/c (interp::apply's
+//              arithmetic), one light-time step and the GPS-bus test;
 //   geometry   range, range rate (light-time corrected);
 //   shells     the occluder's bounding shells (shapes::shellVerdict's arithmetic);
 //   angles     transmit off-boresight and azimuth in the yaw-steered frame, receive
-//              off-boresight (link::gpsBodyAngles' and offBoresight's arithmetic).
+//              off-boresight (link::detail::gpsBodyAnglesRegular and crossNormDot, the
+//              functions link::gpsBodyAngles and offBoresight are made of).
 // The link budget itself (antenna patterns by block, log10) stays per line.
 #pragma once
 

@@ -65,16 +65,26 @@ enum class ShellVerdict : std::uint8_t { Clear = 0, Blocked = 1, Straddles = 2 }
 /*! Given:    o, d   segment start and direction (end - start) [m], body-centred, any axes
  *            span   innerSpan of the segment; r_in_m <= r_out_m the shells [m]
  *  Returned: Clear when the span's closest approach to the centre is >= r_out, Blocked when it
- *            is < r_in, else Straddles (the mesh decides). */
+ *            is < r_in, else Straddles (the mesh decides).
+ *  By components and without a branch on the data, so that the visibility kernel's lanes
+ *  (src/visibility/line_lanes.cpp) vectorise it; shellVerdict below is the same function. */
+inline std::uint8_t shellVerdictComponents(double ox, double oy, double oz, double dx, double dy, double dz, double t_lo,
+                                           double t_hi, double r_in_m, double r_out_m) {
+  const double dd = dx * dx + dy * dy + dz * dz;
+  // The division by a safe denominator and then the choice: no branch (and no trap) per lane.
+  const double tc = dd > 0.0 ? -(ox * dx + oy * dy + oz * dz) / (dd > 0.0 ? dd : 1.0) : t_lo;  // unclamped closest approach
+  const double tm = std::min(std::max(tc, t_lo), t_hi);  // std::clamp's value
+  const double qx = ox + tm * dx, qy = oy + tm * dy, qz = oz + tm * dz;
+  const double rho2 = qx * qx + qy * qy + qz * qz;
+  const auto clear = static_cast<std::uint8_t>(ShellVerdict::Clear), blocked = static_cast<std::uint8_t>(ShellVerdict::Blocked),
+             straddles = static_cast<std::uint8_t>(ShellVerdict::Straddles);
+  return rho2 >= r_out_m * r_out_m ? clear : (rho2 < r_in_m * r_in_m ? blocked : straddles);
+}
+
 inline ShellVerdict shellVerdict(const Eigen::Vector3d& o, const Eigen::Vector3d& d, InnerSpan span, double r_in_m,
                                  double r_out_m) {
-  const double dd = d.squaredNorm();
-  const double tc = dd > 0.0 ? -o.dot(d) / dd : span.t_lo;  // unclamped closest approach
-  const double tm = std::clamp(tc, span.t_lo, span.t_hi);
-  const double rho2 = (o + tm * d).squaredNorm();
-  if (rho2 >= r_out_m * r_out_m) return ShellVerdict::Clear;
-  if (rho2 < r_in_m * r_in_m) return ShellVerdict::Blocked;
-  return ShellVerdict::Straddles;
+  return static_cast<ShellVerdict>(
+      shellVerdictComponents(o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), span.t_lo, span.t_hi, r_in_m, r_out_m));
 }
 
 }  // namespace lnss::shapes
