@@ -12,5 +12,5 @@ foreach(_pair "gps_l1_blocks;kGpsL1BlocksToml" "galileo_e1_blocks;kGalileoE1Bloc
   list(APPEND _incs ${_inc})
 endforeach()
 lnss_add_module(link SOURCES antenna.cpp link_budget.cpp ${_incs}
-                LINKS lnss::core lnss::gnss Eigen3::Eigen PRIVATE_LINKS tomlplusplus::tomlplusplus)
+                LINKS lnss::core lnss::gnss Eigen3::Eigen PRIVATE_LINKS tomlplusplus::tomlplusplus TBB::tbb)
 target_include_directories(lnss_link PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -1,4 +1,5 @@
 #include "lnss/link/antenna.hpp"
+
 #include "lnss/core/read_file.hpp"
 
 #include <algorithm>
@@ -7,6 +8,8 @@
 #include <complex>
 #include <fstream>
 #include <sstream>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "lnss/core/error.hpp"
 #include "lnss/core/text.hpp"
@@ -68,7 +71,11 @@ RingArrayPattern::RingArrayPattern(const RingArrayParameters& p, std::string lab
   // (Simpson, 0.01 deg: the pattern has ~10 lobes over pi, far below the step).
   const int n = static_cast<int>(std::lround(180.0 / kTableStep_deg));
   std::vector<double> power(n + 1);
-  for (int i = 0; i <= n; ++i) power[i] = ringPower(p_, i * kTableStep_deg * units::kDegree);
+  // 18 001 angles with two Bessel functions each (~1 us apiece): in parallel, every process that
+  // builds its link budget pays it for each block model at start-up.
+  tbb::parallel_for(tbb::blocked_range<int>(0, n + 1, 1024), [&](const tbb::blocked_range<int>& r) {
+    for (int i = r.begin(); i != r.end(); ++i) power[i] = ringPower(p_, i * kTableStep_deg * units::kDegree);
+  });
   double sum = 0.0;
   for (int i = 0; i <= n; ++i) {
     const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);

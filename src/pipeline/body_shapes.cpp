@@ -1,5 +1,7 @@
 #include "lnss/pipeline/body_shapes.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include "lnss/core/constants.hpp"
 #include "lnss/core/error.hpp"
 #include "lnss/shapes/analytic_occluder.hpp"
@@ -12,12 +14,9 @@
 
 namespace lnss::pipeline {
 
-BodyShapes buildBodyShapes(const scene::SceneSettings& scene) {
-  const scene::ShapesChoice& sh = scene.shapes;
-  BodyShapes b;
-  b.earth_grazing_altitude_m = sh.earth_grazing_altitude_m;
-  b.earth = shapes::tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, sh.earth_mesh_level, FrameId::ITRF,
-                                        sh.earth_grazing_altitude_m);
+namespace {
+// The Moon's mesh of the scene's choice (sphere, DEM surface or imported mesh).
+void buildMoon(const scene::ShapesChoice& sh, BodyShapes& b) {
   switch (sh.moon) {
     case scene::ShapesChoice::Moon::Sphere:
       b.moon = shapes::tessellateSphere(constants::kMoonMeanRadius_m, sh.moon_mesh_level, FrameId::MoonME);
@@ -43,10 +42,32 @@ BodyShapes buildBodyShapes(const scene::SceneSettings& scene) {
       break;
     }
   }
-  for (auto [mesh, radius_m] : {std::pair{&b.earth, constants::kWgs84A_m}, std::pair{&b.moon, constants::kMoonMeanRadius_m}}) {
-    const shapes::MeshReport rep = shapes::checkMesh(*mesh, /*repair=*/true, radius_m);
-    for (const std::string& r : rep.repairs) b.repairs.push_back(mesh->name + ": " + r);
-  }
+}
+}  // namespace
+
+BodyShapes buildBodyShapes(const scene::SceneSettings& scene) {
+  const scene::ShapesChoice& sh = scene.shapes;
+  BodyShapes b;
+  b.earth_grazing_altitude_m = sh.earth_grazing_altitude_m;
+  // The two bodies are built and checked side by side (the CGAL checks are single-threaded,
+  // ~0.1-0.3 s each, paid by every command at start-up); repairs are listed Earth first.
+  std::vector<std::string> earth_repairs, moon_repairs;
+  const auto check = [](shapes::TriangleMesh& mesh, double radius_m, std::vector<std::string>& repairs) {
+    const shapes::MeshReport rep = shapes::checkMesh(mesh, /*repair=*/true, radius_m);
+    for (const std::string& r : rep.repairs) repairs.push_back(mesh.name + ": " + r);
+  };
+  tbb::parallel_invoke(
+      [&] {
+        b.earth = shapes::tessellateEllipsoid(constants::kWgs84A_m, constants::kWgs84B_m, sh.earth_mesh_level, FrameId::ITRF,
+                                              sh.earth_grazing_altitude_m);
+        check(b.earth, constants::kWgs84A_m, earth_repairs);
+      },
+      [&] {
+        buildMoon(sh, b);
+        check(b.moon, constants::kMoonMeanRadius_m, moon_repairs);
+      });
+  b.repairs = std::move(earth_repairs);
+  b.repairs.insert(b.repairs.end(), moon_repairs.begin(), moon_repairs.end());
   return b;
 }
 
