@@ -430,7 +430,9 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
          << "; red: ECOP (none visible)'\nset xlabel 'time since start [days]'\nset ylabel 'visible satellites'\n"
          << "set yrange [0:14]\n" << (zoom ? "set xrange [0:2]\n" : "set xrange [*:*]\n") << "set style fill solid 0.35 noborder\n"
          << "plot 'data/ecop_" << o << ".dat' using (($1+$2)/2):(7):(($2-$1)/2):(7) with boxxyerror lc rgb '#d62728' title 'ECOP', '"
-         << data << "' using 1:2 with points pt 7 ps " << (zoom ? "0.5" : "0.2") << " lc rgb '#1f77b4' title 'visible'\n";
+         // The full span's 17 600 points as small filled squares (pt 5; a filled circle, pt 7, is
+         // the same pixel or two at this size and costs cairo 2.5x the time), the zoom's as circles.
+         << data << "' using 1:2 with points " << (zoom ? "pt 7 ps 0.5" : "pt 5 ps 0.2") << " lc rgb '#1f77b4' title 'visible'\n";
       pngs.push_back("plots/" + png);
     }
     if (fs::exists(pd / "data" / ("navigation_" + o + ".dat"))) {
