@@ -246,6 +246,18 @@ void setGeometry(LosSample& s, const lanes::Lanes& x, std::size_t j, const PosVe
   s.lnss_m = L.position_m;
 }
 
+// A batch sample of lane j: every field set, as LosSample{} followed by setGeometry would leave
+// it (no angles or link budget yet; setLink adds them). Field by field: assigning LosSample{}
+// compiled to a `rep stos` that took 40 % of the batch's own time on a 1 s grid.
+void freshSample(LosSample& s, const lanes::Lanes& x, std::size_t j, const PosVel& L) {
+  s.block = Block::None;
+  setGeometry(s, x, j, L);
+  s.tx_off_boresight_rad = s.tx_azimuth_rad = s.rx_off_boresight_rad = 0.0;
+  s.link = link::LinkTerms{};
+  s.link_known = true;
+  s.needs_occluder = true;
+}
+
 }  // namespace
 
 void VisibilityModel::setLink(LosSample& s, std::size_t sat, double tx_off, double tx_az, double rx_off) const {
@@ -289,8 +301,7 @@ void VisibilityModel::batch(double t_s, std::span<LosSample> out, shapes::EpochP
       lanes::shells(e, *sh, y);
       for (std::size_t j = 0; j < y.n; ++j) {
         LosSample& s = out[y.sat[j]];
-        s = LosSample{};
-        setGeometry(s, y, j, L);
+        freshSample(s, y, j, L);
         const ShellOutcome o = shellOutcome(y.flag[j]);
         s.block = o.block;
         s.needs_occluder = o.needs_occluder;
@@ -300,9 +311,7 @@ void VisibilityModel::batch(double t_s, std::span<LosSample> out, shapes::EpochP
       go = &x;
     } else {
       for (std::size_t j = 0; j < y.n; ++j) {
-        LosSample& s = out[y.sat[j]];
-        s = LosSample{};
-        setGeometry(s, y, j, L);
+        freshSample(out[y.sat[j]], y, j, L);
       }
     }
     lanes::angles(e, *go);
