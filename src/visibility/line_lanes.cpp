@@ -1,9 +1,7 @@
 #include "line_lanes.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
-#include <type_traits>
+#include <cstdint>
 
 #include "lnss/core/constants.hpp"
 #include "lnss/core/units.hpp"
@@ -21,10 +19,8 @@
 
 namespace lnss::visibility::lanes {
 namespace {
-constexpr double kC = units::kSpeedOfLight_mps;
-}  // namespace
 
-namespace {
+constexpr double kC = units::kSpeedOfLight_mps;
 
 // The transmit loop for one light-time setting, on restrict-qualified rows (the vectoriser
 // needs to know that no store of the loop aliases a node row or another output).
