@@ -131,7 +131,7 @@ SharedTables::SharedTables(const TableSources& src, const Epoch& start_in, const
       nodes[k][i] = {R * e.position_m, R * (e.velocity_mps + w.cross(e.position_m))};
     }
   });
-  gps = GpsStateTable(t0, h, nodes);
+  gps = GpsStateTable(t0, h, static_cast<std::size_t>(n) + 1, nodes);
 }
 
 VisibilityModel::VisibilityModel(std::shared_ptr<const SharedTables> env, const orbit::Trajectory& lnss_mci,
@@ -145,8 +145,8 @@ VisibilityModel::VisibilityModel(std::shared_ptr<const SharedTables> env, const 
                         l0.toIso8601(TimeScale::UTC) + " .. " + l1.toIso8601(TimeScale::UTC));
 }
 
-GpsStateTable::GpsStateTable(double t0_s, double step_s, const std::vector<std::vector<PosVel>>& nodes)
-    : t0_s_(t0_s), h_s_(step_s), sats_(nodes.size()), nodes_(nodes.empty() ? 0 : nodes.front().size()) {
+GpsStateTable::GpsStateTable(double t0_s, double step_s, std::size_t node_count, const std::vector<std::vector<PosVel>>& nodes)
+    : t0_s_(t0_s), h_s_(step_s), sats_(nodes.size()), nodes_(node_count) {
   if (nodes_ < 2 || !(h_s_ > 0)) throw UsageError("GpsStateTable: needs >= 2 nodes and a positive step");
   for (const auto& n : nodes)
     if (n.size() != nodes_) throw UsageError("GpsStateTable: every satellite needs the same nodes");

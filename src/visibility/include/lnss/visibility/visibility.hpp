@@ -81,8 +81,9 @@ struct LosSample {
 class GpsStateTable {
  public:
   GpsStateTable() = default;
-  //! nodes[k][i]: satellite k at t0_s + i step_s (every satellite the same count, >= 2).
-  GpsStateTable(double t0_s, double step_s, const std::vector<std::vector<PosVel>>& nodes);
+  //! nodes[k][i]: satellite k at t0_s + i step_s, i < node_count (>= 2) for every satellite
+  //! (none at all is a table of no satellites).
+  GpsStateTable(double t0_s, double step_s, std::size_t node_count, const std::vector<std::vector<PosVel>>& nodes);
   //! The node interval of t_s (clamped to the first / last interval).
   interp::GridPoint locate(double t_s) const { return interp::UniformGrid{t0_s_, h_s_, nodes_}.locate(t_s); }
   double step_s() const { return h_s_; }
