@@ -31,22 +31,23 @@ inline void transmitLoop(const EpochInputs& e, std::size_t first, std::size_t n,
                          std::uint8_t* __restrict bus) {
   const std::size_t S = e.stride;
   const double Lx = e.lnss[0], Ly = e.lnss[1], Lz = e.lnss[2], dt1_s = e.dt1_s;
-  const double v0 = e.w.value.y0, v1 = e.w.value.dy0, v2 = e.w.value.y1, v3 = e.w.value.dy1;
-  const double d0 = e.w.derivative.y0, d1 = e.w.derivative.dy0, d2 = e.w.derivative.y1, d3 = e.w.derivative.dy1;
+  // The weights rebuilt from scalars: a copy of e.w is read back through e, which the loop's
+  // stores might alias, and the loop would not vectorise.
+  const interp::CubicWeights wv{e.w.value.y0, e.w.value.dy0, e.w.value.y1, e.w.value.dy1};
+  const interp::CubicWeights wd{e.w.derivative.y0, e.w.derivative.dy0, e.w.derivative.y1, e.w.derivative.dy1};
   // The twelve node rows of these satellites (x, y, z, vx, vy, vz at nodes i and i + 1).
   const double *rx0 = a + first, *ry0 = a + S + first, *rz0 = a + 2 * S + first;
   const double *vx0 = a + 3 * S + first, *vy0 = a + 4 * S + first, *vz0 = a + 5 * S + first;
   const double *rx1 = b + first, *ry1 = b + S + first, *rz1 = b + 2 * S + first;
   const double *vx1 = b + 3 * S + first, *vy1 = b + 4 * S + first, *vz1 = b + 5 * S + first;
   for (std::size_t j = 0; j < n; ++j) {
-    // The GPS state at t_rx - dt1: interp::apply's sum, w.y0 y0 + w.dy0 y0' + w.y1 y1 + w.dy1 y1'
-    // in that order, component by component.
-    double px = v0 * rx0[j] + v1 * vx0[j] + v2 * rx1[j] + v3 * vx1[j];
-    double py = v0 * ry0[j] + v1 * vy0[j] + v2 * ry1[j] + v3 * vy1[j];
-    double pz = v0 * rz0[j] + v1 * vz0[j] + v2 * rz1[j] + v3 * vz1[j];
-    double vx = d0 * rx0[j] + d1 * vx0[j] + d2 * rx1[j] + d3 * vx1[j];
-    double vy = d0 * ry0[j] + d1 * vy0[j] + d2 * ry1[j] + d3 * vy1[j];
-    double vz = d0 * rz0[j] + d1 * vz0[j] + d2 * rz1[j] + d3 * vz1[j];
+    // The GPS state at t_rx - dt1 (interp::apply, component by component).
+    double px = interp::apply(wv, rx0[j], vx0[j], rx1[j], vx1[j]);
+    double py = interp::apply(wv, ry0[j], vy0[j], ry1[j], vy1[j]);
+    double pz = interp::apply(wv, rz0[j], vz0[j], rz1[j], vz1[j]);
+    double vx = interp::apply(wd, rx0[j], vx0[j], rx1[j], vx1[j]);
+    double vy = interp::apply(wd, ry0[j], vy0[j], ry1[j], vy1[j]);
+    double vz = interp::apply(wd, rz0[j], vz0[j], rz1[j], vz1[j]);
     if constexpr (kLightTime) {
       // Light time: t_tx = t_rx - |r_L(t_rx) - r_G(t_tx)| / c by one fixed-point step from the
       // Earth-centre light time dt1 = |r_L| / c, within 0.09 s (26 560 km / c) of the solution:

@@ -1,6 +1,6 @@
 // lnss/core/fast_atan2.hpp — atan2 within 2 ulp of the correctly rounded value, without
 // branches on the argument's octant: the visibility kernel's three angles per line of sight
-// (transmit off-boresight and azimuth, receive off-boresight) were ~18 % of a 1 s grid's time
+// (transmit off-boresight and azimuth, receive off-boresight) were ~16 % of a 1 s grid's time
 // in glibc's atan2. One call at a time this one is a little faster (10.9 ns against 13.5 ns on
 // arguments of random octant and 12.0 ns on a predictable one, build/bin/bench_foundation
 // --benchmark_filter=Atan2); what it buys is that a loop of them vectorises (line_lanes.cpp).

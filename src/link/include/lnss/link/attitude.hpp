@@ -31,30 +31,40 @@ inline void crossNormDot(double bx, double by, double bz, double dx, double dy, 
   dot = bx * dx + by * dy + bz * dz;
 }
 
-/*! The yaw-steering angles by components, without a branch: the satellite r, the Sun s and the
- *  target t (Earth-centred). The axes are unnormalised: Z = -r, Y = Z x (s - r), X = Y x Z, so
- *  |X| = |Y| |Z| (Y is normal to Z). The angles are ratios of the components of D = t - r
- *  (any length) on the axes, here all scaled by |Y|: D.X / |Z|, D.Y, |Y| D.Z / |Z|; the
- *  off-boresight angle's sine part is the in-plane component sqrt((D.x)^2 + (D.y)^2) = |z x D|.
- *  Three square roots and one division where normalised axes take six and twelve.
- *  Returns false (off, az unusable) when the Sun lies on the boresight line (Y degenerate) or
- *  an atan2 argument pair is special: gpsBodyAngles then takes the general path. */
-inline bool gpsBodyAnglesRegular(double rx, double ry, double rz, double sx, double sy, double sz, double tx, double ty,
-                                 double tz, double& off, double& az) {
-  const double Zx = -rx, Zy = -ry, Zz = -rz, Sx = sx - rx, Sy = sy - ry, Sz = sz - rz;
-  const double Dx = tx - rx, Dy = ty - ry, Dz = tz - rz;
-  const double Yx = Zy * Sz - Zz * Sy, Yy = Zz * Sx - Zx * Sz, Yz = Zx * Sy - Zy * Sx;
-  const double yy = Yx * Yx + Yy * Yy + Yz * Yz, zz = Zx * Zx + Zy * Zy + Zz * Zz, ss = Sx * Sx + Sy * Sy + Sz * Sz;
-  const bool degenerate = yy < 1e-20 * zz * ss;
+/*! The yaw-steering angles from the unnormalised axes Z = -r, Y (any vector normal to Z; the
+ *  frame's is Z x (s - r)) and X = Y x Z, so |X| = |Y| |Z|. The angles are ratios of the
+ *  components of D = t - r (any length) on the axes, here all scaled by |Y|: D.X / |Z|, D.Y,
+ *  |Y| D.Z / |Z|; the off-boresight angle's sine part is the in-plane component
+ *  sqrt((D.x)^2 + (D.y)^2) = |z x D|. Three square roots and one division where normalised axes
+ *  take six and twelve. kChecked: fastAtan2 (std::atan2's conventions for zero or non-finite
+ *  pairs); else fastAtan2Regular, and false is returned where a pair is special. */
+template <bool kChecked>
+inline bool anglesFromAxes(double Zx, double Zy, double Zz, double Yx, double Yy, double Yz, double Dx, double Dy, double Dz,
+                           double& off, double& az) {
+  const double yy = Yx * Yx + Yy * Yy + Yz * Yz, zz = Zx * Zx + Zy * Zy + Zz * Zz;
   const double Xx = Yy * Zz - Yz * Zy, Xy = Yz * Zx - Yx * Zz, Xz = Yx * Zy - Yy * Zx;
   const double inv_z = 1.0 / std::sqrt(zz);
   const double dx = (Dx * Xx + Dy * Xy + Dz * Xz) * inv_z, dy = Dx * Yx + Dy * Yy + Dz * Yz;
   const double dz = (Dx * Zx + Dy * Zy + Dz * Zz) * inv_z * std::sqrt(yy);
   const double sine = std::sqrt(dx * dx + dy * dy);
-  off = fastAtan2Regular(sine, dz);
-  const double a = fastAtan2Regular(dy, dx);
+  const double a = kChecked ? fastAtan2(dy, dx) : fastAtan2Regular(dy, dx);
+  off = kChecked ? fastAtan2(sine, dz) : fastAtan2Regular(sine, dz);
   az = a < 0 ? a + units::kTwoPi : a;
-  return !(degenerate | fastAtan2Special(sine, dz) | fastAtan2Special(dy, dx));
+  return kChecked || !(fastAtan2Special(sine, dz) | fastAtan2Special(dy, dx));
+}
+
+/*! The yaw-steering angles by components, without a branch (the visibility kernel's lanes): the
+ *  satellite r, the Sun s and the target t (Earth-centred), Y = Z x (s - r). Returns false (off,
+ *  az unusable) when the Sun lies on the boresight line (Y degenerate) or an atan2 argument pair
+ *  is special: gpsBodyAngles then takes the general path. */
+inline bool gpsBodyAnglesRegular(double rx, double ry, double rz, double sx, double sy, double sz, double tx, double ty,
+                                 double tz, double& off, double& az) {
+  const double Zx = -rx, Zy = -ry, Zz = -rz, Sx = sx - rx, Sy = sy - ry, Sz = sz - rz;
+  const double Yx = Zy * Sz - Zz * Sy, Yy = Zz * Sx - Zx * Sz, Yz = Zx * Sy - Zy * Sx;
+  const double yy = Yx * Yx + Yy * Yy + Yz * Yz, zz = Zx * Zx + Zy * Zy + Zz * Zz, ss = Sx * Sx + Sy * Sy + Sz * Sz;
+  const bool degenerate = yy < 1e-20 * zz * ss;
+  const bool regular = anglesFromAxes<false>(Zx, Zy, Zz, Yx, Yy, Yz, tx - rx, ty - ry, tz - rz, off, az);
+  return regular & !degenerate;
 }
 
 }  // namespace detail
@@ -80,12 +90,8 @@ inline BodyAngles gpsBodyAngles(const Eigen::Vector3d& sat_m, const Eigen::Vecto
   const Eigen::Vector3d Z = -sat_m, S = sun_m - sat_m, D = target_m - sat_m;
   Eigen::Vector3d Y = Z.cross(S);
   if (Y.squaredNorm() < 1e-20 * Z.squaredNorm() * S.squaredNorm()) Y = Z.unitOrthogonal();
-  const Eigen::Vector3d X = Y.cross(Z);
-  const double inv_z = 1.0 / Z.norm();
-  const double dx = D.dot(X) * inv_z, dy = D.dot(Y), dz = D.dot(Z) * inv_z * Y.norm();
-  a.off_boresight_rad = fastAtan2(std::sqrt(dx * dx + dy * dy), dz);
-  const double az = fastAtan2(dy, dx);
-  a.azimuth_rad = az < 0 ? az + units::kTwoPi : az;
+  detail::anglesFromAxes<true>(Z.x(), Z.y(), Z.z(), Y.x(), Y.y(), Y.z(), D.x(), D.y(), D.z(), a.off_boresight_rad,
+                               a.azimuth_rad);
   return a;
 }
 
