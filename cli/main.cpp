@@ -2,6 +2,8 @@
 // and map error types to exit codes (0 ok, 1 internal/numerical failure, 2 usage or input).
 #include <CLI/CLI.hpp>
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +13,13 @@
 #include "lnss/core/error.hpp"
 
 int main(int argc, char** argv) {
+  // The study frees and reallocates megabyte buffers per filter run and per stage (truth and
+  // series vectors, batches); glibc's default gives them back to the kernel (munmap, heap trim)
+  // and every run faults them in again. A fixed 32 MiB mmap threshold (glibc's own dynamic
+  // ceiling on 64-bit) and a 256 MiB trim threshold keep them: default study 6.68-6.80 s ->
+  // 6.45-6.52 s wall, 177 k -> 150 k minor faults, peak +50 MB (docs/performance.md).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"lnss — lunar navigation satellite time transfer from Earth-GPS.\n"
                "Every subcommand documents its options with --help."};
   app.set_version_flag("--version", std::string("lnss ") + LNSS_VERSION);

@@ -161,6 +161,14 @@ struct StudyRunner::Impl {
     return e;
   }
 
+  //! The named error model is the study's own (every parameter equal; the name aside).
+  bool isStudyModel(const std::string& named) const {
+    json a = pipeline::errorModelJson(timing::ErrorModel::named(named)), b = pipeline::errorModelJson(errors);
+    a.erase("name");
+    b.erase("name");
+    return a == b;
+  }
+
   json runCase(const CaseKey& k, const timing::TrackingPlan& plan, const json& vis_all, const fs::path& plot_dir,
                const std::map<std::string, json>& navs = {}) {
     json r = {{"orbit", k.orbit}, {"clock", k.clock}, {"m", k.m}, {"seed", k.seed}, {"fingerprint", fingerprint}};
@@ -403,11 +411,34 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
       return;
     }
     const auto t0 = std::chrono::steady_clock::now();
+    // A reconciliation case whose named model is the study's own repeats a study case run by
+    // run (same plan, seed and filter): it takes that record instead of a second run (issue 20;
+    // scenes/paper.toml: "realistic", 20 of the 180 runs).
+    std::vector<std::ptrdiff_t> same_as(pending.size(), -1);
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      const CaseKey& k = pending[i];
+      if (k.errors.empty() || !I.isStudyModel(k.errors)) continue;
+      for (std::size_t j = 0; j < pending.size(); ++j) {
+        const CaseKey& c = pending[j];
+        if (c.errors.empty() && !c.gps_only && !c.navigated && c.clock == k.clock && c.m == k.m && c.seed == k.seed)
+          same_as[i] = static_cast<std::ptrdiff_t>(j);
+      }
+    }
     std::vector<json> out(pending.size());
     tbb::parallel_for(std::size_t{0}, pending.size(), [&](std::size_t i) {
+      if (same_as[i] >= 0) return;
       out[i] = I.runCase(pending[i], pending[i].gps_only ? plan_gps : plan, vis, plot_dir, navs);
       I.tick(pending[i].id() + (out[i].contains("error") ? " FAILED" : ""));
     });
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      if (same_as[i] < 0) continue;
+      json r = out[static_cast<std::size_t>(same_as[i])];
+      r["error_model"] = pending[i].errors;
+      r["reconciliation"] = true;
+      writeFileAtomically(I.casePath(pending[i]), r.dump(2) + "\n");
+      I.tick(pending[i].id() + (r.contains("error") ? " FAILED" : ""));
+      out[i] = std::move(r);
+    }
     {
       std::lock_guard<std::mutex> g(I.mutex);
       I.filter_s += since(t0);
