@@ -71,6 +71,10 @@ void writeStudyViewer(const scene::SceneSettings& s, study::StudyRunner& runner,
   if (Duration::days(1.0) < span.duration) span.duration = Duration::days(1.0);
   czml::ExportSettings es;
   es.satellites = runner.orbitNames();
+  // The study's own tables, occluder and orbits (the first day of its span): the viewer shows
+  // what the study ran, without a second geometry or propagation.
+  es.geometry = runner.geometry();
+  es.trajectories = &runner.trajectories();
   const czml::Export e = czml::exportScene(runner.environment(), runner.bodies(), span, es);
   czml::writeCzml(e.document, dir);
   if (!czml::writeViewer(dir, czml::findViewerAssets(LNSS_SOURCE_DIR),

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "lnss/core/atomic_file.hpp"
 #include "lnss/core/constants.hpp"
@@ -220,15 +221,20 @@ json buildCzml(const pipeline::Environment& env, const pipeline::RunSpan& span,
                     {{"text", s.id}, {"font", "10px sans-serif"}, {"fillColor", rgba({220, 220, 220, 255})},
                      {"pixelOffset", {{"cartesian2", {8, 0}}}}, {"horizontalOrigin", "LEFT"}}}});
 
-  // LNSS satellites: the trajectory (MoonInertial) turned into MoonME at each grid epoch.
-  for (const SatelliteProducts& p : satellites) {
-    json cart = json::array();
-    for (int i = 0; i < g.epochs; ++i) {
-      const Epoch t = g.at(i);
-      const Eigen::Vector3d r_m =
-          frames.convert(StateVector{t, FrameId::MoonInertial, p.trajectory->state(t)}, FrameId::MoonME).pv.position_m;
-      cart.insert(cart.end(), {g.offset_s(i), r_m.x(), r_m.y(), r_m.z()});
+  // LNSS satellites: the trajectory (MoonInertial) turned into MoonME at each grid epoch, one
+  // transform per epoch for all of them (the frame service's transform is the costly part).
+  std::vector<json> carts(satellites.size(), json::array());
+  for (int i = 0; i < g.epochs; ++i) {
+    const Epoch t = g.at(i);
+    const FrameTransform mi_to_me = frames.transform(FrameId::MoonInertial, FrameId::MoonME, t);
+    for (std::size_t k = 0; k < satellites.size(); ++k) {
+      const Eigen::Vector3d r_m = mi_to_me.apply(satellites[k].trajectory->state(t)).position_m;
+      carts[k].insert(carts[k].end(), {g.offset_s(i), r_m.x(), r_m.y(), r_m.z()});
     }
+  }
+  for (std::size_t k = 0; k < satellites.size(); ++k) {
+    const SatelliteProducts& p = satellites[k];
+    json& cart = carts[k];
     double period_s = osculatingPeriod_s(p.trajectory->state(g.start));
     if (period_s <= 0.0 || period_s > g.end_s()) period_s = g.end_s();
     doc.push_back({{"id", p.name},
@@ -266,19 +272,32 @@ Export exportScene(const pipeline::Environment& env, const pipeline::BodyShapes&
     for (const auto& o : env.scene().lnss) names.push_back(o.name);
   if (names.empty()) throw InputError(env.scene().file.string(), 0, "lnss", "at least one [[lnss]] satellite");
   for (const std::string& n : names) (void)env.lnss(n);  // InputError "satellite" before any work
-  const pipeline::SharedGeometry geo = pipeline::prepareGeometry(env, bodies, settings.engine, span);
+  std::optional<pipeline::SharedGeometry> built;
+  if (!settings.geometry) built = pipeline::prepareGeometry(env, bodies, settings.engine, span);
+  const pipeline::SharedGeometry& geo = settings.geometry ? *settings.geometry : *built;
   const double tables_s = secondsSince(t0);
-  std::vector<orbit::Trajectory> trajectories;
+  std::vector<orbit::Trajectory> propagated;
+  std::vector<const orbit::Trajectory*> trajectories;
   std::vector<pipeline::Observation> observations;
-  trajectories.reserve(names.size());
+  propagated.reserve(names.size());
   observations.reserve(names.size());
   for (const std::string& n : names) {
-    trajectories.push_back(pipeline::propagateOver(env.lnss(n), env.scene(), span));
-    observations.push_back(pipeline::observe(env, geo, n, trajectories.back(), span));
+    const orbit::Trajectory* given = nullptr;
+    if (settings.trajectories) {
+      const auto found = settings.trajectories->find(n);
+      if (found != settings.trajectories->end()) given = &found->second;
+    }
+    if (given) {
+      trajectories.push_back(given);
+    } else {
+      propagated.push_back(pipeline::propagateOver(env.lnss(n), env.scene(), span));
+      trajectories.push_back(&propagated.back());
+    }
+    observations.push_back(pipeline::observe(env, geo, n, *trajectories.back(), span));
   }
   const double pipeline_s = secondsSince(t0);
   std::vector<SatelliteProducts> products;
-  for (std::size_t i = 0; i < names.size(); ++i) products.push_back({names[i], &trajectories[i], &observations[i]});
+  for (std::size_t i = 0; i < names.size(); ++i) products.push_back({names[i], trajectories[i], &observations[i]});
   Export e;
   e.document = buildCzml(env, span, products);
   std::size_t lines = 0;

@@ -467,6 +467,7 @@ const pipeline::Environment& StudyRunner::environment() const { return *impl_->e
 const shapes::Occluder* StudyRunner::occluder() const {
   return impl_->geometry ? impl_->geometry->occluder.get() : nullptr;
 }
+const pipeline::SharedGeometry* StudyRunner::geometry() const { return impl_->geometry ? &*impl_->geometry : nullptr; }
 const pipeline::BodyShapes& StudyRunner::bodies() {
   if (!impl_->bodies) impl_->bodies = pipeline::buildBodyShapes(impl_->scene);
   return *impl_->bodies;

@@ -163,6 +163,52 @@ TEST(ExportCli, SamplesEqualThePipelineStates) {
   }
 }
 
+// A caller's geometry and trajectories (a study's, over a longer span) replace the export's own:
+// oracle 1, the CLI's export over the same 0.1 d, which builds and propagates its own (the
+// tables' nodes and the propagation's steps start at the same epoch, so the documents are
+// equal but for micrometres in the ELFO's samples); oracle 2, a trajectory given under the satellite's name is the one drawn.
+TEST(ExportCli, GivenGeometryAndTrajectoriesAreTheOnesUsed) {
+  const Reference& ref = reference();
+  lnss::scene::SceneSettings longer = ref.scene;
+  longer.scenario.duration = lnss::Duration::days(2 * kDurationDays);
+  const lnss::pipeline::RunSpan long_span = lnss::pipeline::RunSpan::of(longer);
+  const auto bodies = lnss::pipeline::buildBodyShapes(ref.scene);
+  const auto geo = lnss::pipeline::prepareGeometry(*ref.env, bodies, lnss::pipeline::OcclusionEngine::Embree, long_span);
+  std::map<std::string, lnss::orbit::Trajectory> trajectories;
+  trajectories.emplace("ELFO", lnss::pipeline::propagateOver(ref.env->lnss("ELFO"), longer, long_span));
+  lnss::czml::ExportSettings es;
+  es.geometry = &geo;
+  es.trajectories = &trajectories;
+  const lnss::czml::Export e = lnss::czml::exportScene(*ref.env, bodies, ref.span, es);
+  // Equal packet by packet, but for the ELFO's samples: a propagation that ends at 0.1 d takes a
+  // shorter last step than one going on to 0.2 d, which moves the samples by micrometres
+  // (measured 7e-6 m); 1e-4 m bounds that and is 1e-5 of a pixel at any zoom the viewer allows.
+  json given = e.document, own = readCzml(exported());
+  ASSERT_EQ(given.size(), own.size());
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    if (given[i]["id"] == "ELFO") {
+      json& a = given[i]["position"]["cartesian"];
+      const json& b = own[i]["position"]["cartesian"];
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t j = 0; j < a.size(); ++j) EXPECT_NEAR(a[j].get<double>(), b[j].get<double>(), 1e-4) << j;
+      a = b;
+    }
+    EXPECT_TRUE(given[i] == own[i]) << "packet " << own[i]["id"];
+  }
+
+  // The ELFO's packet drawn from another orbit given under its name: a circular 2 000 km one
+  // (within 20 km: the lunar field's perturbations over 0.1 d).
+  lnss::scene::SceneSettings other = longer;
+  auto& kepler = std::get<lnss::scene::KeplerianOrbit>(other.lnss.front().orbit);
+  kepler.semi_major_axis_m = 2.0e6;
+  kepler.eccentricity = 0.0;
+  lnss::pipeline::Environment other_env(other);
+  trajectories.insert_or_assign("ELFO", lnss::pipeline::propagateOver(other_env.lnss("ELFO"), other, long_span));
+  const auto ids = byId(lnss::czml::exportScene(*ref.env, bodies, ref.span, es).document);
+  for (const auto& [t, r_m] : samples(ids.at("ELFO")["position"]))
+    ASSERT_NEAR(r_m.norm(), 2.0e6, 2e4) << t.toIso8601(lnss::TimeScale::UTC);
+}
+
 // Oracle: the observation's rows (the unblocked lines per grid epoch), turned into intervals
 // here by the rule czml.hpp states: epoch i stands for [t_i - h/2, t_i + h/2] clipped to the
 // span; consecutive unblocked epochs join. Times are written to the microsecond.

@@ -43,6 +43,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -69,6 +70,12 @@ std::string losId(const std::string& gnss_id, const std::string& lnss_name);
 struct ExportSettings {
   std::vector<std::string> satellites;  //!< LNSS satellites (exact scene names); empty: all of the scene
   pipeline::OcclusionEngine engine = pipeline::OcclusionEngine::Embree;
+  //! A caller's geometry covering the span (a study's own): no second set of tables and
+  //! occluder; null: built for the span with `engine`.
+  const pipeline::SharedGeometry* geometry = nullptr;
+  //! A caller's trajectories by satellite name, covering the span (a study's own): the viewer
+  //! shows the orbits the study ran; null, or a name missing: propagateOver the span.
+  const std::map<std::string, orbit::Trajectory>* trajectories = nullptr;
 };
 
 //! One LNSS satellite's products: what the CZML shows of it.
@@ -89,8 +96,9 @@ struct Export {
   nlohmann::json summary;   //!< satellites, epochs, packets, lines, stage times
 };
 
-/*! Runs the pipeline for the CZML: the shared geometry, then per LNSS satellite propagateOver
- *  and observe on `span` (the same functions as `lnss visibility`), and buildCzml. Throws
+/*! Runs the pipeline for the CZML: the shared geometry (or the settings'), then per LNSS
+ *  satellite propagateOver (or the settings' trajectory) and observe on `span` (the same
+ *  functions as `lnss visibility`), and buildCzml. Throws
  *  InputError (field "satellite") for a name not in the scene. */
 Export exportScene(const pipeline::Environment& env, const pipeline::BodyShapes& bodies, const pipeline::RunSpan& span,
                    const ExportSettings& settings);

@@ -32,6 +32,7 @@
 
 namespace lnss::pipeline {
 class Environment;
+struct SharedGeometry;
 struct BodyShapes;
 }
 
@@ -112,6 +113,9 @@ class StudyRunner {
   //! The occluder runOrbits built on bodies() (its batched queries are thread-safe), or null
   //! before runOrbits has built one (all cases resumed).
   const shapes::Occluder* occluder() const;
+  //! The shared geometry (tables over the study's span, the occluder) runOrbits built, or null
+  //! before it has built one.
+  const pipeline::SharedGeometry* geometry() const;
 
  private:
   struct Impl;
