@@ -130,7 +130,7 @@ GridScan scanGrid(const LineModel& model, shapes::Occluder& occ, double step_s, 
     std::copy(buf.begin() + static_cast<std::ptrdiff_t>((n - 1) * S), buf.begin() + static_cast<std::ptrdiff_t>(n * S), last.begin());
     for (std::size_t j = 0; j < n; ++j) nrow[j + 1] += nrow[j];
     const std::size_t base = g.rows.size();
-    g.rows.resize(base + nrow[n]);
+    g.rows.resize(base + nrow[n]);  // unwritten (Timeline::Rows): every new row is written below
     perEpoch([&](std::size_t j) {
       const std::size_t i = c0 + j;
       std::size_t q = base + nrow[j];

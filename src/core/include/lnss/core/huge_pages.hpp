@@ -13,6 +13,8 @@
 #include <cstdlib>
 #include <new>
 #include <sys/mman.h>
+#include <type_traits>
+#include <utility>
 
 namespace lnss {
 
@@ -46,6 +48,32 @@ struct HugePageAllocator {
   }
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+};
+
+/*! HugePageAllocator for a buffer its owner fills right after growing it: vector::resize(n)
+ *  leaves the new elements unwritten instead of value-initialising them. The first write (the
+ *  first touch of each page, and the kernel's clearing of it) then happens in the threads that
+ *  fill the buffer, not in a serial memset pass before them (61-day schedule rows: 134 MB).
+ *  Only for implicit-lifetime element types (trivially copyable and destructible aggregates),
+ *  whose objects the allocation itself creates; every element must be written before it is
+ *  read. Copies and moves construct as usual. */
+template <class T>
+struct HugePageBufferAllocator : HugePageAllocator<T> {
+  static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>,
+                "unwritten elements only of implicit-lifetime types");
+  template <class U>
+  struct rebind {
+    using other = HugePageBufferAllocator<U>;
+  };
+  HugePageBufferAllocator() = default;
+  template <class U>
+  HugePageBufferAllocator(const HugePageBufferAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U*) noexcept {}  // resize(n): left for the owner to write
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
 };
 
 }  // namespace lnss

@@ -271,8 +271,9 @@ struct Timeline {
     bool visible = false;
     RowTerms los;  //!< of an unblocked line (Block::None)
   };
-  //! On huge pages (core/huge_pages.hpp): a 61-day schedule is ~1.4 M rows, 134 MB.
-  using Rows = std::vector<Row, HugePageAllocator<Row>>;
+  //! On huge pages (core/huge_pages.hpp): a 61-day schedule is ~1.4 M rows, 134 MB. resize()
+  //! leaves the new rows unwritten: the scan writes each of them in parallel right after.
+  using Rows = std::vector<Row, HugePageBufferAllocator<Row>>;
   Rows rows;                             //!< unblocked (or trackable) lines, by epoch then PRN
   std::vector<IntervalSet> trackable;    //!< per satellite, event-exact, before the duration rule
   std::vector<IntervalSet> access;       //!< per satellite, >= min tracking duration
