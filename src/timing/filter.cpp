@@ -22,9 +22,11 @@ void scalarUpdate(Eigen::Vector2d& x, Eigen::Matrix2d& P, int i, double z, doubl
 }  // namespace
 
 void checkCovariance(const Eigen::Matrix2d& P, const char* where) {
+  // Called after every time and measurement update: |P01 - P10| <= 1e-9 sqrt|P00 P11| compared
+  // squared, without the square root's latency (the same test for finite P).
   const bool finite = P.allFinite();
-  const double scale = std::sqrt(std::abs(P(0, 0) * P(1, 1)));
-  const bool symmetric = std::abs(P(0, 1) - P(1, 0)) <= 1e-9 * scale;
+  const double asym = P(0, 1) - P(1, 0);
+  const bool symmetric = asym * asym <= 1e-18 * std::abs(P(0, 0) * P(1, 1));
   const double det = P(0, 0) * P(1, 1) - P(0, 1) * P(1, 0);
   if (!finite || !symmetric || !(P(0, 0) > 0.0) || !(P(1, 1) > 0.0) || !(det > 0.0)) {
     throw NumericalError(std::string("clock covariance not symmetric positive definite after ") + where +
