@@ -452,10 +452,13 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
       const std::string png = "filter_" + o + "_" + c + ".png";
       gp << "set output '" << png << "'\nset xrange [*:*]\nset yrange [*:*]\nset multiplot layout 1,2 title '" << o << ", " << c
          << ", m = 5: estimation error and 3-sigma'\nset title 'clock bias'\nset xlabel 'days'\nset ylabel 'm'\n"
-         // The data blocks are the series' min/max envelopes (study.cpp writeSeries).
-         << "plot '" << data << "' index 0 u 1:2 w l lc rgb '#1f77b4' t 'error', '' index 1 u 1:2 w l lc rgb '#7f7f7f' t '+3 sigma', '' index 1 u 1:(-$2) w l lc rgb '#7f7f7f' t '-3 sigma'\n"
-         << "set title 'clock drift (after the first 6 h of convergence)'\nset ylabel 'm/s'\n"
-         << "plot '" << data << "' index 2 u ($1>0.25?$1:1/0):2 w l lc rgb '#ff7f0e' t 'error', '' index 3 u ($1>0.25?$1:1/0):2 w l lc rgb '#7f7f7f' t '+3 sigma', '' index 3 u ($1>0.25?$1:1/0):(-$2) w l lc rgb '#7f7f7f' t '-3 sigma'\n"
+         // The data blocks are the series' min/max envelopes (study.cpp writeSeries), the drift's
+         // from kFilterFigureDriftFrom_days on, the 3-sigma's with its negative as column 3:
+         // plain columns, no `using` expression (gnuplot evaluates one per point, under its
+         // floating-point signal handler: 22 % of a figure's time, the same picture).
+         << "plot '" << data << "' index 0 u 1:2 w l lc rgb '#1f77b4' t 'error', '' index 1 u 1:2 w l lc rgb '#7f7f7f' t '+3 sigma', '' index 1 u 1:3 w l lc rgb '#7f7f7f' t '-3 sigma'\n"
+         << "set title 'clock drift (after the first " << kFilterFigureDriftFrom_days * 24.0 << " h of convergence)'\nset ylabel 'm/s'\n"
+         << "plot '" << data << "' index 2 u 1:2 w l lc rgb '#ff7f0e' t 'error', '' index 3 u 1:2 w l lc rgb '#7f7f7f' t '+3 sigma', '' index 3 u 1:3 w l lc rgb '#7f7f7f' t '-3 sigma'\n"
          << "unset multiplot\n";
       pngs.push_back("plots/" + png);
     }

@@ -223,24 +223,35 @@ struct StudyRunner::Impl {
   // curve, two a pixel column of a panel, every excursion kept), one gnuplot data block per
   // series (report.cpp plots them with `index`). Subsampling every 30th step drew 2900 points a
   // curve and missed the peaks between them; the envelopes draw the extent of every curve in a
-  // third of the segments (gnuplot's time per figure: 0.12 -> 0.05 s).
+  // third of the segments (gnuplot's time per figure: 0.12 -> 0.05 s). The drift blocks start
+  // after kFilterFigureDriftFrom_days (the figure's drift panel), and the 3-sigma blocks carry
+  // their negative as a third column, so that the figure plots columns, not expressions.
   static void writeSeries(const fs::path& p, const timing::TimeSeries& s) {
     constexpr std::size_t kBins = 500;
     std::ostringstream o;
     o << "# min/max envelopes in 500 bins, time order; blocks (gnuplot index): 0 bias_error_m, 1 bias_3sigma_m, "
-         "2 drift_error_mps, 3 drift_3sigma_mps; columns t_days value\n";
+         "2 drift_error_mps, 3 drift_3sigma_mps (2 and 3 from t_days > "
+      << kFilterFigureDriftFrom_days << "); columns t_days value (3-sigma blocks: t_days value -value)\n";
     const std::size_t n = s.t_s.size(), per = std::max<std::size_t>(1, (n + kBins - 1) / kBins);
     const std::vector<double>* series[] = {&s.bias_error_m, &s.bias_3sigma_m, &s.drift_error_mps, &s.drift_3sigma_mps};
     for (std::size_t c = 0; c < 4; ++c) {
       if (c > 0) o << "\n\n";
       const std::vector<double>& v = *series[c];
+      const bool sigma = c % 2 == 1, drift = c >= 2;
+      const auto point = [&](std::size_t i) {
+        const double t_days = s.t_s[i] / units::kDay;
+        if (drift && !(t_days > kFilterFigureDriftFrom_days)) return;
+        o << t_days << ' ' << v[i];
+        if (sigma) o << ' ' << -v[i];
+        o << '\n';
+      };
       for (std::size_t b0 = 0; b0 < n; b0 += per) {
         const std::size_t b1 = std::min(n, b0 + per);
         const auto [lo, hi] = std::minmax_element(v.begin() + static_cast<std::ptrdiff_t>(b0), v.begin() + static_cast<std::ptrdiff_t>(b1));
         std::size_t i = static_cast<std::size_t>(lo - v.begin()), j = static_cast<std::size_t>(hi - v.begin());
         if (i > j) std::swap(i, j);
-        o << s.t_s[i] / units::kDay << ' ' << v[i] << '\n';
-        if (j != i) o << s.t_s[j] / units::kDay << ' ' << v[j] << '\n';
+        point(i);
+        if (j != i) point(j);
       }
     }
     writeFileAtomically(p, o.str());

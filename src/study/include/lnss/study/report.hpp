@@ -39,6 +39,10 @@ std::vector<std::string> makePlots(const std::filesystem::path& dir, const nlohm
 std::string reportHtml(const std::filesystem::path& dir, const nlohmann::json& results,
                        const nlohmann::json& provenance, const std::vector<std::string>& plots);
 
+//! The filter figures' drift panels start after the filter's first 6 h of convergence: the
+//! series' data file holds the drift blocks from then on (study.cpp writeSeries).
+inline constexpr double kFilterFigureDriftFrom_days = 0.25;
+
 //! The paper's published figures (Bhamidipati, Mina & Gao, Tables 3 and 4), for comparison.
 struct PaperVisibility {
   const char* orbit;
