@@ -143,45 +143,50 @@ class StudyCommand final : public Subcommand {
     std::vector<std::string> mine;
     for (std::size_t i = 0; i < runner.orbitNames().size(); ++i)
       if (static_cast<int>(i % static_cast<std::size_t>(mpi.size)) == mpi.rank) mine.push_back(runner.orbitNames()[i]);
-    const std::vector<json> records = runner.runOrbits(mine);
-    const std::vector<std::string> parts = mpi.gather(json(records).dump());
-    if (mpi.rank != 0) return 0;
-    std::vector<json> all;
-    for (const std::string& p : parts)
-      for (const json& r : json::parse(p)) all.push_back(r);
-    const auto tf = std::chrono::steady_clock::now();
-    // The study's pictures (lnss render) go to renders/, which the report shows.
-    // The renders (in-process OpenGL) draw while finish() runs gnuplot in child processes.
-    std::thread renders;
+    // The study's pictures (lnss render, in renders/) and the 3D viewer over the first day (lnss
+    // export --viewer's files, in viewer/) start on rank 0 as soon as its orbits have their
+    // trajectories, beside the last filter runs and then finish()'s gnuplot children: the
+    // renders are the report stage's longest part, and after the figures they ran alone.
+    std::thread renders, viewer;
     double renders_s = 0.0;
-    if (!no_plots_)
-      renders = std::thread([&] {
-        const auto tr = std::chrono::steady_clock::now();
-        try {  // pictures never cost the study its results (each failing one is already reported)
-          render::writeStudyRenders(s, orbits_, fs::path(out_) / "renders", 1280, 720, &runner.environment(), &runner.bodies(),
-                                    &runner.trajectories(), runner.occluder());
-        } catch (const std::exception& e) {
-          std::cerr << "lnss study: renders not drawn: " << e.what() << "\n";
-        }
-        renders_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
+    std::once_flag pictures_started;
+    const auto startPictures = [&] {
+      if (no_plots_ || mpi.rank != 0) return;
+      std::call_once(pictures_started, [&] {
+        renders = std::thread([&] {
+          const auto tr = std::chrono::steady_clock::now();
+          try {  // pictures never cost the study its results (each failing one is already reported)
+            render::writeStudyRenders(s, orbits_, fs::path(out_) / "renders", 1280, 720, &runner.environment(),
+                                      &runner.bodies(), &runner.trajectories(), runner.occluder());
+          } catch (const std::exception& e) {
+            std::cerr << "lnss study: renders not drawn: " << e.what() << "\n";
+          }
+          renders_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
+        });
+        viewer = std::thread([&] {
+          try {
+            writeStudyViewer(s, runner, fs::path(out_) / "viewer");
+          } catch (const std::exception& e) {
+            std::cerr << "lnss study: 3D viewer not written: " << e.what() << "\n";
+          }
+        });
       });
-    // The 3D viewer over the first day (lnss export --viewer's files, in DIR/viewer), beside the
-    // renders and the figures.
-    std::thread viewer;
-    if (!no_plots_)
-      viewer = std::thread([&] {
-        try {
-          writeStudyViewer(s, runner, fs::path(out_) / "viewer");
-        } catch (const std::exception& e) {
-          std::cerr << "lnss study: 3D viewer not written: " << e.what() << "\n";
-        }
-      });
+    };
     const auto join = [&] {
       if (renders.joinable()) renders.join();
       if (viewer.joinable()) viewer.join();
     };
     json results;
+    std::chrono::steady_clock::time_point tf;
     try {
+      const std::vector<json> records = runner.runOrbits(mine, startPictures);
+      const std::vector<std::string> parts = mpi.gather(json(records).dump());
+      if (mpi.rank != 0) return 0;
+      std::vector<json> all;
+      for (const std::string& p : parts)
+        for (const json& r : json::parse(p)) all.push_back(r);
+      tf = std::chrono::steady_clock::now();
+      startPictures();  // every case resumed: no orbit ran
       results = runner.finish(all, join);
     } catch (...) {
       join();

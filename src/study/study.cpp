@@ -315,7 +315,7 @@ StudyRunner::StudyRunner(const scene::SceneSettings& scene, StudySettings settin
 
 StudyRunner::~StudyRunner() = default;
 
-std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits) {
+std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits, const std::function<void()>& orbits_done) {
   Impl& I = *impl_;
   std::vector<json> records;
   std::mutex rec_mutex;
@@ -339,12 +339,16 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
       pending_of[k.orbit].push_back(k);
     }
   }
+  // The orbits still to pass their orbit stage; the last one to pass calls orbits_done.
+  std::atomic<std::size_t> orbit_stages_left{pending_of.size()};
+  const auto orbitStagePassed = [&] {
+    if (orbit_stages_left.fetch_sub(1) == 1 && orbits_done) orbits_done();
+  };
   auto one = [&](std::size_t oi) {
     const std::string& name = orbits[oi];
     const auto found = pending_of.find(name);  // read-only here: the orbits run in parallel
     if (found == pending_of.end()) return;
-    const std::vector<CaseKey>& pending = found->second;
-    if (pending.empty()) return;
+    const std::vector<CaseKey>& pending = found->second;  // never empty (filled by push_back)
     json vis;
     timing::TrackingPlan plan, plan_gps;  // plan_gps: the GPS rows alone (scenes with Galileo)
     std::map<std::string, json> navs;     // --navigate: the orbit's navigation summary per clock
@@ -419,8 +423,10 @@ std::vector<json> StudyRunner::runOrbits(const std::vector<std::string>& orbits)
         records.push_back(std::move(r));
         I.tick(k.id() + " FAILED");
       }
+      orbitStagePassed();
       return;
     }
+    orbitStagePassed();
     const auto t0 = std::chrono::steady_clock::now();
     // A reconciliation case whose named model is the study's own repeats a study case run by
     // run (same plan, seed and filter): it takes that record instead of a second run (issue 20;

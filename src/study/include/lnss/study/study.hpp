@@ -93,9 +93,14 @@ class StudyRunner {
   ~StudyRunner();
   const std::vector<std::string>& orbitNames() const { return orbits_; }
   const std::vector<CaseKey>& cases() const { return cases_; }
-  //! Runs every case of these orbits (resume: skips finished ones); writes cases/ and
-  //! visibility/<orbit>/. Returns the case records it has (run now or read back).
-  std::vector<nlohmann::json> runOrbits(const std::vector<std::string>& orbits);
+  /*! Runs every case of these orbits (resume: skips finished ones); writes cases/ and
+   *  visibility/<orbit>/. Returns the case records it has (run now or read back).
+   *  `orbits_done` (if set) is called once, from a worker thread, as soon as every orbit to
+   *  run has passed its orbit stage (propagation, visibility; or failed), before the last
+   *  filter runs end: trajectories(), bodies() and geometry() are complete then and no longer
+   *  written, so pictures can be drawn beside the filter runs. Not called when no orbit runs. */
+  std::vector<nlohmann::json> runOrbits(const std::vector<std::string>& orbits,
+                                        const std::function<void()>& orbits_done = {});
   /*! Merges the records of every case (`records`: all of them, e.g. gathered from MPI ranks)
    *  into results.json and writes tables.md, plots/ and report.html. `before_report` (if
    *  set) runs after the plots and before report.html is written (the caller's renders, which
