@@ -416,6 +416,7 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
   const json& s = results.at("settings");
   const std::vector<std::string> orbits = s.at("orbits"), clocks = s.at("clocks");
   const std::vector<int> ms = s.at("m");
+  const double drift_from_days = filterFigureDriftFrom_days(s.at("duration_s").get<double>() / units::kDay);
   std::vector<std::string> pngs;
   std::ostringstream gp;
   gp << "set terminal pngcairo noenhanced size 1200,500 font 'DejaVu Sans,11'\nset grid\nset key top right\n";
@@ -453,11 +454,13 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
       gp << "set output '" << png << "'\nset xrange [*:*]\nset yrange [*:*]\nset multiplot layout 1,2 title '" << o << ", " << c
          << ", m = 5: estimation error and 3-sigma'\nset title 'clock bias'\nset xlabel 'days'\nset ylabel 'm'\n"
          // The data blocks are the series' min/max envelopes (study.cpp writeSeries), the drift's
-         // from kFilterFigureDriftFrom_days on, the 3-sigma's with its negative as column 3:
+         // from filterFigureDriftFrom_days on, the 3-sigma's with its negative as column 3:
          // plain columns, no `using` expression (gnuplot evaluates one per point, under its
          // floating-point signal handler: 22 % of a figure's time, the same picture).
          << "plot '" << data << "' index 0 u 1:2 w l lc rgb '#1f77b4' t 'error', '' index 1 u 1:2 w l lc rgb '#7f7f7f' t '+3 sigma', '' index 1 u 1:3 w l lc rgb '#7f7f7f' t '-3 sigma'\n"
-         << "set title 'clock drift (after the first " << kFilterFigureDriftFrom_days * 24.0 << " h of convergence)'\nset ylabel 'm/s'\n"
+         << "set title 'clock drift"
+         << (drift_from_days > 0 ? " (after the first " + std::to_string(static_cast<int>(drift_from_days * 24.0)) + " h of convergence)" : std::string())
+         << "'\nset ylabel 'm/s'\n"
          << "plot '" << data << "' index 2 u 1:2 w l lc rgb '#ff7f0e' t 'error', '' index 3 u 1:2 w l lc rgb '#7f7f7f' t '+3 sigma', '' index 3 u 1:3 w l lc rgb '#7f7f7f' t '-3 sigma'\n"
          << "unset multiplot\n";
       pngs.push_back("plots/" + png);

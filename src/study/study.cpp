@@ -224,15 +224,16 @@ struct StudyRunner::Impl {
   // series (report.cpp plots them with `index`). Subsampling every 30th step drew 2900 points a
   // curve and missed the peaks between them; the envelopes draw the extent of every curve in a
   // third of the segments (gnuplot's time per figure: 0.12 -> 0.05 s). The drift blocks start
-  // after kFilterFigureDriftFrom_days (the figure's drift panel), and the 3-sigma blocks carry
+  // after filterFigureDriftFrom_days (the figure's drift panel), and the 3-sigma blocks carry
   // their negative as a third column, so that the figure plots columns, not expressions.
   static void writeSeries(const fs::path& p, const timing::TimeSeries& s) {
     constexpr std::size_t kBins = 500;
     std::ostringstream o;
+    const std::size_t n = s.t_s.size(), per = std::max<std::size_t>(1, (n + kBins - 1) / kBins);
+    const double drift_from_days = filterFigureDriftFrom_days(n > 0 ? s.t_s.back() / units::kDay : 0.0);
     o << "# min/max envelopes in 500 bins, time order; blocks (gnuplot index): 0 bias_error_m, 1 bias_3sigma_m, "
          "2 drift_error_mps, 3 drift_3sigma_mps (2 and 3 from t_days > "
-      << kFilterFigureDriftFrom_days << "); columns t_days value (3-sigma blocks: t_days value -value)\n";
-    const std::size_t n = s.t_s.size(), per = std::max<std::size_t>(1, (n + kBins - 1) / kBins);
+      << drift_from_days << "); columns t_days value (3-sigma blocks: t_days value -value)\n";
     const std::vector<double>* series[] = {&s.bias_error_m, &s.bias_3sigma_m, &s.drift_error_mps, &s.drift_3sigma_mps};
     for (std::size_t c = 0; c < 4; ++c) {
       if (c > 0) o << "\n\n";
@@ -240,7 +241,7 @@ struct StudyRunner::Impl {
       const bool sigma = c % 2 == 1, drift = c >= 2;
       const auto point = [&](std::size_t i) {
         const double t_days = s.t_s[i] / units::kDay;
-        if (drift && !(t_days > kFilterFigureDriftFrom_days)) return;
+        if (drift && !(t_days > drift_from_days)) return;
         o << t_days << ' ' << v[i];
         if (sigma) o << ' ' << -v[i];
         o << '\n';

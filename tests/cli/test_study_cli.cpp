@@ -83,6 +83,33 @@ TEST(StudyCli, WritesResultsTablesPlotsAndReport) {
   EXPECT_GT(png.size(), 60000u);
 }
 
+// A span shorter than twice the filter's 6 h convergence draws the drift panel over the whole
+// span: a panel of no points had failed gnuplot (exit 1, "x range is invalid") and with it the
+// study. Oracle: the figure exists and its data file's drift blocks start at t = 0.
+TEST(StudyCli, AShortSpanStillDrawsTheFilterFigures) {
+  const fs::path out = fresh("short");
+  const auto r = run("study --scene " + kPaper + " --orbits ELFO --clocks CSAC --m 5 --duration-days 0.2 --no-reconcile --quiet --out " +
+                     out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(out / "plots" / "filter_ELFO_CSAC.png"));
+  std::istringstream data(slurp(out / "plots" / "data" / "filter_ELFO_CSAC_m5.dat"));
+  std::string line;
+  int blank_run = 0, block = 0;
+  double first_drift_t = -1.0;
+  while (std::getline(data, line)) {
+    if (line.empty() || line[0] == '#') {
+      if (line.empty() && ++blank_run == 2) ++block;
+      continue;
+    }
+    blank_run = 0;
+    if (block == 2) {
+      first_drift_t = std::stod(line);
+      break;
+    }
+  }
+  EXPECT_EQ(first_drift_t, 0.0);
+}
+
 TEST(StudyCli, MpiTwoRanksMatchesTheSerialRun) {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
   const fs::path serial = fresh("serial"), mpi = fresh("mpi");

@@ -39,9 +39,14 @@ std::vector<std::string> makePlots(const std::filesystem::path& dir, const nlohm
 std::string reportHtml(const std::filesystem::path& dir, const nlohmann::json& results,
                        const nlohmann::json& provenance, const std::vector<std::string>& plots);
 
-//! The filter figures' drift panels start after the filter's first 6 h of convergence: the
-//! series' data file holds the drift blocks from then on (study.cpp writeSeries).
-inline constexpr double kFilterFigureDriftFrom_days = 0.25;
+//! The filter's first 6 h, its convergence, which the filter figures' drift panels leave out.
+inline constexpr double kFilterConvergence_days = 0.25;
+//! The drift panels' first time [days]: after the convergence when the span leaves at least as
+//! long after it, else the whole span (-1: every point; a panel of no points fails gnuplot's
+//! autoscale). The series' data file holds the drift blocks from then on (study.cpp writeSeries).
+inline double filterFigureDriftFrom_days(double span_days) {
+  return span_days >= 2.0 * kFilterConvergence_days ? kFilterConvergence_days : -1.0;
+}
 
 //! The paper's published figures (Bhamidipati, Mina & Gao, Tables 3 and 4), for comparison.
 struct PaperVisibility {
