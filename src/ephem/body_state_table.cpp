@@ -15,9 +15,14 @@ BodyStateTable::BodyStateTable(const Ephemeris& eph, Body target, Body center, c
   if (!std::isfinite(first_s) || !std::isfinite(last_s) || !(margin_s >= 0.0) || !(step_s > 0.0) ||
       !std::isfinite(margin_s) || !std::isfinite(step_s))
     throw UsageError("BodyStateTable: a finite span, a margin >= 0 and a step > 0");
-  const double lo = std::min(first_s, last_s) - margin_s, hi = std::max(first_s, last_s) + margin_s;
-  const std::size_t n = static_cast<std::size_t>(std::ceil((hi - lo) / step_s)) + 1;
-  if (n < 5) throw UsageError("BodyStateTable: the span and margin must hold at least 5 nodes (the differencing stencil)");
+  double lo = std::min(first_s, last_s) - margin_s, hi = std::max(first_s, last_s) + margin_s;
+  std::size_t n = static_cast<std::size_t>(std::ceil((hi - lo) / step_s)) + 1;
+  if (n < 5) {  // widened symmetrically to the differencing stencil's 5 nodes (a span under an hour)
+    const double widen_s = 0.5 * (4.0 * step_s - (hi - lo));
+    lo -= widen_s;
+    hi += widen_s;
+    n = 5;
+  }
   grid_ = {lo, step_s, n};
   r_m_.resize(n);
   v_mps_.resize(n);

@@ -110,6 +110,19 @@ TEST(StudyCli, AShortSpanStillDrawsTheFilterFigures) {
   EXPECT_EQ(first_drift_t, 0.0);
 }
 
+// A study of 14 minutes: its proper-time tables (1 h nodes, 1 h margin) held fewer nodes than
+// the 5-point stencil, and every case failed in its orbit stage. Oracle: no failures, one case
+// per clock and m.
+TEST(StudyCli, AStudyShorterThanAnHourRuns) {
+  const fs::path out = fresh("minutes");
+  const auto r = run("study --scene " + kPaper + " --orbits ELFO --clocks DSAC --m 1 --duration-days 0.01 --no-reconcile --no-plots --quiet --out " +
+                     out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(slurp(out / "results.json"));
+  EXPECT_EQ(j["cases"].size(), 1u);
+  EXPECT_TRUE(j["failures"].empty()) << j["failures"].dump();
+}
+
 TEST(StudyCli, MpiTwoRanksMatchesTheSerialRun) {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
   const fs::path serial = fresh("serial"), mpi = fresh("mpi");

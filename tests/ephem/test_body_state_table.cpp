@@ -77,8 +77,29 @@ TEST(BodyStateTable, ThrowsOutsideItsNodesOnly) {
     EXPECT_NE(std::string(e.what()).find("Moon relative to Earth"), std::string::npos) << e.what();
   }
   EXPECT_THROW(BodyStateTable().state(0.0), CoverageError);
-  EXPECT_THROW(BodyStateTable(eph, Body::Moon, Body::Earth, kStart, 0.0, 1000.0, 0.0, 600.0), UsageError);  // 3 nodes
   EXPECT_THROW(BodyStateTable(eph, Body::Moon, Body::Earth, kStart, 0.0, 1e5, -1.0, 600.0), UsageError);
+}
+
+// A span and margin of fewer than 5 nodes (the stencil) is widened symmetrically to 5: 1000 s
+// at 600 s nodes, no margin, takes -700 .. 1700 s (it had been a UsageError, which failed every
+// study shorter than an hour in its proper-time tables). Oracle: closed form of the nodes, and
+// the quartic's own derivative at every node (exact for the one-sided stencils too, tolerance
+// as in DifferencedNodeVelocitiesAreExactForQuartics).
+TEST(BodyStateTable, AShortSpanIsWidenedToTheStencilsFiveNodes) {
+  const QuarticEphemeris eph;
+  const BodyStateTable t(eph, Body::Moon, Body::Earth, kStart, 0.0, 1000.0, 0.0, 600.0);
+  EXPECT_EQ(t.grid().nodes, 5u);
+  EXPECT_EQ(t.firstNode_s(), -700.0);
+  EXPECT_EQ(t.lastNode_s(), 1700.0);
+  for (double s = t.firstNode_s(); s <= t.lastNode_s(); s += 600.0) {
+    const PosVel want = eph.state(Body::Moon, Body::Earth, kStart + Duration::seconds(s));
+    EXPECT_EQ(t.state(s).position_m, want.position_m) << "node at " << s << " s";
+    EXPECT_LT((t.state(s).velocity_mps - want.velocity_mps).norm(), 1e-9) << "node at " << s << " s";
+  }
+  // A longer span keeps its own nodes (the widening only replaces the former refusal).
+  const BodyStateTable u(eph, Body::Moon, Body::Earth, kStart, 0.0, 3000.0, 0.0, 600.0);
+  EXPECT_EQ(u.firstNode_s(), 0.0);
+  EXPECT_EQ(u.lastNode_s(), 3000.0);
 }
 
 // Why positions are differenced (the header's derivative rule), measured: ERFA's eraMoon98

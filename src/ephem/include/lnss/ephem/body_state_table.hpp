@@ -18,7 +18,9 @@
 //     error, h^4/30 |x^(5)|, is 3.7e-6 m/s for the ERFA Moon at h = 1 h (measured, tests/ephem),
 //     and the interpolated positions stay within 1 mm (1800 s) and 2 cm (1 h) of the ephemeris.
 //   * Coverage rule: the nodes run from first_s - margin_s to the first node at or past
-//     last_s + margin_s; a query outside [firstNode_s(), lastNode_s()] throws CoverageError.
+//     last_s + margin_s, widened symmetrically to 5 nodes (the differencing stencil) when the
+//     span and margin hold fewer; a query outside [firstNode_s(), lastNode_s()] throws
+//     CoverageError.
 //     A caller that evaluates slightly outside its span (light time before the start, the
 //     integrator's stages, a differencing stencil) says so in margin_s; nothing is clamped or
 //     extrapolated.
@@ -52,8 +54,8 @@ class BodyStateTable {
    *            first_s, last_s the span the caller needs, seconds since reference (any order)
    *            margin_s        >= 0, added on both sides of the span
    *            step_s          > 0, the node spacing
-   *  Notes:    throws UsageError for a non-finite span, a negative margin, a step <= 0 or fewer
-   *            than 5 nodes (the differencing stencil); CoverageError from the backend. */
+   *  Notes:    throws UsageError for a non-finite span, a negative margin or a step <= 0;
+   *            CoverageError from the backend. Never fewer than 5 nodes (see the coverage rule). */
   BodyStateTable(const Ephemeris& eph, Body target, Body center, const Epoch& reference, double first_s,
                  double last_s, double margin_s, double step_s);
 
