@@ -473,7 +473,16 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
   bars << '\n';
   std::map<std::tuple<std::string, std::string, int>, double> uere;
   for (const json& a : results.at("aggregates")) uere[{a.at("orbit"), a.at("clock"), a.at("m")}] = a.at("lunar_uere_m").at("mean");
+  // A rate with no successful case (every one of its runs failed) has no bars: its figure is
+  // left out rather than failing gnuplot ("No valid points in histogram") and with it the
+  // report that lists the failures.
+  const auto anyAt = [&](int m) {
+    for (const auto& [key, v] : uere)
+      if (std::get<2>(key) == m && std::isfinite(v)) return true;
+    return false;
+  };
   for (int m : ms) {
+    if (!anyAt(m)) continue;
     std::ostringstream d;
     d << "orbit";
     for (const std::string& c : clocks) d << ' ' << c;
@@ -493,7 +502,7 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
     gp << "\nset style data lines\nset key noautotitle\n";
     pngs.push_back("plots/" + png);
   }
-  {
+  if (std::any_of(ms.begin(), ms.end(), anyAt)) {
     std::ostringstream d;
     for (const std::string& o : orbits)
       for (const std::string& c : clocks) {

@@ -151,17 +151,24 @@ TEST(StudyCli, ResumeSkipsFinishedCasesAndGivesTheSameResults) {
   EXPECT_TRUE(fs::exists(out / "cases" / "LLO_CSAC_m1_s1.json"));
 }
 
-TEST(StudyCli, AFailingOrbitIsReportedAndTheOthersFinish) {
-  const fs::path out = fresh("fail");
-  const fs::path dir = fresh("fail_scene");
+// scenes/elfo.toml plus SHORT, an OEM orbit that covers 1 hour of a 12-hour study: SHORT's
+// orbit stage fails, ELFO's does not. Returns the scene file.
+namespace {
+fs::path sceneWithAShortOrbit(const std::string& name) {
+  const fs::path dir = fresh(name);
   fs::create_directories(dir);
-  // An OEM orbit that covers 1 hour of a 12-hour study: its stage fails, ELFO's does not.
-  ASSERT_EQ(run("orbit --scene " + std::string(LNSS_SOURCE_DIR) + "/scenes/llo.toml --duration-days 0.04 --out " +
+  EXPECT_EQ(run("orbit --scene " + std::string(LNSS_SOURCE_DIR) + "/scenes/llo.toml --duration-days 0.04 --out " +
                 (dir / "short.oem").string()).code, 0);
   std::string scene = slurp(LNSS_SOURCE_DIR "/scenes/elfo.toml");
   scene += "\n[[lnss]]\nname = \"SHORT\"\norbit = \"oem\"\nfile = \"" + (dir / "short.oem").string() + "\"\n";
   std::ofstream(dir / "scene.toml") << scene;
-  const auto r = run("study --scene " + (dir / "scene.toml").string() + " --data-dir " + LNSS_SOURCE_DIR +
+  return dir / "scene.toml";
+}
+}  // namespace
+
+TEST(StudyCli, AFailingOrbitIsReportedAndTheOthersFinish) {
+  const fs::path out = fresh("fail");
+  const auto r = run("study --scene " + sceneWithAShortOrbit("fail_scene").string() + " --data-dir " + LNSS_SOURCE_DIR +
                      "/scenes --clocks CSAC --m 5 --duration-days 0.5 --no-plots --no-reconcile --quiet --out " + out.string());
   EXPECT_EQ(r.code, 1) << r.out;  // not every case succeeded
   const auto j = nlohmann::json::parse(slurp(out / "results.json"));
@@ -171,6 +178,21 @@ TEST(StudyCli, AFailingOrbitIsReportedAndTheOthersFinish) {
   EXPECT_EQ(j["failures"][0]["orbit"], "SHORT");
   EXPECT_EQ(j["failures"][0]["clock"], "CSAC");
   EXPECT_NE(j["failures"][0]["error"].get<std::string>().find("outside the span"), std::string::npos) << j["failures"][0]["error"];
+}
+
+// Every case failing, with figures on: the study reports its failures (exit 1, results.json,
+// report.html) instead of failing in gnuplot on UERE figures with no bars ("No valid points in
+// histogram"), which had hidden the cause behind "gnuplot failed".
+TEST(StudyCli, EveryCaseFailingStillWritesTheReport) {
+  const fs::path out = fresh("all_fail");
+  const auto r = run("study --scene " + sceneWithAShortOrbit("all_fail_scene").string() + " --data-dir " + LNSS_SOURCE_DIR +
+                     "/scenes --orbits SHORT --clocks CSAC --m 5 --duration-days 0.5 --no-reconcile --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_EQ(r.out.find("gnuplot failed"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(out / "results.json"));
+  EXPECT_TRUE(j["cases"].empty());
+  ASSERT_EQ(j["failures"].size(), 1u);
+  EXPECT_TRUE(fs::exists(out / "report.html"));
 }
 
 TEST(StudyCli, BadSettingsAreRefusedWithExitCode2) {
