@@ -512,7 +512,10 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
       }
     writeFileAtomically(pd / "data" / "uere_vs_m.dat", d.str());
     gp << "set output 'uere_vs_m.png'\nset title 'lunar UERE against the update-rate multiple m'\nset xlabel 'm (T_meas = m x 60 s)'\n"
-       << "set ylabel 'lunar UERE [m]'\nset logscale x\nset xrange [0.8:80]\nset yrange [0:*]\nset key outside right\nplot ";
+       // Up to 80 (the paper's m = 60 with room), or past the study's largest m: a point
+       // outside the range leaves gnuplot no valid point and fails the figures.
+       << "set ylabel 'lunar UERE [m]'\nset logscale x\nset xrange [0.8:" << std::max(80.0, 1.25 * *std::max_element(ms.begin(), ms.end()))
+       << "]\nset yrange [0:*]\nset key outside right\nplot ";
     int idx = 0;
     for (const std::string& o : orbits)
       for (const std::string& c : clocks)

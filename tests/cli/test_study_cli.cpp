@@ -123,6 +123,17 @@ TEST(StudyCli, AStudyShorterThanAnHourRuns) {
   EXPECT_TRUE(j["failures"].empty()) << j["failures"].dump();
 }
 
+// Update rates past the paper's m = 60: the UERE-against-m figure's m axis had stopped at 80,
+// so a study of m = 120 alone had no point in range and failed gnuplot ("all points y value
+// undefined"). Oracle: exit 0 and the figure written.
+TEST(StudyCli, AnUpdateRatePastEightyStillDrawsUereAgainstM) {
+  const fs::path out = fresh("m120");
+  const auto r = run("study --scene " + kPaper + " --orbits ELFO --clocks CSAC --m 120 --duration-days 0.3 --no-reconcile --quiet --out " +
+                     out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(out / "plots" / "uere_vs_m.png"));
+}
+
 TEST(StudyCli, MpiTwoRanksMatchesTheSerialRun) {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
   const fs::path serial = fresh("serial"), mpi = fresh("mpi");
