@@ -35,6 +35,15 @@ fs::path fresh(const std::string& name) {
   return d;
 }
 
+// The ELFO with the CSAC, no reconciliation, and `args`: the short studies of the edge-case
+// tests. Expects exit 0; returns the output folder.
+fs::path elfoCsacStudy(const std::string& name, const std::string& args) {
+  const fs::path out = fresh(name);
+  const auto r = run("study --scene " + kPaper + " --orbits ELFO --clocks CSAC --no-reconcile --quiet " + args + " --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  return out;
+}
+
 }  // namespace
 
 TEST(StudyCli, WritesResultsTablesPlotsAndReport) {
@@ -87,10 +96,8 @@ TEST(StudyCli, WritesResultsTablesPlotsAndReport) {
 // span: a panel of no points had failed gnuplot (exit 1, "x range is invalid") and with it the
 // study. Oracle: the figure exists and its data file's drift blocks start at t = 0.
 TEST(StudyCli, AShortSpanStillDrawsTheFilterFigures) {
-  const fs::path out = fresh("short");
-  const auto r = run("study --scene " + kPaper + " --orbits ELFO --clocks CSAC --m 5 --duration-days 0.2 --no-reconcile --quiet --out " +
-                     out.string());
-  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path out = elfoCsacStudy("short", "--m 5 --duration-days 0.2");
+  ASSERT_TRUE(fs::exists(out / "results.json"));
   EXPECT_TRUE(fs::exists(out / "plots" / "filter_ELFO_CSAC.png"));
   std::istringstream data(slurp(out / "plots" / "data" / "filter_ELFO_CSAC_m5.dat"));
   std::string line;
@@ -114,10 +121,8 @@ TEST(StudyCli, AShortSpanStillDrawsTheFilterFigures) {
 // the 5-point stencil, and every case failed in its orbit stage. Oracle: no failures, one case
 // per clock and m.
 TEST(StudyCli, AStudyShorterThanAnHourRuns) {
-  const fs::path out = fresh("minutes");
-  const auto r = run("study --scene " + kPaper + " --orbits ELFO --clocks DSAC --m 1 --duration-days 0.01 --no-reconcile --no-plots --quiet --out " +
-                     out.string());
-  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path out = elfoCsacStudy("minutes", "--m 1 --duration-days 0.01 --no-plots");
+  ASSERT_TRUE(fs::exists(out / "results.json"));
   const auto j = nlohmann::json::parse(slurp(out / "results.json"));
   EXPECT_EQ(j["cases"].size(), 1u);
   EXPECT_TRUE(j["failures"].empty()) << j["failures"].dump();
@@ -127,10 +132,7 @@ TEST(StudyCli, AStudyShorterThanAnHourRuns) {
 // so a study of m = 120 alone had no point in range and failed gnuplot ("all points y value
 // undefined"). Oracle: exit 0 and the figure written.
 TEST(StudyCli, AnUpdateRatePastEightyStillDrawsUereAgainstM) {
-  const fs::path out = fresh("m120");
-  const auto r = run("study --scene " + kPaper + " --orbits ELFO --clocks CSAC --m 120 --duration-days 0.3 --no-reconcile --quiet --out " +
-                     out.string());
-  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path out = elfoCsacStudy("m120", "--m 120 --duration-days 0.3");
   EXPECT_TRUE(fs::exists(out / "plots" / "uere_vs_m.png"));
 }
 
