@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   // series vectors, batches); glibc's default gives them back to the kernel (munmap, heap trim)
   // and every run faults them in again. A fixed 32 MiB mmap threshold (glibc's own dynamic
   // ceiling on 64-bit) and a 256 MiB trim threshold keep them: default study 6.68-6.80 s ->
-  // 6.45-6.52 s wall, 177 k -> 150 k minor faults, peak +50 MB (docs/performance.md).
+  // 6.49-6.60 s wall, 177 k -> 144-152 k minor faults, peak 427-477 -> 462-484 MB (3 runs;
+  // docs/performance.md).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"lnss — lunar navigation satellite time transfer from Earth-GPS.\n"

@@ -456,7 +456,7 @@ std::vector<std::string> makePlots(const fs::path& dir, const json& results) {
          // The data blocks are the series' min/max envelopes (study.cpp writeSeries), the drift's
          // from filterFigureDriftFrom_days on, the 3-sigma's with its negative as column 3:
          // plain columns, no `using` expression (gnuplot evaluates one per point, under its
-         // floating-point signal handler: 22 % of a figure's time, the same picture).
+         // floating-point signal handler; one figure 0.113 -> 0.097 s with gnuplot's start, the same picture).
          << "plot '" << data << "' index 0 u 1:2 w l lc rgb '#1f77b4' t 'error', '' index 1 u 1:2 w l lc rgb '#7f7f7f' t '+3 sigma', '' index 1 u 1:3 w l lc rgb '#7f7f7f' t '-3 sigma'\n"
          << "set title 'clock drift"
          << (drift_from_days > 0 ? " (after the first " + std::to_string(static_cast<int>(drift_from_days * 24.0)) + " h of convergence)" : std::string())
